@@ -1,0 +1,30 @@
+# orchard_nav: set-up, build, test, demo and benchmarks.
+# Every recipe runs with Debian's /usr/bin first on PATH (a pyenv python3
+# earlier on PATH cannot import rospy).
+SHELL := /bin/bash
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+
+.PHONY: all deps build test demo bench fuzz clean
+
+all: build
+
+deps:
+	tools/install-deps.sh
+
+build: deps
+	tools/build.sh
+
+test: build
+	tools/run-tests.sh
+
+demo: build
+	tools/demo.sh
+
+bench: build
+	tools/bench.sh
+
+fuzz: deps
+	src/sick_lms_driver/fuzz/run.sh 60
+
+clean:
+	rm -rf build devel install logs

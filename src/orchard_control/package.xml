@@ -1,0 +1,27 @@
+<?xml version="1.0"?>
+<package format="3">
+  <name>orchard_control</name>
+  <version>0.1.0</version>
+  <description>
+    Row following for an orchard tractor: an AR(k) noise filter on the lateral
+    and heading error (Yule-Walker coefficients, order by Akaike's final
+    prediction error) and a steering controller with fail-safe stops.
+  </description>
+  <maintainer email="orchard_nav@example.com">orchard_nav maintainers</maintainer>
+  <license>BSD-3-Clause</license>
+
+  <buildtool_depend>catkin</buildtool_depend>
+  <buildtool_depend>python3-setuptools</buildtool_depend>
+
+  <exec_depend>rospy</exec_depend>
+  <exec_depend>std_msgs</exec_depend>
+  <exec_depend>std_srvs</exec_depend>
+  <exec_depend>geometry_msgs</exec_depend>
+  <exec_depend>diagnostic_msgs</exec_depend>
+  <exec_depend>diagnostic_updater</exec_depend>
+  <exec_depend>orchard_perception</exec_depend>
+  <exec_depend>python3-numpy</exec_depend>
+
+  <test_depend>rostest</test_depend>
+  <test_depend>python3-pytest</test_depend>
+</package>

@@ -1,0 +1,1 @@
+"""Row following for an orchard tractor: AR(k) noise filter and steering."""

@@ -1,0 +1,13 @@
+# Sourced by the tools/ scripts: Debian's interpreters first, the workspace's
+# devel space when it exists, and ROS logs inside the workspace.
+export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
+ORCHARD_WS=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+export ORCHARD_WS
+export ROS_HOME=${ROS_HOME:-$ORCHARD_WS/logs/ros}
+export ROS_LOG_DIR=${ROS_LOG_DIR:-$ROS_HOME/log}
+export PYTHONDONTWRITEBYTECODE=1
+if [[ -f "$ORCHARD_WS/devel/setup.bash" ]]; then
+  set +u
+  # shellcheck disable=SC1091
+  source "$ORCHARD_WS/devel/setup.bash"
+fi

@@ -1,0 +1,81 @@
+#!/usr/bin/env python3
+"""Writes or reads JUnit XML so that every check lands in catkin_test_results.
+
+  junit.py write OUT.xml SUITE CASE (pass|fail) [MESSAGE]
+      one test case; a failing case carries MESSAGE.
+  junit.py count OUT.xml
+      prints the number of test cases in a JUnit file (0 if unreadable).
+  junit.py summary DIR
+      prints 'N passed, N failed' over every XML file below DIR.
+"""
+import os
+import sys
+import xml.etree.ElementTree as ET
+from xml.sax.saxutils import escape, quoteattr
+
+
+def write(out, suite, case, verdict, message=""):
+    os.makedirs(os.path.dirname(os.path.abspath(out)), exist_ok=True)
+    body = ""
+    failures = 0
+    if verdict != "pass":
+        failures = 1
+        body = "<failure message=%s>%s</failure>" % (quoteattr(message[:200]), escape(message))
+    with open(out, "w") as f:
+        f.write('<?xml version="1.0" encoding="UTF-8"?>\n')
+        f.write('<testsuite name=%s tests="1" failures="%d" errors="0" skipped="0">\n'
+                % (quoteattr(suite), failures))
+        f.write('  <testcase classname=%s name=%s>%s</testcase>\n</testsuite>\n'
+                % (quoteattr(suite), quoteattr(case), body))
+
+
+def cases(path):
+    try:
+        root = ET.parse(path).getroot()
+    except (ET.ParseError, OSError):
+        return None
+    return list(root.iter("testcase"))
+
+
+def summary(top):
+    passed = failed = skipped = 0
+    for d, _, files in os.walk(top):
+        for name in files:
+            if not name.endswith(".xml"):
+                continue
+            tcs = cases(os.path.join(d, name))
+            if tcs is None:
+                failed += 1
+                continue
+            for tc in tcs:
+                if tc.find("failure") is not None or tc.find("error") is not None:
+                    failed += 1
+                elif tc.find("skipped") is not None:
+                    skipped += 1
+                else:
+                    passed += 1
+    line = "%d passed, %d failed" % (passed, failed)
+    if skipped:
+        line += ", %d skipped" % skipped
+    print(line)
+    return failed
+
+
+def main(argv):
+    if len(argv) >= 5 and argv[1] == "write":
+        write(argv[2], argv[3], argv[4], argv[5] if len(argv) > 5 else "fail",
+              argv[6] if len(argv) > 6 else "")
+        return 0
+    if len(argv) == 3 and argv[1] == "count":
+        tcs = cases(argv[2])
+        print(0 if tcs is None else len(tcs))
+        return 0
+    if len(argv) == 3 and argv[1] == "summary":
+        summary(argv[2])
+        return 0
+    sys.stderr.write(__doc__)
+    return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

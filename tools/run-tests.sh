@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# Runs every test of the workspace: catkin_lint, gtests and rostests
+# registered by the packages, pytest suites, the cross-package rostests in
+# tests/, and the decoder fuzz smoke. The verdict comes from
+# catkin_test_results over build/test_results (catkin_make run_tests exits 0
+# even when tests fail); the last line is 'N passed, N failed'.
+set -uo pipefail
+source "$(dirname "$0")/env.sh"
+cd "$ORCHARD_WS"
+results=$ORCHARD_WS/build/test_results
+checks=$results/_checks
+rm -rf "$results"
+mkdir -p "$checks" logs
+junit() { /usr/bin/python3 tools/junit.py "$@"; }
+
+echo "== catkin_lint -W2 src"
+if lint_out=$(catkin_lint -W2 --strict src 2>&1); then
+  echo "$lint_out"
+  junit write "$checks/catkin_lint.xml" catkin_lint lint_W2 pass
+else
+  echo "$lint_out"
+  junit write "$checks/catkin_lint.xml" catkin_lint lint_W2 fail "$lint_out"
+fi
+
+echo "== catkin_make run_tests (gtest, rostest)"
+catkin_make -j2 -DPYTHON_EXECUTABLE=/usr/bin/python3 run_tests > logs/run_tests.log 2>&1
+grep -E '^\[ +(PASSED|FAILED) +\]|^SUMMARY|^ \* RESULT|^\[ROSTEST\]|^\[ROSUNIT\]|FAILURE|Error' logs/run_tests.log | grep -v '^-- ' | tail -n 60 || true
+
+echo "== pytest"
+for dir in src/*/test/pytest; do
+  [[ -d "$dir" ]] || continue
+  pkg=$(basename "$(dirname "$(dirname "$dir")")")
+  xml=$results/$pkg/pytest-$pkg.xml
+  mkdir -p "$(dirname "$xml")"
+  /usr/bin/python3 -m pytest -q -p no:cacheprovider "$dir" --junitxml="$xml" 2>&1 | tail -n 15
+  rc=${PIPESTATUS[0]}
+  if [[ $rc -eq 5 || $(junit count "$xml") -eq 0 ]]; then
+    junit write "$checks/pytest-$pkg-collected.xml" pytest "$pkg collected tests" fail \
+      "pytest collected no tests in $dir"
+    echo "pytest: no tests collected in $dir (counted as a failure)"
+  elif [[ $rc -ne 0 && $rc -ne 1 ]]; then
+    junit write "$checks/pytest-$pkg-run.xml" pytest "$pkg run" fail "pytest exited $rc in $dir"
+  fi
+done
+
+echo "== cross-package rostests (tests/)"
+for t in tests/*.test; do
+  [[ -f "$t" ]] || continue
+  name=$(basename "$t" .test)
+  out=$results/tests/$name
+  rostest --results-base-dir "$out" "$ORCHARD_WS/$t" > "logs/rostest-$name.log" 2>&1
+  rc=$?
+  grep -E '^ \* RESULT|^SUMMARY|FAILURE' "logs/rostest-$name.log" | sed "s|^|[$name] |" || true
+  if [[ $rc -ne 0 ]] && [[ -z $(find "$out" -name '*.xml' 2>/dev/null) ]]; then
+    junit write "$checks/rostest-$name.xml" rostest "$name" fail "rostest exited $rc, see logs/rostest-$name.log"
+  fi
+done
+
+if [[ -x src/sick_lms_driver/fuzz/run.sh ]]; then
+  echo "== decoder fuzz smoke"
+  if src/sick_lms_driver/fuzz/run.sh 15 > logs/fuzz-smoke.log 2>&1; then
+    tail -n 3 logs/fuzz-smoke.log
+    junit write "$checks/fuzz_smoke.xml" fuzz lms_decoder_smoke pass
+  else
+    tail -n 20 logs/fuzz-smoke.log
+    junit write "$checks/fuzz_smoke.xml" fuzz lms_decoder_smoke fail "$(tail -n 20 logs/fuzz-smoke.log)"
+  fi
+fi
+
+echo "== verdict"
+catkin_test_results "$results"
+verdict=$?
+junit summary "$results"
+exit $verdict
