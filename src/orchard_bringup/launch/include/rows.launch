@@ -1,0 +1,17 @@
+<?xml version="1.0"?>
+<!-- Scan to filtered row estimate: the row detector nodelet (in the given
+     manager, next to the driver) and the AR filter. Shared by stack.launch
+     and the recorded-scan regression test. -->
+<launch>
+  <arg name="manager" doc="nodelet manager holding the detector"/>
+  <arg name="config_dir" default="$(find orchard_bringup)/config"/>
+
+  <node pkg="nodelet" type="nodelet" name="row_detector" output="screen"
+        args="load orchard_perception/RowDetectorNodelet $(arg manager)">
+    <rosparam command="load" file="$(arg config_dir)/detector.yaml"/>
+  </node>
+
+  <node pkg="orchard_control" type="ar_filter" name="ar_filter" output="screen">
+    <rosparam command="load" file="$(arg config_dir)/ar_filter.yaml"/>
+  </node>
+</launch>

@@ -1,0 +1,48 @@
+<?xml version="1.0"?>
+<!-- The navigation stack shared by tractor.launch and sim.launch: scanner
+     driver and row detector in one nodelet manager, AR filter, steering
+     controller, mounting tfs from config, the tractor model and the
+     diagnostics aggregator. -->
+<launch>
+  <arg name="port" doc="serial device (or emulator pty) of the LMS"/>
+  <arg name="baud" default="500000" doc="serial rate: 9600 | 19200 | 38400 | 500000"/>
+  <arg name="speed" default="0.36" doc="m/s, driving speed along the lane"/>
+  <arg name="time_offset" default="0.0" doc="s, latency subtracted from the scan stamps"/>
+  <arg name="config_dir" default="$(find orchard_bringup)/config"/>
+  <arg name="tractor_config" default="$(arg config_dir)/tractor.yaml"/>
+  <arg name="calibration" default="$(arg config_dir)/calibration.yaml"/>
+  <arg name="manager" default="lms_manager"/>
+
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
+
+  <node pkg="nodelet" type="nodelet" name="lms_driver" output="screen"
+        args="load sick_lms_driver/LmsDriverNodelet $(arg manager)">
+    <rosparam command="load" file="$(arg config_dir)/driver.yaml"/>
+    <param name="port" value="$(arg port)"/>
+    <param name="baud" value="$(arg baud)"/>
+    <param name="time_offset" value="$(arg time_offset)"/>
+  </node>
+
+  <include file="$(find orchard_bringup)/launch/include/rows.launch">
+    <arg name="manager" value="$(arg manager)"/>
+    <arg name="config_dir" value="$(arg config_dir)"/>
+  </include>
+
+  <node pkg="orchard_control" type="row_controller" name="row_controller" output="screen">
+    <rosparam command="load" file="$(arg config_dir)/controller.yaml"/>
+    <param name="speed" value="$(arg speed)"/>
+    <param name="tractor_config" value="$(arg tractor_config)"/>
+  </node>
+
+  <node pkg="orchard_perception" type="mount_tf_publisher" name="mount_tf_publisher" output="screen">
+    <param name="tractor_config" value="$(arg tractor_config)"/>
+    <param name="calibration" value="$(arg calibration)"/>
+  </node>
+
+  <param name="robot_description" textfile="$(find orchard_bringup)/urdf/tractor.urdf"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+
+  <node pkg="diagnostic_aggregator" type="aggregator_node" name="diagnostic_aggregator">
+    <rosparam command="load" file="$(arg config_dir)/analyzers.yaml"/>
+  </node>
+</launch>

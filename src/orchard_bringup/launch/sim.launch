@@ -1,0 +1,42 @@
+<?xml version="1.0"?>
+<!-- The same stack as tractor.launch against the orchard simulator: the
+     simulator ray-casts the scan, the LMS emulator encodes it as telegrams on
+     a pseudo-terminal and the real driver decodes them.
+     roslaunch orchard_bringup sim.launch world:=... speed:=1.0 rviz:=true -->
+<launch>
+  <arg name="world" default="$(find orchard_bringup)/worlds/default.yaml" doc="world file"/>
+  <arg name="speed" default="0.36" doc="m/s, driving speed along the lane"/>
+  <arg name="rviz" default="false" doc="open rviz"/>
+  <arg name="time_scale" default="1.0" doc="simulated seconds per wall second"/>
+  <arg name="baud" default="500000" doc="emulated serial rate: 9600 | 19200 | 38400 | 500000"/>
+  <arg name="use_sim_time" default="true" doc="run every node on the simulator's /clock"/>
+  <arg name="link" default="/tmp/orchard_lms_$(anon link)" doc="path of the emulator's pty link"/>
+  <arg name="time_offset" default="0.0" doc="s, latency subtracted from the scan stamps"/>
+  <arg name="path" default="true" doc="record the driven path on driven_path"/>
+
+  <param name="use_sim_time" value="$(arg use_sim_time)"/>
+
+  <node pkg="orchard_bringup" type="orchard_sim" name="orchard_sim" output="screen" required="true">
+    <param name="world" value="$(arg world)"/>
+    <param name="time_scale" value="$(arg time_scale)"/>
+    <param name="tractor_config" value="$(find orchard_bringup)/config/tractor.yaml"/>
+    <param name="calibration" value="$(find orchard_bringup)/config/calibration.yaml"/>
+  </node>
+
+  <node pkg="sick_lms_driver" type="lms2xx_emulator" name="lms2xx_emulator" output="screen"
+        args="--ros">
+    <param name="link" value="$(arg link)"/>
+    <param name="baud" value="$(arg baud)"/>
+  </node>
+
+  <include file="$(find orchard_bringup)/launch/include/stack.launch">
+    <arg name="port" value="$(arg link)"/>
+    <arg name="baud" value="$(arg baud)"/>
+    <arg name="speed" value="$(arg speed)"/>
+    <arg name="time_offset" value="$(arg time_offset)"/>
+  </include>
+
+  <node if="$(arg path)" pkg="orchard_bringup" type="path_recorder" name="path_recorder"/>
+
+  <include if="$(arg rviz)" file="$(find orchard_bringup)/launch/rviz.launch"/>
+</launch>

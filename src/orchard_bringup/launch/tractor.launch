@@ -1,0 +1,27 @@
+<?xml version="1.0"?>
+<!-- The tractor: SICK LMS 2xx on a serial port, row detector, AR filter and
+     steering controller, mounting tfs from config/tractor.yaml and
+     config/calibration.yaml, diagnostics on /diagnostics_agg.
+     roslaunch orchard_bringup tractor.launch port:=/dev/ttyUSB0 baud:=500000 -->
+<launch>
+  <arg name="port" default="/dev/ttyUSB0" doc="serial device of the LMS"/>
+  <arg name="baud" default="500000" doc="serial rate: 9600 | 19200 | 38400 | 500000"/>
+  <arg name="speed" default="0.36" doc="m/s, driving speed along the lane"/>
+  <arg name="time_offset" default="0.0" doc="s, latency subtracted from the scan stamps"/>
+  <arg name="calibration" default="$(find orchard_bringup)/config/calibration.yaml"
+       doc="scanner mounting calibration (calibrate_lms output)"/>
+  <arg name="tractor_config" default="$(find orchard_bringup)/config/tractor.yaml"
+       doc="tractor geometry, steering and antenna mount"/>
+  <arg name="rviz" default="false" doc="open rviz on this machine"/>
+
+  <include file="$(find orchard_bringup)/launch/include/stack.launch">
+    <arg name="port" value="$(arg port)"/>
+    <arg name="baud" value="$(arg baud)"/>
+    <arg name="speed" value="$(arg speed)"/>
+    <arg name="time_offset" value="$(arg time_offset)"/>
+    <arg name="calibration" value="$(arg calibration)"/>
+    <arg name="tractor_config" value="$(arg tractor_config)"/>
+  </include>
+
+  <include if="$(arg rviz)" file="$(find orchard_bringup)/launch/rviz.launch"/>
+</launch>
