@@ -9,6 +9,7 @@ tractor:
   steering_lag_s: 0.20           # first-order lag of the steering actuator
   max_speed: 2.0                 # m/s
   max_decel: 1.0                 # m/s^2, braking the controller may command
+  max_accel: 0.5                 # m/s^2, drive-train acceleration (simulator)
   footprint:                     # rectangle used for collision checks, m
     front: 3.20                  # from base_link to the front bumper
     rear: 0.60                   # from base_link to the rear hitch

@@ -1,0 +1,1 @@
+"""orchard_bringup: the orchard simulator and the speed-trial runner."""
