@@ -17,6 +17,7 @@
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>sensor_msgs</depend>
+  <depend>std_msgs</depend>
   <depend>diagnostic_updater</depend>
 
   <test_depend>rostest</test_depend>

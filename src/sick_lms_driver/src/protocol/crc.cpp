@@ -1,0 +1,25 @@
+#include "sick_lms_driver/crc.h"
+
+namespace sick_lms_driver
+{
+
+uint16_t crc16(const uint8_t* data, std::size_t size)
+{
+  constexpr uint16_t kPolynomial = 0x8005;
+  uint16_t crc = 0;
+  uint8_t prev = 0;
+  for (std::size_t i = 0; i < size; ++i)
+  {
+    const uint8_t b = data[i];
+    const bool carry = (crc & 0x8000) != 0;
+    crc = static_cast<uint16_t>(crc << 1);
+    if (carry)
+      crc ^= kPolynomial;
+    // SICK pairs the previous byte (high) with the current one (low).
+    crc ^= static_cast<uint16_t>((prev << 8) | b);
+    prev = b;
+  }
+  return crc;
+}
+
+}  // namespace sick_lms_driver
