@@ -1,0 +1,204 @@
+#!/usr/bin/env python3
+"""End-to-end check of one simulated run (started by a tests/*.test file).
+
+Watches the simulator's referee (sim/status), the scan, the filtered
+estimate and cmd_vel, and asserts what the scenario (~mode) must show:
+
+  drive     the tractor reaches the goal without collision or leaving the
+            lane; ground-truth lateral / heading RMS over the lane (along-lane
+            0 .. goal) at most ~lateral_rms_max_m / ~heading_rms_max_deg
+            (<= 0 disables a bound).
+  obstacle  the tractor stops before the obstacle in the lane and stays
+            stopped for ~hold_s, without collision.
+  unplug    at along-lane ~unplug_at_m the emulator is unplugged for
+            ~unplug_s: cmd_vel commands zero speed at most ~max_age + 0.1 s
+            (sim time) after the stamp of the last scan before the gap, the
+            tractor stops, and the driver reconnects (scan and
+            row_estimate_filtered resume).
+
+All times are sim time except ~timeout_s (wall).
+"""
+import json
+import math
+import sys
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+from geometry_msgs.msg import Twist
+from orchard_perception.msg import RowEstimate
+from sensor_msgs.msg import LaserScan
+from std_msgs.msg import Float64, String
+
+PKG = "orchard_bringup"
+
+
+def rms(values):
+    return math.sqrt(sum(v * v for v in values) / len(values)) if values else float("nan")
+
+
+class Recorder:
+    """Collects what a run produced, thread-safe."""
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.status = []          # dicts from sim/status
+        self.scans = []           # (receive sim time, stamp)
+        self.estimates = []       # (receive sim time, stamp, valid)
+        self.cmds = []            # (receive sim time, linear.x, angular.z)
+        rospy.Subscriber("sim/status", String, self.on_status, queue_size=100)
+        rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=100)
+        rospy.Subscriber("row_estimate_filtered", RowEstimate, self.on_estimate, queue_size=100)
+        rospy.Subscriber("cmd_vel", Twist, self.on_cmd, queue_size=100)
+
+    def on_status(self, msg):
+        s = json.loads(msg.data)
+        with self.lock:
+            self.status.append(s)
+
+    def on_scan(self, msg):
+        with self.lock:
+            self.scans.append((rospy.get_time(), msg.header.stamp.to_sec()))
+
+    def on_estimate(self, msg):
+        with self.lock:
+            self.estimates.append((rospy.get_time(), msg.header.stamp.to_sec(), msg.valid))
+
+    def on_cmd(self, msg):
+        with self.lock:
+            self.cmds.append((rospy.get_time(), msg.linear.x, msg.angular.z))
+
+    def last_status(self):
+        with self.lock:
+            return self.status[-1] if self.status else None
+
+
+def report(name, value, unit):
+    """One figure on stdout and in the log, 'E2E name value unit'."""
+    line = "E2E %s %s %s" % (name, value, unit)
+    rospy.loginfo(line)
+    print(line)
+    sys.stdout.flush()
+
+
+class EndToEnd(unittest.TestCase):
+
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("e2e_check", anonymous=True)
+        cls.mode = rospy.get_param("~mode", "drive")
+        cls.timeout_s = float(rospy.get_param("~timeout_s", 120.0))
+        cls.rec = Recorder()
+
+    def wait_until(self, done, what):
+        """Spins until done(status) is true or the wall timeout; returns the status."""
+        deadline = time.monotonic() + self.timeout_s
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            s = self.rec.last_status()
+            if s is not None and done(s):
+                return s
+            time.sleep(0.05)
+        self.fail("timed out after %.0f s (wall) waiting for %s; last status %s"
+                  % (self.timeout_s, what, self.rec.last_status()))
+
+    def test_scenario(self):
+        getattr(self, "check_" + self.mode)()
+
+    def check_drive(self):
+        s = self.wait_until(lambda s: s["goal_reached"] or s["collision"] or s["left_lane"],
+                            "the goal")
+        goal = float(rospy.get_param("~goal_along_lane_m", 40.0))
+        with self.rec.lock:
+            lane = [x for x in self.rec.status if 0.0 <= x["along_lane_m"] <= goal]
+        lat = rms([x["lateral_error_m"] for x in lane])
+        head = math.degrees(rms([x["heading_error_rad"] for x in lane]))
+        lat_max = max((abs(x["lateral_error_m"]) for x in lane), default=float("nan"))
+        report("lateral_rms_m", "%.4f" % lat, "m")
+        report("heading_rms_deg", "%.3f" % head, "deg")
+        report("lateral_max_m", "%.4f" % lat_max, "m")
+        report("duration_s", "%.2f" % s["t"], "s")
+        self.assertFalse(s["collision"], "collision at %s" % s)
+        self.assertFalse(s["left_lane"], "left the lane at %s" % s)
+        self.assertTrue(s["goal_reached"])
+        self.assertGreater(len(lane), 50, "too few status samples in the lane")
+        lat_bound = float(rospy.get_param("~lateral_rms_max_m", 0.0))
+        head_bound = float(rospy.get_param("~heading_rms_max_deg", 0.0))
+        if lat_bound > 0.0:
+            self.assertLessEqual(lat, lat_bound)
+        if head_bound > 0.0:
+            self.assertLessEqual(head, head_bound)
+
+    def check_obstacle(self):
+        hold = float(rospy.get_param("~hold_s", 3.0))
+        obstacle_x = float(rospy.get_param("~obstacle_along_m"))
+        obstacle_r = float(rospy.get_param("~obstacle_radius_m"))
+        front = float(rospy.get_param("~footprint_front_m", 3.2))
+        state = {"moved": False, "stopped_at": None}
+
+        def done(s):
+            if s["collision"] or s["goal_reached"] or s["left_lane"]:
+                return True
+            if s["speed_mps"] > 0.1:
+                state["moved"] = True
+                state["stopped_at"] = None
+            elif state["moved"] and abs(s["speed_mps"]) < 1e-3:
+                if state["stopped_at"] is None:
+                    state["stopped_at"] = s["t"]
+                return s["t"] - state["stopped_at"] >= hold
+            return False
+
+        s = self.wait_until(done, "the tractor to stop before the obstacle")
+        clearance = obstacle_x - obstacle_r - (s["along_lane_m"] + front)
+        report("obstacle_clearance_m", "%.3f" % clearance, "m")
+        self.assertFalse(s["collision"], "collision at %s" % s)
+        self.assertFalse(s["goal_reached"], "drove through the obstacle")
+        self.assertTrue(state["moved"], "the tractor never started")
+        self.assertGreater(clearance, 0.0)
+
+    def check_unplug(self):
+        at = float(rospy.get_param("~unplug_at_m", 5.0))
+        unplug_s = float(rospy.get_param("~unplug_s", 3.0))
+        max_age = float(rospy.get_param("~max_age", 0.3))
+        topic = rospy.get_param("~unplug_topic", "lms2xx_emulator/unplug")
+        pub = rospy.Publisher(topic, Float64, queue_size=1, latch=True)
+        self.wait_until(lambda s: s["along_lane_m"] >= at and s["speed_mps"] > 0.1,
+                        "the tractor to reach %.1f m" % at)
+        t_unplug = rospy.get_time()
+        pub.publish(Float64(unplug_s))
+        # the tractor stops ...
+        self.wait_until(lambda s: s["stamp"] > t_unplug and abs(s["speed_mps"]) < 1e-3,
+                        "the tractor to stop")
+        # ... and the driver reconnects: scans arrive again after the gap
+        gap = unplug_s * 0.5
+
+        def resumed(_s):
+            with self.rec.lock:
+                return any(b - a > gap and a >= t_unplug - 1.0 for (a, _), (b, _) in
+                           zip(self.rec.scans, self.rec.scans[1:])) and \
+                    self.rec.scans[-1][0] > t_unplug + unplug_s
+        self.wait_until(resumed, "the scan to resume")
+        t_resumed = rospy.get_time()
+        self.wait_until(lambda s: any(t > t_resumed for t, _, _ in self.rec.estimates)
+                        or rospy.get_time() > t_resumed + 30.0,
+                        "row_estimate_filtered to resume")
+        with self.rec.lock:
+            scans = list(self.rec.scans)
+            cmds = list(self.rec.cmds)
+            estimates = list(self.rec.estimates)
+        i = next(i for i, ((a, _), (b, _)) in enumerate(zip(scans, scans[1:]))
+                 if b - a > gap and a >= t_unplug - 1.0)
+        last_stamp = scans[i][1]
+        first_after = scans[i + 1][0]
+        stop = next((t for t, v, _ in cmds if t > last_stamp and v == 0.0), None)
+        self.assertIsNotNone(stop, "cmd_vel never commanded zero speed after the scan stopped")
+        report("stop_after_last_scan_s", "%.3f" % (stop - last_stamp), "s")
+        report("scan_gap_s", "%.3f" % (first_after - scans[i][0]), "s")
+        self.assertLessEqual(stop - last_stamp, max_age + 0.1)
+        self.assertTrue(any(t > first_after for t, _, _ in estimates),
+                        "no row_estimate_filtered after the scan resumed")
+
+
+if __name__ == "__main__":
+    rostest.rosrun(PKG, "e2e_check", EndToEnd, sys.argv)
