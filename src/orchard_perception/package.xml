@@ -12,6 +12,7 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <buildtool_depend>python3-setuptools</buildtool_depend>
   <build_depend>message_generation</build_depend>
   <exec_depend>message_runtime</exec_depend>
 
@@ -31,6 +32,9 @@
   <exec_depend>rospy</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
+  <exec_depend>python3-matplotlib</exec_depend>
+  <exec_depend>python3-rospkg</exec_depend>
+  <exec_depend>rosbag</exec_depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>

@@ -1,0 +1,8 @@
+# Installs the orchard_perception Python package (catkin_python_setup).
+from setuptools import setup
+from catkin_pkg.python_setup import generate_distutils_setup
+
+setup(**generate_distutils_setup(
+    packages=["orchard_perception"],
+    package_dir={"": "src"},
+))

@@ -1,0 +1,1 @@
+"""orchard_perception Python tools: scanner mounting calibration and sensor mounts."""

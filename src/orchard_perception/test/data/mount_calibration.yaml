@@ -1,0 +1,2 @@
+# Test calibration: the laser in gps_antenna.
+laser_in_antenna: {x: 2.57, y: -0.056, z: -1.70, yaw_deg: 2.8}

@@ -1,0 +1,86 @@
+#!/usr/bin/env python3
+"""rostest client: the static transforms published by mount_tf_publisher."""
+import math
+import os
+import subprocess
+import tempfile
+import unittest
+
+import rospy
+import rostest
+import tf2_ros
+
+# test/data/mount_tractor.yaml and test/data/mount_calibration.yaml composed
+# by hand: laser = antenna + R(0) * (2.57, -0.056, -1.70), yaw 2.8 deg.
+ANTENNA = (0.30, 0.05, 2.40)
+LASER = (0.30 + 2.57, 0.05 - 0.056, 2.40 - 1.70)
+LASER_YAW_DEG = 2.8
+
+
+def yaw_of(q):
+    return math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+
+
+class MountTfTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_mount_tf")
+        cls.buffer = tf2_ros.Buffer()
+        cls.listener = tf2_ros.TransformListener(cls.buffer)
+
+    def lookup(self, child):
+        return self.buffer.lookup_transform("base_link", child, rospy.Time(0),
+                                            rospy.Duration(10.0))
+
+    def check(self, tf, xyz, yaw_deg):
+        t = tf.transform.translation
+        for got, want in zip((t.x, t.y, t.z), xyz):
+            self.assertAlmostEqual(got, want, places=6)
+        self.assertAlmostEqual(math.degrees(yaw_of(tf.transform.rotation)), yaw_deg, places=6)
+        q = tf.transform.rotation
+        self.assertAlmostEqual(q.x, 0.0, places=9)
+        self.assertAlmostEqual(q.y, 0.0, places=9)
+
+    def test_antenna(self):
+        self.check(self.lookup("gps_antenna"), ANTENNA, 0.0)
+
+    def test_laser(self):
+        self.check(self.lookup("laser"), LASER, LASER_YAW_DEG)
+
+    def test_laser_in_antenna(self):
+        tf = self.buffer.lookup_transform("gps_antenna", "laser", rospy.Time(0),
+                                          rospy.Duration(10.0))
+        self.check(tf, (2.57, -0.056, -1.70), LASER_YAW_DEG)
+
+
+    def run_bad(self, **params):
+        """Run a second mount_tf_publisher with bad params; (status, stderr lines)."""
+        args = ["rosrun", "orchard_perception", "mount_tf_publisher", "__name:=bad_mount_tf"]
+        args += ["_%s:=%s" % kv for kv in params.items()]
+        p = subprocess.run(args, capture_output=True, text=True, timeout=20)
+        return p.returncode, [ln for ln in p.stderr.splitlines() if ln.strip()]
+
+    def test_missing_calibration_file_stops_with_one_line(self):
+        here = os.path.dirname(os.path.abspath(__file__))
+        status, lines = self.run_bad(
+            tractor_config=os.path.join(here, "data", "mount_tractor.yaml"),
+            calibration="/nonexistent/calibration.yaml")
+        self.assertNotEqual(status, 0)
+        self.assertEqual(len(lines), 1, lines)
+        self.assertIn("cannot read /nonexistent/calibration.yaml", lines[0])
+
+    def test_missing_key_stops_with_one_line(self):
+        here = os.path.dirname(os.path.abspath(__file__))
+        with tempfile.NamedTemporaryFile("w", suffix=".yaml") as calib:
+            calib.write("laser_in_antenna: {x: 2.57, y: -0.056, z: -1.70}\n")
+            calib.flush()
+            status, lines = self.run_bad(
+                tractor_config=os.path.join(here, "data", "mount_tractor.yaml"),
+                calibration=calib.name)
+        self.assertNotEqual(status, 0)
+        self.assertEqual(len(lines), 1, lines)
+        self.assertIn("missing key 'laser_in_antenna.yaw_deg'", lines[0])
+
+
+if __name__ == "__main__":
+    rostest.rosrun("orchard_perception", "test_mount_tf", MountTfTest)
