@@ -21,7 +21,9 @@
   <exec_depend>diagnostic_updater</exec_depend>
   <exec_depend>orchard_perception</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
+  <exec_depend>python3-yaml</exec_depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>roslaunch</test_depend>
   <test_depend>python3-pytest</test_depend>
 </package>

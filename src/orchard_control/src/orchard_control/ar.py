@@ -1,0 +1,371 @@
+"""AR(k) noise removal for the row error series (Barawid et al. 2007, sec. 3.3).
+
+Sign convention (the paper's eq. 17)::
+
+    e_t = x_t + a_1 x_{t-1} + ... + a_k x_{t-k}
+
+with e_t white noise.  The coefficients solve the Yule-Walker equations
+``R_k a = -A_k`` (eqs. 19-22; eq. 19 as printed is garbled, it is
+``a = -R_k^{-1} A_k``) on the sample autocovariances, the residual variance is
+``sigma2 = R(0) + a_1 R(1) + ... + a_k R(k)`` (eq. 24) and the order minimises
+Akaike's final prediction error ``FPE(k) = (n + k) / (n - k) * sigma2``
+(eq. 23).
+
+Everything here is numpy only (no ROS).  All functions raise ``ValueError``
+with a message naming the problem on bad input.
+"""
+
+import math
+
+import numpy as np
+
+__all__ = [
+    "autocovariance", "levinson_durbin", "yule_walker", "fpe", "fpe_all",
+    "select_order", "ArFilter", "MODES",
+]
+
+#: Filter outputs, see :class:`ArFilter`.
+MODES = ("predict", "forecast", "blend")
+
+# Relative floor of the prediction error variance: below it the series is
+# (numerically) perfectly predictable and higher orders carry no information.
+_REL_EPS = 1e-12
+
+
+def _as_series(x, name="x"):
+    """Return x as a finite 1-D float64 array or raise ValueError."""
+    arr = np.asarray(x, dtype=np.float64)
+    if arr.ndim != 1:
+        raise ValueError("%s must be a 1-D series, got shape %s" % (name, arr.shape))
+    if not np.all(np.isfinite(arr)):
+        raise ValueError("%s contains NaN or infinite values" % name)
+    return arr
+
+
+def _check_order(k, n, name="k"):
+    if isinstance(k, bool) or int(k) != k:
+        raise ValueError("%s must be an integer, got %r" % (name, k))
+    k = int(k)
+    if k < 0:
+        raise ValueError("%s must be >= 0, got %d" % (name, k))
+    if k >= n:
+        raise ValueError("%s=%d must be smaller than the series length n=%d" % (name, k, n))
+    return k
+
+
+def autocovariance(x, k):
+    """Sample autocovariances R(0..k) of a series.
+
+    ``R(j) = 1/n * sum_{t=1}^{n-j} (x_t - m)(x_{t+j} - m)`` with m the series
+    mean and divisor n (the biased estimate, which keeps the Toeplitz matrix
+    R_k positive definite).
+
+    :param x: 1-D finite series, n >= 2 samples (any unit u).
+    :param k: largest lag, 0 <= k < n.
+    :returns: float64 array of length k + 1 (unit u^2).
+    :raises ValueError: NaN/Inf in x, n < 2, or k out of range.
+    """
+    arr = _as_series(x)
+    n = arr.size
+    if n < 2:
+        raise ValueError("series too short: n=%d, need at least 2 samples" % n)
+    k = _check_order(k, n)
+    y = arr - arr.mean()
+    out = np.empty(k + 1)
+    for j in range(k + 1):
+        out[j] = np.dot(y[: n - j], y[j:])
+    out /= n
+    return out
+
+
+def levinson_durbin(r, k):
+    """Solve the Yule-Walker equations for all orders 1..k in one recursion.
+
+    Exact (in exact arithmetic identical to solving ``R_m a = -A_m`` for each
+    m); O(k^2).
+
+    :param r: autocovariances R(0..k), R(0) > 0.
+    :param k: highest order.
+    :returns: (coeffs, sigma2) where coeffs[m] is the array a_1..a_m of the
+        order-m model (coeffs[0] is empty) and sigma2[m] the order-m residual
+        variance ``R(0) + sum_j a_j R(j)``.  If the series becomes perfectly
+        predictable at order m0 < k (prediction error below 1e-12 R(0)),
+        the lists stop at m0.
+    :raises ValueError: R(0) <= 0 (a constant series) or too few lags.
+    """
+    r = np.asarray(r, dtype=np.float64)
+    if r.ndim != 1 or r.size < k + 1:
+        raise ValueError("need autocovariances R(0..%d), got %d values" % (k, r.size))
+    if not np.all(np.isfinite(r[: k + 1])):
+        raise ValueError("autocovariances contain NaN or infinite values")
+    if not r[0] > 0.0:
+        raise ValueError("series has zero variance (R(0)=%g): AR model undefined" % r[0])
+    coeffs = [np.empty(0)]
+    sigma2 = [float(r[0])]
+    a = np.empty(0)
+    err = float(r[0])
+    for m in range(1, k + 1):
+        # reflection coefficient of order m in the e_t = x_t + sum a_j x_{t-j} convention
+        acc = r[m] + (np.dot(a, r[m - 1:0:-1]) if m > 1 else 0.0)
+        kappa = -acc / err
+        a = np.concatenate((a + kappa * a[::-1], [kappa]))
+        err_new = err * (1.0 - kappa * kappa)
+        if not err_new > _REL_EPS * r[0]:
+            break
+        err = err_new
+        coeffs.append(a)
+        # eq. 24 evaluated directly (equals err up to rounding)
+        sigma2.append(float(r[0] + np.dot(a, r[1: m + 1])))
+    return coeffs, sigma2
+
+
+def yule_walker(x, k):
+    """AR(k) coefficients of a series by Yule-Walker / Levinson-Durbin.
+
+    :param x: 1-D finite series of n samples.
+    :param k: model order, 1 <= k < n.
+    :returns: (a, sigma2): a = [a_1 .. a_k] in the paper's sign convention,
+        sigma2 = R(0) + sum a_j R(j) (eq. 24, unit of x squared).
+    :raises ValueError: bad series, k out of range, constant series, or a
+        series that is perfectly predictable below order k.
+    """
+    arr = _as_series(x)
+    n = arr.size
+    k = _check_order(k, n)
+    if k < 1:
+        raise ValueError("k must be >= 1, got %d" % k)
+    coeffs, sigma2 = levinson_durbin(autocovariance(arr, k), k)
+    if len(coeffs) <= k:
+        raise ValueError("series is perfectly predictable at order %d < k=%d"
+                         % (len(coeffs) - 1, k))
+    return coeffs[k].copy(), sigma2[k]
+
+
+def fpe(x, k):
+    """Akaike's final prediction error of the AR(k) fit (eq. 23).
+
+    :returns: (n + k) / (n - k) * sigma2(k).
+    """
+    arr = _as_series(x)
+    _, s2 = yule_walker(arr, k)
+    n = arr.size
+    return (n + k) / (n - k) * s2
+
+
+def fpe_all(x, max_order=10):
+    """FPE(k) for k = 1..max_order from a single Levinson recursion.
+
+    :returns: (orders, fpe_values, coeffs, sigma2) with coeffs/sigma2 as from
+        :func:`levinson_durbin` (indexed by order).
+    """
+    arr = _as_series(x)
+    n = arr.size
+    max_order = _check_order(max_order, n, "max_order")
+    if max_order < 1:
+        raise ValueError("max_order must be >= 1, got %d" % max_order)
+    coeffs, sigma2 = levinson_durbin(autocovariance(arr, max_order), max_order)
+    orders = np.arange(1, len(coeffs))
+    values = np.array([(n + m) / (n - m) * sigma2[m] for m in orders])
+    return orders, values, coeffs, sigma2
+
+
+def select_order(x, max_order=10):
+    """The order k in 1..max_order minimising FPE(k) (Akaike's method).
+
+    One autocovariance pass and one Levinson recursion give every order.
+    """
+    orders, values, _, _ = fpe_all(x, max_order)
+    if orders.size == 0:
+        raise ValueError("series is perfectly predictable at order 0")
+    return int(orders[int(np.argmin(values))])
+
+
+class ArFilter(object):
+    """Sliding-window AR(k) filter for one error series.
+
+    Keeps the last ``window`` samples.  Every ``refit_every`` samples (once at
+    least ``min_fit`` are there) it recomputes R(0..max_order) over the window
+    (mean removed, O(window * max_order)), runs one Levinson recursion and
+    keeps the order with the smallest FPE, its coefficients a_1..a_k and the
+    window mean m.
+
+    What :meth:`update` returns for a new sample x_t, with
+    ``p(t) = m - sum_{j=1..k} a_j (x_{t-j} - m)`` the model's one-step
+    prediction of x_t from the k samples before it:
+
+    * ``"predict"`` (the paper): p(t).  x_t itself is not used in its own
+      estimate (it enters the window for later steps), so the white-noise part
+      of x_t is removed entirely; the estimate is built from samples 1..k
+      periods old and trails the signal by about 1 + the centroid of the
+      prediction weights, i.e. roughly 1-3 sample periods for a slow signal.
+    * ``"forecast"``: p(t + 1) = m - sum a_j (x_{t+1-j} - m), the model's
+      prediction of the next sample made from x_t..x_{t-k+1}.  The same
+      predictor one step later, so exactly one sample period less lag than
+      ``"predict"`` at the same noise reduction; it is what holds during the
+      control period that follows.
+    * ``"blend"``: p(t) + g (x_t - p(t)), g = ``blend_gain`` in [0, 1]: a
+      fixed-gain correction of the prediction by the innovation (g = 0 is
+      ``"predict"``, g = 1 the raw value); lag and noise both between.
+
+    Until the first fit, and after :meth:`reset` until k new samples are in,
+    the raw value is passed through (``fitted``/``ready`` tell which).
+    """
+
+    def __init__(self, window=300, max_order=10, refit_every=10, min_fit=None,
+                 mode="blend", blend_gain=0.5):
+        """
+        :param window: samples kept for the fit, >= 2 * max_order + 2.
+        :param max_order: highest AR order tried by FPE, >= 1.
+        :param refit_every: samples between refits, >= 1.
+        :param min_fit: samples needed before the first fit (default
+            max(20, 5 * max_order), at most window).
+        :param mode: "predict", "forecast" or "blend" (see the class doc).
+        :param blend_gain: g of the "blend" mode, 0..1.
+        """
+        def _int(name, v, lo):
+            if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+                raise ValueError("%s must be an integer, got %r" % (name, v))
+            if v < lo:
+                raise ValueError("%s must be >= %d, got %d" % (name, lo, v))
+            return int(v)
+
+        self.max_order = _int("max_order", max_order, 1)
+        self.window = _int("window", window, 2 * self.max_order + 2)
+        self.refit_every = _int("refit_every", refit_every, 1)
+        if min_fit is None:
+            min_fit = min(self.window, max(20, 5 * self.max_order))
+        self.min_fit = _int("min_fit", min_fit, 2 * self.max_order + 2)
+        if self.min_fit > self.window:
+            raise ValueError("min_fit=%d must not exceed window=%d" % (self.min_fit, self.window))
+        if mode not in MODES:
+            raise ValueError("mode must be one of %s, got %r" % ("|".join(MODES), mode))
+        self.mode = mode
+        g = float(blend_gain)
+        if not (0.0 <= g <= 1.0):
+            raise ValueError("blend_gain must be in [0, 1], got %r" % blend_gain)
+        self.blend_gain = g
+        # Doubled ring: sample i is stored at i % W and i % W + W, so the last
+        # W (or k) samples are always one contiguous slice (no copies).
+        self._buf = np.zeros(2 * self.window)
+        self._centred = np.empty(self.window)
+        self._r = np.empty(self.max_order + 1)
+        self.order = 0
+        self.coefficients = np.empty(0)
+        self.sigma2 = float("nan")
+        self.mean = float("nan")
+        self.fpe_values = np.empty(0)
+        self.refits = 0
+        self.reset(keep_model=False)
+
+    # --- state -------------------------------------------------------------
+    def reset(self, keep_model=True):
+        """Forget the stored samples (e.g. after a long gap in the series).
+
+        :param keep_model: keep the fitted coefficients so that predictions
+            resume as soon as k new samples are in; False forgets them too.
+        """
+        self._count = 0          # samples in the buffer (<= window)
+        self._head = -1          # ring index of the newest sample
+        self._since_fit = 0
+        if not keep_model:
+            self.order = 0
+            self.coefficients = np.empty(0)
+            self._a_rev = np.empty(0)
+            self._c = 0.0
+            self.sigma2 = float("nan")
+            self.mean = float("nan")
+
+    @property
+    def fill(self):
+        """Samples currently in the window (0..window)."""
+        return self._count
+
+    @property
+    def fitted(self):
+        """True once a model has been fitted."""
+        return self.order > 0
+
+    @property
+    def ready(self):
+        """True when update() returns the filtered (not the raw) value."""
+        return self.order > 0 and self._count >= self.order + (1 if self.mode != "forecast" else 0)
+
+    # --- hot path ----------------------------------------------------------
+    def _predict_from(self, end):
+        """Prediction from the k samples ending (inclusive) at doubled index end."""
+        k = self.order
+        return self._c - float(np.dot(self._a_rev, self._buf[end - k + 1: end + 1]))
+
+    def update(self, value):
+        """Add one sample and return the filtered estimate (unit of value).
+
+        :raises ValueError: value is NaN or infinite (the filter is unchanged).
+        """
+        x = float(value)
+        if not math.isfinite(x):
+            raise ValueError("sample is not finite: %r" % value)
+        w = self.window
+        k = self.order
+        pred = x
+        if k > 0 and self.mode != "forecast" and self._count >= k:
+            pred = self._predict_from(self._head + w)
+        head = (self._head + 1) % w
+        self._buf[head] = x
+        self._buf[head + w] = x
+        self._head = head
+        if self._count < w:
+            self._count += 1
+        self._since_fit += 1
+        if self._count >= self.min_fit and (self._since_fit >= self.refit_every or k == 0):
+            self.refit()
+            k = self.order
+        if k == 0 or self._count < k + (0 if self.mode == "forecast" else 1):
+            return x
+        if self.mode == "forecast":
+            return self._predict_from(head + w)
+        if self.mode == "predict":
+            return pred
+        return pred + self.blend_gain * (x - pred)
+
+    def refit(self):
+        """Refit order (by FPE), coefficients and mean on the current window.
+
+        O(window * max_order).  A window with zero variance keeps the previous
+        model (or none).
+        :returns: the order now in use (0: none yet).
+        """
+        n = self._count
+        self._since_fit = 0
+        if n < self.min_fit:
+            return self.order
+        w = self.window
+        start = self._head + w - n + 1
+        seg = self._buf[start: start + n]
+        m = float(seg.mean())
+        y = self._centred[:n]
+        np.subtract(seg, m, out=y)
+        kmax = min(self.max_order, n - 1)
+        r = self._r
+        for j in range(kmax + 1):
+            r[j] = np.dot(y[: n - j], y[j:])
+        r[: kmax + 1] /= n
+        # a (numerically) constant window: rounding residue only, no model
+        if not r[0] > (1e-12 * max(1.0, abs(m))) ** 2:
+            return self.order
+        coeffs, sigma2 = levinson_durbin(r, kmax)
+        if len(coeffs) < 2:
+            return self.order
+        orders = np.arange(1, len(coeffs))
+        values = (n + orders) / (n - orders) * np.asarray(sigma2[1:])
+        best = int(orders[int(np.argmin(values))])
+        a = coeffs[best]
+        self.order = best
+        self.coefficients = a.copy()
+        self._a_rev = a[::-1].copy()
+        self.sigma2 = float(sigma2[best])
+        self.mean = m
+        self.fpe_values = values
+        # p = m - sum a_j (x_{t-j} - m) = m (1 + sum a) - sum a_j x_{t-j}
+        self._c = m * (1.0 + float(a.sum()))
+        self.refits += 1
+        return best

@@ -1,0 +1,119 @@
+"""ROS wrapper of the AR(k) filter: row_estimate -> row_estimate_filtered."""
+
+import math
+import sys
+import threading
+
+import rospy
+import diagnostic_updater
+from diagnostic_msgs.msg import DiagnosticStatus
+from orchard_perception.msg import RowEstimate
+
+from orchard_control.ar import ArFilter, MODES
+from orchard_control.params import ParamError, as_bool, as_float, as_int
+
+
+class ArFilterNode(object):
+    """Moves messages and parameters; the filtering is orchard_control.ar."""
+
+    def __init__(self):
+        self.enabled = as_bool("enabled", rospy.get_param("~enabled", True))
+        max_order = as_int("max_order", rospy.get_param("~max_order", 10), 1, 50)
+        window = as_int("window", rospy.get_param("~window", 300), 2 * max_order + 2, 100000)
+        refit_every = as_int("refit_every", rospy.get_param("~refit_every", 10), 1, window)
+        mode = rospy.get_param("~mode", "blend")
+        if mode not in MODES:
+            raise ParamError("mode", "must be one of %s, got %r" % ("|".join(MODES), mode))
+        gain = as_float("blend_gain", rospy.get_param("~blend_gain", 0.5), 0.0, 1.0)
+        self.reset_after = as_float("reset_after", rospy.get_param("~reset_after", 1.0), 0.0,
+                                    lo_open=True)
+        self.filters = {
+            name: ArFilter(window=window, max_order=max_order, refit_every=refit_every,
+                           mode=mode, blend_gain=gain)
+            for name in ("lateral_error", "heading_error")
+        }
+        self.lock = threading.Lock()
+        self.received = 0
+        self.invalid = 0
+        self.corrupt = 0
+        self.resets = 0
+        self.last_valid_stamp = None
+        self.pub = rospy.Publisher("row_estimate_filtered", RowEstimate, queue_size=10)
+        self.updater = diagnostic_updater.Updater()
+        self.updater.setHardwareID("none")
+        self.updater.add("AR filter", self.diagnose)
+        self.sub = rospy.Subscriber("row_estimate", RowEstimate, self.callback, queue_size=10)
+        self.timer = rospy.Timer(rospy.Duration(0.25), lambda _: self.updater.update())
+
+    def callback(self, msg):
+        with self.lock:
+            self.received += 1
+            if not msg.valid:
+                self.invalid += 1
+            elif not (math.isfinite(msg.lateral_error) and math.isfinite(msg.heading_error)):
+                # a valid flag with NaN errors: corrupt, passed on as invalid
+                self.corrupt += 1
+                msg.valid = False
+            elif self.enabled:
+                stamp = msg.header.stamp.to_sec()
+                if (self.last_valid_stamp is not None
+                        and abs(stamp - self.last_valid_stamp) > self.reset_after):
+                    # samples before a long gap are not the k previous samples
+                    for f in self.filters.values():
+                        f.reset(keep_model=True)
+                    self.resets += 1
+                self.last_valid_stamp = stamp
+                msg.lateral_error = self.filters["lateral_error"].update(msg.lateral_error)
+                msg.heading_error = self.filters["heading_error"].update(msg.heading_error)
+        self.pub.publish(msg)
+
+    def diagnose(self, stat):
+        with self.lock:
+            if not self.enabled:
+                stat.summary(DiagnosticStatus.OK, "disabled: passing estimates through")
+            elif all(f.ready for f in self.filters.values()):
+                stat.summary(DiagnosticStatus.OK, "filtering")
+            else:
+                stat.summary(DiagnosticStatus.WARN, "filling window: passing raw values")
+            stat.add("enabled", str(self.enabled))
+            stat.add("mode", self.filters["lateral_error"].mode)
+            for name, f in self.filters.items():
+                stat.add("%s order" % name, str(f.order))
+                stat.add("%s coefficients" % name,
+                         " ".join("%.5g" % c for c in f.coefficients))
+                stat.add("%s sigma2" % name, "%.6g" % f.sigma2)
+                stat.add("%s window fill" % name, "%d/%d" % (f.fill, f.window))
+            stat.add("received", str(self.received))
+            stat.add("invalid passed through", str(self.invalid))
+            stat.add("corrupt", str(self.corrupt))
+            stat.add("history resets", str(self.resets))
+        return stat
+
+
+def main():
+    """Node ``ar_filter``: AR(k) noise removal on the row errors.
+
+    Subscribed topics:
+        ``row_estimate`` (orchard_perception/RowEstimate)
+    Published topics:
+        ``row_estimate_filtered`` (orchard_perception/RowEstimate): the same
+        message with lateral_error and heading_error replaced by the AR
+        estimate; every other field, and invalid estimates, passed through.
+        ``/diagnostics`` (diagnostic_msgs/DiagnosticArray): order,
+        coefficients, sigma2 and window fill of each series.
+    Services: none.
+    Parameters:
+        ``~window`` (int, 300, samples), ``~max_order`` (int, 10),
+        ``~refit_every`` (int, 10, samples), ``~enabled`` (bool, true),
+        ``~mode`` (string, "blend": predict|forecast|blend),
+        ``~blend_gain`` (double, 0.5), ``~reset_after`` (double, 1.0, s:
+        a longer gap between valid estimates restarts the sample history).
+    Required tf: none.  Provided tf: none.
+    """
+    rospy.init_node("ar_filter")
+    try:
+        ArFilterNode()
+    except ParamError as exc:
+        rospy.logfatal("ar_filter: %s", exc)
+        sys.exit(2)
+    rospy.spin()

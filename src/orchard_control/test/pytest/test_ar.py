@@ -1,0 +1,205 @@
+"""AR core: autocovariance, Yule-Walker/Levinson, FPE order, ArFilter."""
+
+import math
+
+import numpy as np
+import pytest
+
+from orchard_control import ar
+
+# AR(4) in the paper's convention e_t = x_t + a1 x_{t-1} + ... + a4 x_{t-4},
+# poles 0.8 e^{+-0.6i}, 0.6 e^{+-2.0i} (stable, well conditioned).
+_ROOTS = [0.8 * np.exp(1j * 0.6), 0.8 * np.exp(-1j * 0.6),
+          0.6 * np.exp(1j * 2.0), 0.6 * np.exp(-1j * 2.0)]
+A_TRUE = np.real(np.poly(_ROOTS))[1:]
+TOL = 0.05  # per coefficient; the asymptotic standard error at n = 2000 is ~0.02
+
+
+def simulate_ar(a, n, seed, sigma=1.0, burn=500):
+    rng = np.random.default_rng(seed)
+    e = rng.normal(0.0, sigma, n + burn)
+    x = np.zeros(n + burn)
+    k = len(a)
+    for t in range(k, n + burn):
+        x[t] = e[t] - np.dot(a, x[t - 1::-1][:k])
+    return x[burn:]
+
+
+@pytest.fixture(scope="module")
+def ar4():
+    return simulate_ar(A_TRUE, 2000, seed=2007)
+
+
+def test_autocovariance_definition():
+    x = np.array([1.0, 2.0, 4.0, 3.0, 0.0])
+    y = x - x.mean()
+    r = ar.autocovariance(x, 3)
+    want = [np.sum(y[: 5 - j] * y[j:]) / 5 for j in range(4)]
+    assert r == pytest.approx(want, rel=1e-12)
+    assert r.shape == (4,)
+
+
+def test_ar4_coefficients_recovered(ar4):
+    a, s2 = ar.yule_walker(ar4, 4)
+    assert np.max(np.abs(a - A_TRUE)) < TOL, (a, A_TRUE)
+    assert s2 == pytest.approx(1.0, abs=0.08)   # driving noise variance is 1
+    # and within 3 asymptotic standard errors: cov(a) = sigma2 R_k^-1 / n
+    r = ar.autocovariance(ar4, 4)
+    rk = np.array([[r[abs(i - j)] for j in range(4)] for i in range(4)])
+    se = np.sqrt(np.diag(s2 * np.linalg.inv(rk)) / ar4.size)
+    assert np.all(np.abs(a - A_TRUE) < 3 * se)
+
+
+def test_sigma2_is_eq24(ar4):
+    a, s2 = ar.yule_walker(ar4, 4)
+    r = ar.autocovariance(ar4, 4)
+    assert s2 == pytest.approx(r[0] + np.dot(a, r[1:]), rel=1e-12)
+
+
+def test_levinson_matches_direct_solve(ar4):
+    r = ar.autocovariance(ar4, 10)
+    coeffs, sigma2 = ar.levinson_durbin(r, 10)
+    for k in range(1, 11):
+        rk = np.array([[r[abs(i - j)] for j in range(k)] for i in range(k)])
+        direct = np.linalg.solve(rk, -r[1: k + 1])
+        assert coeffs[k] == pytest.approx(direct, abs=1e-10)
+        assert sigma2[k] == pytest.approx(r[0] + np.dot(direct, r[1: k + 1]), rel=1e-10)
+
+
+def test_fpe_picks_4(ar4):
+    assert ar.select_order(ar4, max_order=10) == 4
+    n = ar4.size
+    orders, values, _, sigma2 = ar.fpe_all(ar4, 10)
+    for k in (1, 4, 7):
+        assert ar.fpe(ar4, k) == pytest.approx((n + k) / (n - k) * sigma2[k], rel=1e-12)
+        assert values[k - 1] == pytest.approx(ar.fpe(ar4, k), rel=1e-12)
+
+
+def test_fpe_picks_4_on_most_seeds():
+    picks = [ar.select_order(simulate_ar(A_TRUE, 2000, seed=s), 10) for s in range(20)]
+    assert picks.count(4) >= 14, picks
+    assert min(picks) >= 4, picks   # never under-fits: the 4th lag is strong
+
+
+@pytest.mark.parametrize("bad, msg", [
+    ([1.0, float("nan"), 2.0, 3.0], "NaN"),
+    ([1.0, float("inf"), 2.0, 3.0], "infinite"),
+    ([[1.0, 2.0], [3.0, 4.0]], "1-D"),
+])
+def test_bad_series(bad, msg):
+    with pytest.raises(ValueError, match=msg):
+        ar.yule_walker(bad, 1)
+    with pytest.raises(ValueError, match=msg):
+        ar.autocovariance(bad, 1)
+
+
+def test_bad_orders():
+    x = np.random.default_rng(1).normal(size=10)
+    with pytest.raises(ValueError, match="smaller than the series length"):
+        ar.yule_walker(x, 10)
+    with pytest.raises(ValueError, match="smaller than the series length"):
+        ar.fpe(x, 12)
+    with pytest.raises(ValueError, match="k must be >= 1"):
+        ar.yule_walker(x, 0)
+    with pytest.raises(ValueError, match=">= 0"):
+        ar.autocovariance(x, -1)
+    with pytest.raises(ValueError, match="integer"):
+        ar.yule_walker(x, 2.5)
+    with pytest.raises(ValueError, match="too short"):
+        ar.autocovariance([1.0], 0)
+    with pytest.raises(ValueError, match="zero variance"):
+        ar.yule_walker(np.full(50, 3.0), 2)
+    with pytest.raises(ValueError, match="max_order"):
+        ar.select_order(x, max_order=10)
+
+
+@pytest.mark.parametrize("kwargs, msg", [
+    ({"window": 10, "max_order": 10}, "window"),
+    ({"max_order": 0}, "max_order"),
+    ({"refit_every": 0}, "refit_every"),
+    ({"mode": "smooth"}, "mode"),
+    ({"blend_gain": 1.5}, "blend_gain"),
+    ({"window": 3.5}, "window"),
+    ({"window": 100, "min_fit": 200}, "min_fit"),
+])
+def test_filter_bad_construction(kwargs, msg):
+    with pytest.raises(ValueError, match=msg):
+        ar.ArFilter(**kwargs)
+
+
+def test_filter_rejects_nan_without_poisoning():
+    f = ar.ArFilter(window=60, max_order=4, refit_every=5, mode="predict")
+    rng = np.random.default_rng(3)
+    xs = np.sin(np.arange(100) * 0.05) + rng.normal(0, 0.1, 100)
+    g = ar.ArFilter(window=60, max_order=4, refit_every=5, mode="predict")
+    for i, v in enumerate(xs):
+        out_f = f.update(v)
+        out_g = g.update(v)
+        if i % 10 == 3:
+            for bad in (float("nan"), float("inf")):
+                with pytest.raises(ValueError, match="not finite"):
+                    f.update(bad)
+        assert out_f == out_g
+
+
+def _slow_plus_noise(n, seed, noise=0.05):
+    rng = np.random.default_rng(seed)
+    t = np.arange(n) * 0.1   # 10 Hz
+    signal = 0.2 * np.sin(2 * math.pi * t / 30.0) + 0.1 * np.sin(2 * math.pi * t / 11.0)
+    return signal, signal + rng.normal(0.0, noise, n)
+
+
+@pytest.mark.parametrize("mode, max_ratio", [("predict", 0.5), ("forecast", 0.5),
+                                             ("blend", 0.55)])
+def test_filter_lowers_noise_variance(mode, max_ratio):
+    signal, x = _slow_plus_noise(3000, seed=11)
+    f = ar.ArFilter(window=300, max_order=10, refit_every=10, mode=mode)
+    est = np.array([f.update(v) for v in x])
+    s = slice(400, None)
+    ratio = np.var(est[s] - signal[s]) / np.var(x[s] - signal[s])
+    print("%s: error variance ratio filtered/raw = %.3f, order %d" % (mode, ratio, f.order))
+    assert ratio < max_ratio
+    assert f.fitted and 1 <= f.order <= 10
+
+
+def test_filter_predict_is_the_one_step_prediction():
+    signal, x = _slow_plus_noise(400, seed=5)
+    f = ar.ArFilter(window=200, max_order=6, refit_every=1000, min_fit=200, mode="predict")
+    for v in x[:200]:
+        f.update(v)
+    assert f.fitted
+    a, m, k = f.coefficients.copy(), f.mean, f.order
+    hist = list(x[:200])
+    for v in x[200:230]:
+        want = m - sum(a[j] * (hist[-1 - j] - m) for j in range(k))
+        assert f.update(v) == pytest.approx(want, rel=1e-12, abs=1e-12)
+        hist.append(v)
+    # forecast mode returns the same predictor one sample later
+    g = ar.ArFilter(window=200, max_order=6, refit_every=1000, min_fit=200, mode="forecast")
+    h = ar.ArFilter(window=200, max_order=6, refit_every=1000, min_fit=200, mode="predict")
+    outs_g = [g.update(v) for v in x[:260]]
+    outs_h = [h.update(v) for v in x[:261]]
+    assert outs_g[200:259] == pytest.approx(outs_h[201:260], rel=1e-12)
+
+
+def test_filter_passes_raw_until_fitted_and_after_reset():
+    f = ar.ArFilter(window=50, max_order=4, refit_every=5)
+    rng = np.random.default_rng(2)
+    xs = rng.normal(size=80)
+    for v in xs[:19]:
+        assert f.update(v) == v
+        assert not f.fitted
+    for v in xs[19:]:
+        f.update(v)
+    assert f.fitted and f.fill == 50
+    k = f.order
+    f.reset(keep_model=True)
+    assert f.fill == 0 and f.order == k
+    assert f.update(1.25) == 1.25
+
+
+def test_constant_series_does_not_crash():
+    f = ar.ArFilter(window=40, max_order=4, refit_every=5)
+    for _ in range(100):
+        assert f.update(0.7) == 0.7
+    assert not f.fitted

@@ -1,0 +1,99 @@
+"""Steering law: signs, saturation, rate limit, speed and Twist conversion."""
+
+import math
+
+import pytest
+
+from orchard_control.steering import (PurePursuit, RateLimiter, SteeringParams,
+                                      speed_for_confidence, stopping_distance,
+                                      twist_from_steering)
+
+
+@pytest.fixture
+def law():
+    return PurePursuit(SteeringParams())
+
+
+def test_signs(law):
+    # centreline to the left -> steer left (positive angle, positive angular.z)
+    d = law.steering_angle(0.3, 0.0, 0.36)
+    assert d > 0.0
+    assert twist_from_steering(0.36, d, 2.10)[1] > 0.0
+    assert law.steering_angle(-0.3, 0.0, 0.36) < 0.0
+    # rows turning left relative to the vehicle -> steer left
+    assert law.steering_angle(0.0, math.radians(5.0), 0.36) > 0.0
+    assert law.steering_angle(0.0, -math.radians(5.0), 0.36) < 0.0
+    assert law.steering_angle(0.0, 0.0, 0.36) == 0.0
+    # symmetric
+    assert law.steering_angle(0.2, 0.05, 1.0) == pytest.approx(-law.steering_angle(-0.2, -0.05, 1.0))
+
+
+def test_small_error_gain_matches_linearisation(law):
+    v = 0.36
+    L = law.lookahead(v)
+    assert L == pytest.approx(2.5 + 1.0 * v)
+    e, psi = 0.01, 0.002
+    want = math.atan(2.10 * 2.0 * (e + L * psi) / L ** 2)
+    assert law.steering_angle(e, psi, v) == pytest.approx(want, rel=1e-3)
+
+
+def test_saturation(law):
+    lim = math.radians(35.0)
+    assert law.steering_angle(2.0, 0.0, 0.36) == pytest.approx(lim)
+    assert law.steering_angle(-2.0, 0.0, 0.36) == pytest.approx(-lim)
+    assert law.steering_angle(0.0, 1.4, 0.36) == pytest.approx(lim)
+    # far from the line: still finite and towards it
+    assert 0.0 < law.steering_angle(10.0, -0.3, 0.36) <= lim
+    assert 0.0 < law.steering_angle(10.0, 0.0, 0.36) < lim   # aims at the foot point
+
+
+def test_rate_limit():
+    r = RateLimiter(math.radians(30.0), math.radians(35.0))
+    out = [r.step(math.radians(35.0), 0.1) for _ in range(20)]
+    steps = [b - a for a, b in zip([0.0] + out[:-1], out)]
+    assert max(steps) == pytest.approx(math.radians(3.0))
+    assert out[-1] == pytest.approx(math.radians(35.0))
+    assert r.step(math.radians(90.0), 1.0) == pytest.approx(math.radians(35.0))
+    back = r.step(-math.radians(35.0), 0.5)
+    assert back == pytest.approx(math.radians(35.0 - 15.0))
+
+
+def test_speed_for_confidence():
+    assert speed_for_confidence(0.36, 1.0) == pytest.approx(0.36)
+    assert speed_for_confidence(0.36, 0.5) == pytest.approx(0.36)
+    assert speed_for_confidence(0.36, 0.25) == pytest.approx(0.36 * 0.75)
+    assert speed_for_confidence(0.36, 0.0) == pytest.approx(0.18)
+    assert speed_for_confidence(0.36, float("nan")) == pytest.approx(0.18)
+
+
+def test_twist_and_stopping_distance():
+    v, wz = twist_from_steering(0.5, math.radians(20.0), 2.10)
+    assert v == 0.5
+    assert wz == pytest.approx(0.5 * math.tan(math.radians(20.0)) / 2.10)
+    assert stopping_distance(1.0, 1.0, 0.5) == pytest.approx(1.0)
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    ({"wheelbase": 0.0}, "wheelbase"),
+    ({"max_steering_angle": 2.0}, "max_steering_angle"),
+    ({"max_steering_rate": -1.0}, "max_steering_rate"),
+    ({"lookahead_min": float("nan")}, "lookahead_min"),
+    ({"lookahead_gain": -0.1}, "lookahead_gain"),
+])
+def test_bad_params(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        SteeringParams(**kwargs)
+
+
+def test_closed_loop_converges_and_blend_beats_prediction():
+    import lane_sim
+    lat, head = lane_sim.run("blend", duration=90.0, lat_noise=0.2,
+                             head_noise=math.radians(3.0), seed=3)
+    assert abs(lat[0]) > 0.25
+    blend = lane_sim.rms_after(lat, 300)
+    lat_p, _ = lane_sim.run("predict", duration=90.0, lat_noise=0.2,
+                            head_noise=math.radians(3.0), seed=3)
+    pred = lane_sim.rms_after(lat_p, 300)
+    print("closed loop true lateral RMS: blend %.3f m, predict %.3f m" % (blend, pred))
+    assert blend < 0.05
+    assert blend < pred

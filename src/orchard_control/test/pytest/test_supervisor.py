@@ -1,0 +1,236 @@
+"""Supervisor stop logic, driven by a fake clock."""
+
+import math
+
+import pytest
+
+from orchard_control.steering import SteeringParams
+from orchard_control.supervisor import ControllerParams, Estimate, Supervisor
+
+DT = 0.1
+
+
+class Rig(object):
+    """Supervisor + fake clock; estimates stamped at the current time."""
+
+    def __init__(self, **kw):
+        self.sup = Supervisor(ControllerParams(**kw), SteeringParams())
+        self.t = 100.0
+
+    def est(self, valid=True, lat=0.0, head=0.0, conf=0.9, eor=float("inf"),
+            obs=float("inf"), stamp=None):
+        self.sup.set_estimate(Estimate(self.t if stamp is None else stamp, valid, lat, head,
+                                       conf, eor, obs))
+
+    def step(self, n=1, feed=None):
+        cmd = None
+        for _ in range(n):
+            if feed is not None:
+                feed()
+            cmd = self.sup.step(self.t)
+            self.t += DT
+        return cmd
+
+    def drive(self, seconds=3.0):
+        return self.step(int(round(seconds / DT)), feed=self.est)
+
+
+def test_waits_without_estimates():
+    r = Rig()
+    cmd = r.step(10)
+    assert cmd.speed == 0.0 and cmd.state == "waiting" and cmd.reason == "no_estimate"
+
+
+def test_ramps_to_set_point():
+    r = Rig()
+    cmd = r.drive(3.0)
+    assert cmd.speed == pytest.approx(0.36)
+    assert cmd.state == "running"
+
+
+def test_stale_stops_at_next_cycle():
+    r = Rig()
+    r.drive(3.0)
+    t_last = r.t - DT
+    r.est(stamp=t_last)            # the last estimate, then none
+    speeds = []
+    while r.t < t_last + 1.0:
+        speeds.append((r.t, r.step().speed))
+    t_zero = min(t for t, v in speeds if v == 0.0)
+    assert all(v > 0 for t, v in speeds if t - t_last <= 0.3 + 1e-9)
+    # zero at the first cycle past max_age: within 100 ms of the age limit
+    assert t_zero - (t_last + 0.3) <= 0.1 + 1e-9
+    assert r.sup.last_stop_reason == "stale"
+    # fresh estimates: drives again (not latched)
+    assert r.drive(2.0).speed > 0.0
+
+
+def test_old_stamp_is_stale_even_if_just_received():
+    r = Rig()
+    r.drive(2.0)
+    r.est(stamp=r.t - 0.5)
+    cmd = r.step()
+    assert cmd.speed == 0.0 and cmd.reason == "stale"
+
+
+def test_gap_holds_course_then_stops_after_gap_distance():
+    r = Rig(gap_distance=3.0)
+    r.drive(3.0)
+    r.drive(0.5)
+    for _ in range(3):
+        r.step(feed=lambda: r.est(lat=0.2))   # steer left before the gap
+    steer0 = r.sup.steer.value
+    assert steer0 > 0
+    odo0 = r.sup.odometer
+    states = []
+    for _ in range(200):
+        cmd = r.step(feed=lambda: r.est(valid=False))
+        states.append(cmd)
+        if cmd.speed == 0.0:
+            break
+    travelled = r.sup.odometer - odo0
+    assert cmd.reason == "gap" and cmd.state == "stopped"
+    assert travelled == pytest.approx(3.0, abs=0.36 * DT + 1e-6)
+    assert all(c.state == "gap" and c.speed == pytest.approx(0.36) for c in states[1:-1])
+    # the held steering decays towards straight but keeps its sign
+    assert 0.0 < states[-2].steering_angle < steer0
+    assert r.sup.last_stop_reason == "gap"
+    assert r.drive(2.0).speed > 0.0
+
+
+def test_gap_distance_zero_stops_at_once():
+    r = Rig(gap_distance=0.0)
+    r.drive(3.0)
+    cmd = r.step(feed=lambda: r.est(valid=False))
+    assert cmd.speed == 0.0 and cmd.reason == "gap"
+
+
+def test_e_stop_latches_until_released_and_resumed():
+    r = Rig()
+    r.drive(3.0)
+    r.sup.set_e_stop(True)
+    cmd = r.step(feed=r.est)
+    assert cmd.speed == 0.0 and cmd.reason == "e_stop"
+    ok, msg = r.sup.resume()
+    assert not ok and "e_stop" in msg
+    assert r.drive(1.0).speed == 0.0
+    r.sup.set_e_stop(False)
+    assert r.drive(1.0).speed == 0.0        # released, not re-armed
+    ok, _ = r.sup.resume()
+    assert ok
+    assert r.drive(2.0).speed > 0.0
+    assert r.sup.last_stop_reason == "e_stop"
+
+
+def test_obstacle_inside_stopping_distance_stops_within_max_decel():
+    r = Rig(max_decel=1.0, stop_margin=1.0, front_overhang=3.2)
+    r.drive(3.0)
+    # clearance 4.25 - 4.2 = 0.05 m < v^2 / 2a = 0.065 m
+    speeds = []
+    for _ in range(10):
+        cmd = r.step(feed=lambda: r.est(obs=4.25))
+        speeds.append(cmd.speed)
+    assert cmd.speed == 0.0 and cmd.state == "stopped" and cmd.reason == "obstacle"
+    prev = 0.36
+    for v in speeds:
+        assert prev - v <= 1.0 * DT + 1e-9
+        prev = v
+    # cleared: stays stopped until resume
+    assert r.drive(1.0).speed == 0.0
+    r.sup.resume()
+    assert r.drive(3.0).speed == pytest.approx(0.36)
+
+
+def test_obstacle_ahead_slows_down_and_stops_before_it():
+    r = Rig(max_decel=1.0, slowdown_decel=0.5, stop_margin=1.0, front_overhang=3.2)
+    r.drive(3.0)
+    odo0 = r.sup.odometer
+    d0 = 6.0                       # obstacle 6 m ahead of base_link, static
+    cmd = None
+    speeds = []
+    for _ in range(400):
+        moved = r.sup.odometer - odo0
+        cmd = r.step(feed=lambda: r.est(obs=d0 - moved))
+        speeds.append(cmd.speed)
+        if cmd.state == "stopped":
+            break
+    gap_left = d0 - (r.sup.odometer - odo0) - 3.2
+    assert cmd.reason == "obstacle"
+    assert gap_left >= 1.0 - 0.05      # stopped with the margin kept
+    assert gap_left <= 1.2
+    assert min(speeds[:5]) == pytest.approx(0.36)   # full speed while far
+
+
+def test_row_end_stop_at_offset():
+    r = Rig(row_end_offset=1.0, gap_distance=3.0)
+    r.drive(3.0)
+    odo0 = r.sup.odometer
+    r.step(feed=lambda: r.est(eor=3.0))   # 4 m to the stop point, farther than gap_distance
+    # then the rows leave the scanner's view: invalid estimates
+    cmd = None
+    for _ in range(400):
+        cmd = r.step(feed=lambda: r.est(valid=False))
+        if cmd.state == "stopped":
+            break
+    assert cmd.reason == "row_end"
+    assert r.sup.odometer - odo0 == pytest.approx(4.0, abs=0.02)
+    assert r.drive(1.0).speed == 0.0    # latched
+    r.sup.resume()
+    assert r.drive(2.0).speed > 0.0
+
+
+def test_row_end_far_ahead_does_not_extend_a_gap():
+    r = Rig(gap_distance=3.0)
+    r.drive(3.0)
+    odo0 = r.sup.odometer
+    r.step(feed=lambda: r.est(eor=9.0))
+    for _ in range(400):
+        cmd = r.step(feed=lambda: r.est(valid=False))
+        if cmd.state == "stopped":
+            break
+    assert cmd.reason == "gap"
+    assert r.sup.odometer - odo0 == pytest.approx(3.0, abs=0.08)
+
+
+def test_row_end_seen_with_valid_estimates_slows_and_stops():
+    r = Rig(row_end_offset=0.5, slowdown_decel=0.5)
+    r.drive(3.0)
+    odo0 = r.sup.odometer
+    for _ in range(400):
+        moved = r.sup.odometer - odo0
+        cmd = r.step(feed=lambda: r.est(eor=3.0 - moved))
+        if cmd.state == "stopped":
+            break
+    assert cmd.reason == "row_end"
+    assert r.sup.odometer - odo0 == pytest.approx(3.5, abs=0.02)
+
+
+def test_low_confidence_slows_down():
+    r = Rig()
+    cmd = r.step(40, feed=lambda: r.est(conf=0.1))
+    assert cmd.speed == pytest.approx(0.36 * (0.5 + 0.5 * 0.2))
+
+
+def test_steering_rate_limited_and_no_steering_at_standstill():
+    r = Rig()
+    r.drive(3.0)
+    before = r.sup.steer.value
+    cmd = r.step(feed=lambda: r.est(lat=1.0))
+    assert cmd.steering_angle - before == pytest.approx(math.radians(3.0))
+    assert cmd.angular_z == pytest.approx(cmd.speed * math.tan(cmd.steering_angle) / 2.10)
+    r.sup.set_e_stop(True)
+    held = r.step(feed=lambda: r.est(lat=-1.0)).steering_angle
+    assert held == pytest.approx(cmd.steering_angle)
+
+
+@pytest.mark.parametrize("kwargs, name", [
+    ({"speed": -1.0}, "speed"),
+    ({"max_age": 0.0}, "max_age"),
+    ({"gap_distance": float("nan")}, "gap_distance"),
+    ({"max_decel": 0.5, "slowdown_decel": 0.8}, "slowdown_decel"),
+    ({"bogus": 1.0}, "bogus"),
+    ({"speed": "fast"}, "speed"),
+])
+def test_bad_params(kwargs, name):
+    with pytest.raises(ValueError, match=name):
+        ControllerParams(**kwargs)
