@@ -34,18 +34,41 @@ install(DIRECTORY include/${PROJECT_NAME}/
 )
 
 if(CATKIN_ENABLE_TESTING)
-  catkin_add_gtest(test_codec test/test_codec.cpp)
+  catkin_add_gtest(test_codec test/test_codec.cpp test/test_codec_corpus.cpp)
   target_link_libraries(test_codec sick_lms_protocol)
+  target_compile_definitions(test_codec PRIVATE SICK_LMS_TEST_DATA="${PROJECT_SOURCE_DIR}/test/data")
 endif()
 # ---- end of protocol core section ----
 
 # ---- driver: serial port, state machine, ROS wrapper, nodelet, node (driver section) ----
-add_library(sick_lms_serial src/serial_port.cpp)
-target_include_directories(sick_lms_serial PUBLIC include)
-target_compile_features(sick_lms_serial PUBLIC cxx_std_17)
+# ROS-free: serial port + LmsDriver state machine on top of the protocol core.
+add_library(sick_lms_driver_core src/serial_port.cpp src/lms_driver.cpp)
+target_include_directories(sick_lms_driver_core PUBLIC include)
+target_compile_features(sick_lms_driver_core PUBLIC cxx_std_17)
+target_compile_options(sick_lms_driver_core PRIVATE -Wall -Wextra)
+target_link_libraries(sick_lms_driver_core sick_lms_protocol Threads::Threads)
+
+# ROS wrapper, nodelet plugin and the node that loads it.
+add_library(sick_lms_driver_nodelet src/ros/lms_driver_ros.cpp src/ros/lms_driver_nodelet.cpp)
+target_include_directories(sick_lms_driver_nodelet SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_compile_options(sick_lms_driver_nodelet PRIVATE -Wall -Wextra)
+target_link_libraries(sick_lms_driver_nodelet sick_lms_driver_core ${catkin_LIBRARIES})
+add_dependencies(sick_lms_driver_nodelet ${catkin_EXPORTED_TARGETS})
+
+add_executable(lms_driver_node src/ros/lms_driver_node.cpp)
+target_include_directories(lms_driver_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(lms_driver_node ${catkin_LIBRARIES})
+
+install(TARGETS sick_lms_driver_core sick_lms_driver_nodelet lms_driver_node
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(FILES nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_serial_port test/test_serial_port.cpp)
-  target_link_libraries(test_serial_port sick_lms_serial util)
+  target_link_libraries(test_serial_port sick_lms_driver_core util)
 endif()
 # ---- end of driver section ----

@@ -138,6 +138,25 @@ RangeCode classifyRange(uint16_t counts, int range_bits);
 ///         quiet NaN for every invalid code
 float rangeToMetres(uint16_t counts, int range_bits, Units units);
 
+/// \brief Inverse of rangeToMetres for encoders (emulator, tests).
+/// \return the range in counts; +Inf, or anything at or beyond the largest
+///         valid distance, gives the "value > maximum" code (M-8); NaN gives M
+///         (no stop signal); negative values give 0
+uint16_t metresToRange(float metres, int range_bits, Units units);
+
+/// \brief Build a B0h reply frame (emulator, tests).
+/// \param address   unit address (ADR on the wire = 0x80|address)
+/// \param words     value words as sent (range + flag bits)
+/// \param n         number of values, <= kMaxValuesPerTelegram
+/// \param units     count-word unit bits
+/// \param partial   count-word bit 13 (interlaced partial scan)
+/// \param raster    count-word bits 11-12 (0..3)
+/// \param indices   scan index and telegram index bytes, or nullptr for none
+/// \param status    status byte
+/// \return the frame; size 0 if \p n is too large
+Frame encodeScan(uint8_t address, const uint16_t* words, std::size_t n, Units units, bool partial, uint8_t raster,
+                 const uint8_t* indices, uint8_t status);
+
 /// \brief Convert a decoded scan to metres (REP 117) into \p out.
 /// \param out       at least scan.size floats
 void scanToMetres(const ScanData& scan, float* out);

@@ -160,6 +160,44 @@ void scanToMetres(const ScanData& scan, float* out)
   }
 }
 
+uint16_t metresToRange(float metres, int range_bits, Units units)
+{
+  const uint32_t m = (range_bits >= 16) ? 0xFFFFu : ((1u << range_bits) - 1u);
+  if (std::isnan(metres))
+    return static_cast<uint16_t>(m);
+  if (metres <= 0.0f)
+    return 0;
+  const double counts = std::round(static_cast<double>(metres) / metresPerCount(units));
+  if (counts >= static_cast<double>(m - 8))
+    return static_cast<uint16_t>(m - 8);
+  return static_cast<uint16_t>(counts);
+}
+
+Frame encodeScan(uint8_t address, const uint16_t* words, std::size_t n, Units units, bool partial, uint8_t raster,
+                 const uint8_t* indices, uint8_t status)
+{
+  if (n > kMaxValuesPerTelegram)
+    return Frame();
+  uint8_t p[1 + 2 + 2 * kMaxValuesPerTelegram + 2];
+  std::size_t k = 0;
+  const uint16_t cw = static_cast<uint16_t>(n | ((raster & 0x03) << 11) | (partial ? 0x2000 : 0) |
+                                            (static_cast<uint16_t>(units) << 14));
+  p[k++] = kReplyValues;
+  p[k++] = static_cast<uint8_t>(cw & 0xFF);
+  p[k++] = static_cast<uint8_t>(cw >> 8);
+  for (std::size_t i = 0; i < n; ++i)
+  {
+    p[k++] = static_cast<uint8_t>(words[i] & 0xFF);
+    p[k++] = static_cast<uint8_t>(words[i] >> 8);
+  }
+  if (indices != nullptr)
+  {
+    p[k++] = indices[0];
+    p[k++] = indices[1];
+  }
+  return encodeReply(address, p, k, status);
+}
+
 uint32_t baudCodeToBaud(uint16_t code)
 {
   switch (code)
