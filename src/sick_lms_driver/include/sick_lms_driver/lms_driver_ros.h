@@ -1,0 +1,78 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#ifndef SICK_LMS_DRIVER_LMS_DRIVER_ROS_H
+#define SICK_LMS_DRIVER_LMS_DRIVER_ROS_H
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/publisher.h>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+
+#include "sick_lms_driver/lms_driver.h"
+
+namespace sick_lms_driver
+{
+/// Thrown by LmsDriverRos for a parameter that cannot be used; what() starts with "~name".
+class BadParameter : public std::invalid_argument
+{
+public:
+  using std::invalid_argument::invalid_argument;
+};
+
+/**
+ * ROS wrapper of LmsDriver: reads the ~parameters, publishes `scan`
+ * (sensor_msgs/LaserScan) and /diagnostics. Holds no protocol logic.
+ *
+ * Parameters (private): ~port (string, /dev/ttyUSB0), ~baud (int, 38400 Bd),
+ * ~frame_id (string, laser), ~time_offset (double, 0.0 s, subtracted from the
+ * first-byte arrival time), ~angle (int, 180 deg), ~resolution (double, 1.0 deg),
+ * ~units (string, cm), ~address (int, 0), ~diagnostic_tolerance (double, 0.25:
+ * the accepted fraction below the expected rate).
+ */
+class LmsDriverRos
+{
+public:
+  /**
+   * Reads the parameters, advertises `scan` and starts the driver thread.
+   * @param nh node handle for `scan`
+   * @param pnh private node handle for the ~parameters
+   * @throws BadParameter naming the first bad parameter
+   */
+  LmsDriverRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+  /// Stops the driver thread (bounded) before the publisher goes away.
+  ~LmsDriverRos();
+
+private:
+  void readParameters(ros::NodeHandle& pnh);
+  void scanCallback(const LmsScan& scan);
+  void statusTask(diagnostic_updater::DiagnosticStatusWrapper& stat);
+  void diagnosticsTimer(const ros::TimerEvent&);
+
+  LmsDriverConfig config_;
+  std::string frame_id_ = "laser";
+  double time_offset_ = 0.0;
+  double tolerance_ = 0.25;
+  double expected_rate_ = 0.0;
+  double min_freq_ = 0.0;
+  double max_freq_ = 0.0;
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  diagnostic_updater::Updater updater_;
+  std::unique_ptr<diagnostic_updater::DiagnosedPublisher<sensor_msgs::LaserScan>> scan_pub_;
+  ros::Timer diag_timer_;
+  sensor_msgs::LaserScan msg_;
+  std::string hardware_id_;
+  std::unique_ptr<LmsDriver> driver_;
+};
+
+}  // namespace sick_lms_driver
+
+#endif  // SICK_LMS_DRIVER_LMS_DRIVER_ROS_H

@@ -1,0 +1,34 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include <algorithm>
+#include <string>
+
+#include <nodelet/loader.h>
+#include <ros/ros.h>
+
+// Node entry point: loads sick_lms_driver/LmsDriverNodelet into this process.
+int main(int argc, char** argv)
+{
+  ros::init(argc, argv, "lms_driver_node");
+  nodelet::Loader loader;
+  nodelet::M_string remap(ros::names::getRemappings());
+  nodelet::V_string nargv;
+  const std::string name = ros::this_node::getName();
+  bool loaded = false;
+  try
+  {
+    loaded = loader.load(name, "sick_lms_driver/LmsDriverNodelet", remap, nargv);
+  }
+  catch (const std::exception&)
+  {
+    // The nodelet already logged the one-line reason.
+    loaded = false;
+  }
+  const auto names = loader.listLoadedNodelets();
+  if (!loaded || std::find(names.begin(), names.end(), name) == names.end())
+    return 1;
+  ros::spin();
+  return 0;
+}

@@ -1,0 +1,38 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include <memory>
+
+#include <nodelet/nodelet.h>
+#include <pluginlib/class_list_macros.hpp>
+#include <ros/ros.h>
+
+#include "sick_lms_driver/lms_driver_ros.h"
+
+namespace sick_lms_driver
+{
+/// Nodelet entry point: builds LmsDriverRos, nothing else.
+class LmsDriverNodelet : public nodelet::Nodelet
+{
+private:
+  void onInit() override
+  {
+    try
+    {
+      driver_.reset(new LmsDriverRos(getNodeHandle(), getPrivateNodeHandle()));
+    }
+    catch (const BadParameter& e)
+    {
+      NODELET_FATAL("bad parameter %s", e.what());
+      // Fail the load: a node that loaded this nodelet exits non-zero.
+      throw;
+    }
+  }
+
+  std::unique_ptr<LmsDriverRos> driver_;
+};
+
+}  // namespace sick_lms_driver
+
+PLUGINLIB_EXPORT_CLASS(sick_lms_driver::LmsDriverNodelet, nodelet::Nodelet)

@@ -1,0 +1,236 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#include "sick_lms_driver/lms_driver_ros.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+namespace sick_lms_driver
+{
+namespace
+{
+std::string typeName(XmlRpc::XmlRpcValue::Type t)
+{
+  switch (t)
+  {
+    case XmlRpc::XmlRpcValue::TypeBoolean:
+      return "a bool";
+    case XmlRpc::XmlRpcValue::TypeInt:
+      return "an int";
+    case XmlRpc::XmlRpcValue::TypeDouble:
+      return "a double";
+    case XmlRpc::XmlRpcValue::TypeString:
+      return "a string";
+    default:
+      return "a structure";
+  }
+}
+
+// Typed parameter reads that refuse a wrong type instead of silently using the default.
+void readString(ros::NodeHandle& pnh, const std::string& name, std::string* value)
+{
+  XmlRpc::XmlRpcValue v;
+  if (!pnh.getParam(name, v))
+    return;
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeString)
+    throw BadParameter("~" + name + ": must be a string, got " + typeName(v.getType()));
+  *value = static_cast<std::string>(v);
+}
+
+void readInt(ros::NodeHandle& pnh, const std::string& name, int* value)
+{
+  XmlRpc::XmlRpcValue v;
+  if (!pnh.getParam(name, v))
+    return;
+  if (v.getType() != XmlRpc::XmlRpcValue::TypeInt)
+    throw BadParameter("~" + name + ": must be an int, got " + typeName(v.getType()));
+  *value = static_cast<int>(v);
+}
+
+void readDouble(ros::NodeHandle& pnh, const std::string& name, double* value)
+{
+  XmlRpc::XmlRpcValue v;
+  if (!pnh.getParam(name, v))
+    return;
+  if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
+    *value = static_cast<int>(v);
+  else if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble)
+    *value = static_cast<double>(v);
+  else
+    throw BadParameter("~" + name + ": must be a number, got " + typeName(v.getType()));
+  if (!std::isfinite(*value))
+    throw BadParameter("~" + name + ": must be finite");
+}
+
+std::string unitsName(Units u)
+{
+  return u == Units::kMm ? "mm" : "cm";
+}
+
+std::string hex(uint8_t b)
+{
+  char s[8];
+  std::snprintf(s, sizeof(s), "0x%02X", b);
+  return s;
+}
+}  // namespace
+
+LmsDriverRos::LmsDriverRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), updater_(nh, pnh)
+{
+  readParameters(pnh_);
+
+  expected_rate_ = LmsDriver::expectedRate(config_.angle, config_.resolution, config_.baud);
+  // The LMS sends whole scans only, so a slow link skips a whole number of rotations and
+  // lands below the byte-rate bound; the band allows that but catches a halved rate.
+  min_freq_ = expected_rate_ * (1.0 - tolerance_);
+  max_freq_ = expected_rate_ * 1.1;
+
+  hardware_id_ = "SICK LMS 2xx on " + config_.port;
+  updater_.setHardwareID(hardware_id_);
+  updater_.add("LMS 2xx status", this, &LmsDriverRos::statusTask);
+  ros::Publisher pub = nh_.advertise<sensor_msgs::LaserScan>("scan", 10);
+  scan_pub_.reset(new diagnostic_updater::DiagnosedPublisher<sensor_msgs::LaserScan>(
+      pub, updater_, diagnostic_updater::FrequencyStatusParam(&min_freq_, &max_freq_, 0.0, 5),
+      // A scan is stamped at its first byte; a 0.25 deg scan at 9600 Bd completes ~2 s later.
+      diagnostic_updater::TimeStampStatusParam(-1.0, 2.5)));
+
+  msg_.header.frame_id = frame_id_;
+  msg_.range_min = config_.units == Units::kMm ? 0.001f : 0.01f;
+  msg_.range_max = static_cast<float>(LmsDriver::rangeMax(config_.units));
+
+  diag_timer_ = nh_.createTimer(ros::Duration(0.1), &LmsDriverRos::diagnosticsTimer, this);
+
+  driver_.reset(new LmsDriver(config_, [this](const LmsScan& s) { scanCallback(s); }));
+  driver_->start();
+  ROS_INFO_STREAM("LMS 2xx driver on " << config_.port << " at " << config_.baud << " Bd, " << config_.angle
+                                       << " deg / " << config_.resolution << " deg, " << unitsName(config_.units)
+                                       << ", expected " << expected_rate_ << " Hz");
+}
+
+LmsDriverRos::~LmsDriverRos()
+{
+  diag_timer_.stop();
+  if (driver_)
+    driver_->stop();
+}
+
+void LmsDriverRos::readParameters(ros::NodeHandle& pnh)
+{
+  readString(pnh, "port", &config_.port);
+  readInt(pnh, "baud", &config_.baud);
+  readString(pnh, "frame_id", &frame_id_);
+  readDouble(pnh, "time_offset", &time_offset_);
+  readInt(pnh, "angle", &config_.angle);
+  readDouble(pnh, "resolution", &config_.resolution);
+  std::string units = "cm";
+  readString(pnh, "units", &units);
+  readInt(pnh, "address", &config_.address);
+  readDouble(pnh, "diagnostic_tolerance", &tolerance_);
+
+  if (frame_id_.empty())
+    throw BadParameter("~frame_id: empty");
+  if (units == "cm")
+    config_.units = Units::kCm;
+  else if (units == "mm")
+    config_.units = Units::kMm;
+  else
+    throw BadParameter("~units: '" + units + "' is not cm or mm");
+  if (!(tolerance_ >= 0.0 && tolerance_ < 1.0))
+    throw BadParameter("~diagnostic_tolerance: must be in [0, 1)");
+  const std::string problem = LmsDriver::validate(config_);
+  if (!problem.empty())
+    throw BadParameter("~" + problem);
+  if (config_.angle == 180 && LmsDriver::rotationsPerScan(config_.resolution) == 4 && config_.baud != 500000)
+    ROS_WARN_STREAM("180 deg at 0.25 deg needs four consecutive rotations; below 500000 Bd the LMS drops "
+                    "rotations and few scans complete");
+}
+
+void LmsDriverRos::scanCallback(const LmsScan& scan)
+{
+  // Stamp = arrival of the telegram's first byte on this clock, minus the configured offset.
+  const double age = std::chrono::duration<double>(SerialPort::Clock::now() - scan.first_byte_time).count();
+  ros::Time stamp = ros::Time::now() - ros::Duration(age + time_offset_);
+  msg_.header.stamp = stamp;
+  msg_.angle_min = static_cast<float>(scan.angle_min);
+  msg_.angle_increment = static_cast<float>(scan.angle_increment);
+  msg_.angle_max = static_cast<float>(scan.angle_min + scan.angle_increment * (scan.ranges.size() - 1));
+  msg_.scan_time = static_cast<float>(scan.scan_time);
+  msg_.time_increment = static_cast<float>(scan.time_increment);
+  msg_.range_max = static_cast<float>(scan.range_max);
+  msg_.ranges = scan.ranges;
+  msg_.intensities.clear();
+  scan_pub_->publish(msg_);
+}
+
+void LmsDriverRos::diagnosticsTimer(const ros::TimerEvent&)
+{
+  const LmsDriverStatus s = driver_->status();
+  if (!s.type.empty())
+  {
+    const std::string id = "SICK " + s.type + " on " + config_.port;
+    if (id != hardware_id_)
+    {
+      hardware_id_ = id;
+      updater_.setHardwareID(hardware_id_);
+    }
+  }
+  updater_.update();
+}
+
+void LmsDriverRos::statusTask(diagnostic_updater::DiagnosticStatusWrapper& stat)
+{
+  const LmsDriverStatus s = driver_->status();
+  using diagnostic_msgs::DiagnosticStatus;
+  if (s.state != DriverState::kStreaming)
+  {
+    stat.summaryf(DiagnosticStatus::ERROR, "%s: %s", toString(s.state),
+                  s.last_error.empty() ? "no device yet" : s.last_error.c_str());
+  }
+  else if (s.status_valid && (StatusByte::errorLevel(s.device_status) >= 3))
+  {
+    stat.summaryf(DiagnosticStatus::ERROR, "device reports error level %d", StatusByte::errorLevel(s.device_status));
+  }
+  else if (s.status_valid && (StatusByte::pollution(s.device_status) || StatusByte::implausible(s.device_status) ||
+                              StatusByte::errorLevel(s.device_status) == 2))
+  {
+    stat.summary(DiagnosticStatus::WARN, StatusByte::pollution(s.device_status) ? "front window polluted" :
+                                         StatusByte::implausible(s.device_status) ? "implausible measured values" :
+                                                                                    "device warning");
+  }
+  else
+  {
+    stat.summary(DiagnosticStatus::OK, "streaming");
+  }
+  stat.add("State", toString(s.state));
+  stat.add("Port", config_.port);
+  stat.add("Type", s.type);
+  stat.add("Software version", s.software_version);
+  stat.add("Baud", s.baud);
+  stat.add("Desired baud", config_.baud);
+  std::ostringstream variant;
+  variant << s.angle << " deg / " << s.resolution << " deg";
+  stat.add("Variant", variant.str());
+  stat.add("Units", unitsName(s.units));
+  stat.add("Permanent baud", s.permanent_baud);
+  stat.add("Device status byte", s.status_valid ? hex(s.device_status) : std::string("unknown"));
+  stat.add("Pollution", s.status_valid && StatusByte::pollution(s.device_status));
+  stat.add("Implausible values", s.status_valid && StatusByte::implausible(s.device_status));
+  stat.add("Error level", s.status_valid ? static_cast<int>(StatusByte::errorLevel(s.device_status)) : -1);
+  stat.add("Scans", s.scans);
+  stat.add("CRC errors", s.crc_errors);
+  stat.add("NAKs", s.naks);
+  stat.add("Resyncs", s.resyncs);
+  stat.add("Bytes discarded", s.bytes_discarded);
+  stat.add("Timeouts", s.timeouts);
+  stat.add("Reconnects", s.reconnects);
+  stat.add("Connection losses", s.connection_losses);
+  stat.add("Expected rate (Hz)", expected_rate_);
+  stat.add("Seconds since last scan", s.seconds_since_scan);
+  stat.add("Time offset (s)", time_offset_);
+  stat.add("Last error", s.last_error);
+}
+
+}  // namespace sick_lms_driver
