@@ -37,6 +37,11 @@ def test_config_error_names_key():
 
 def test_mount_composes_antenna_and_calibration(tractor_cfg, calibration):
     m = laser_mount(tractor_cfg, calibration)
+    c = calibration["laser_in_antenna"]
+    assert (m.x, m.y, m.z) == pytest.approx((0.30 + c["x"], c["y"], 2.40 + c["z"]))
+    assert m.yaw == pytest.approx(math.radians(c["yaw_deg"]))
+    m = laser_mount(tractor_cfg, {"laser_in_antenna": {"x": 2.57, "y": 0.056, "z": -1.7,
+                                                       "yaw_deg": 2.8}})
     assert (m.x, m.y, m.z) == pytest.approx((2.87, 0.056, 0.70))
     assert m.yaw == pytest.approx(math.radians(2.8))
 
