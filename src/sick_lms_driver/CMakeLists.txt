@@ -70,5 +70,12 @@ install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_serial_port test/test_serial_port.cpp)
   target_link_libraries(test_serial_port sick_lms_driver_core util)
+
+  find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch)
+  add_rostest_gtest(test_driver_bad_param test/driver_bad_param.test test/test_driver_bad_param.cpp)
+  target_compile_definitions(test_driver_bad_param PRIVATE LMS_DRIVER_NODE="$<TARGET_FILE:lms_driver_node>")
+  add_dependencies(test_driver_bad_param lms_driver_node sick_lms_driver_nodelet)
 endif()
 # ---- end of driver section ----

@@ -21,6 +21,7 @@
   <depend>diagnostic_updater</depend>
 
   <test_depend>rostest</test_depend>
+  <test_depend>roslaunch</test_depend>
   <test_depend>gtest</test_depend>
 
   <export>

@@ -12,6 +12,9 @@
 int main(int argc, char** argv)
 {
   ros::init(argc, argv, "lms_driver_node");
+  // The loader's start-up chatter would bury the one line a bad parameter produces.
+  if (ros::console::set_logger_level(ROSCONSOLE_ROOT_LOGGER_NAME ".nodelet", ros::console::levels::Warn))
+    ros::console::notifyLoggerLevelsChanged();
   nodelet::Loader loader;
   nodelet::M_string remap(ros::names::getRemappings());
   nodelet::V_string nargv;
