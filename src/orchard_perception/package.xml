@@ -34,7 +34,7 @@
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
   <exec_depend>python3-rospkg</exec_depend>
-  <exec_depend>rosbag</exec_depend>
+  <depend>rosbag</depend>
 
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>

@@ -609,9 +609,16 @@ def _parse_wall(text):
 
 
 def build_arg_parser():
-    """The calibrate_lms argument parser."""
+    """The calibrate_lms argument parser (errors: one line, exit status 2)."""
     import argparse
-    parser = argparse.ArgumentParser(
+    import sys
+
+    class OneLineParser(argparse.ArgumentParser):
+        def error(self, message):
+            sys.stderr.write("%s: error: %s (see --help)\n" % (self.prog, message))
+            sys.exit(EXIT_BAD_INPUT)
+
+    parser = OneLineParser(
         prog="calibrate_lms",
         description="Solve the laser scanner's mount on the RTK-GPS antenna (x, y, yaw) "
                     "from observations of a surveyed straight wall (Barawid et al. 2007, "
