@@ -4,3 +4,20 @@ project(orchard_control)
 find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
+
+catkin_install_python(PROGRAMS scripts/ar_filter scripts/row_controller bench/run_bench
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+install(DIRECTORY config launch
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+  roslaunch_add_file_check(launch)
+  add_rostest(test/ar_filter.test)
+  add_rostest(test/controller_stale.test)
+  add_rostest(test/controller_gap.test)
+  add_rostest(test/controller_e_stop.test)
+  add_rostest(test/controller_obstacle.test)
+endif()

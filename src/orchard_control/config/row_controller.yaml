@@ -1,0 +1,17 @@
+# row_controller parameters (private, ~name). SI units.
+rate: 10.0              # Hz, control cycle
+speed: 0.36             # m/s, speed set-point
+max_age: 0.3            # s, an older estimate stops the tractor
+gap_distance: 3.0       # m, blind travel on invalid estimates before stopping
+gap_steer_decay: 1.0    # m, e-folding distance of the held steering angle in a gap
+max_accel: 0.5          # m/s^2
+slowdown_decel: 0.5     # m/s^2, approach profile to an obstacle or the row end
+stop_margin: 1.0        # m, clearance kept between the front bumper and an obstacle
+row_end_offset: 0.5     # m, base_link stops this far past end_of_row_distance
+confidence_full: 0.5    # confidence giving full speed
+min_speed_ratio: 0.5    # speed fraction at confidence 0
+lookahead_min: 2.5      # m, pure-pursuit look-ahead at standstill
+lookahead_gain: 1.0     # s, look-ahead added per m/s
+# The tractor values (wheelbase, max_steering_angle_deg, max_steering_rate_deg_s,
+# max_decel, front_overhang) come from ~tractor_config (tractor.yaml) when set,
+# else from the built-in copy of its defaults; set them here to override.

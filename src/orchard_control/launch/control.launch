@@ -1,0 +1,14 @@
+<launch>
+  <!-- AR filter and row controller. tractor_config: path of
+       orchard_bringup/config/tractor.yaml (empty: built-in defaults). -->
+  <arg name="tractor_config" default=""/>
+  <arg name="filter" default="true"/>
+  <node pkg="orchard_control" type="ar_filter" name="ar_filter" output="screen">
+    <rosparam command="load" file="$(find orchard_control)/config/ar_filter.yaml"/>
+    <param name="enabled" value="$(arg filter)"/>
+  </node>
+  <node pkg="orchard_control" type="row_controller" name="row_controller" output="screen">
+    <rosparam command="load" file="$(find orchard_control)/config/row_controller.yaml"/>
+    <param name="tractor_config" value="$(arg tractor_config)"/>
+  </node>
+</launch>

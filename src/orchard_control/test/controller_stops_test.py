@@ -1,0 +1,190 @@
+#!/usr/bin/env python3
+"""rostest client for row_controller: each stop measured on cmd_vel.
+
+Run with one scenario name as argument: stale, gap, e_stop, obstacle.
+"""
+
+import sys
+import threading
+import unittest
+
+import rospy
+import rostest
+from geometry_msgs.msg import Twist
+from orchard_perception.msg import RowEstimate
+from std_msgs.msg import Bool
+from std_srvs.srv import Trigger
+
+PKG = "orchard_control"
+INF = float("inf")
+
+
+class ControllerRig(object):
+    """Publishes RowEstimate at 10 Hz and records cmd_vel."""
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.cmds = []           # (receive time s, linear.x, angular.z)
+        self.publishing = True
+        self.valid = True
+        self.lateral = 0.1
+        self.obstacle = INF
+        self.last_stamp = None
+        self.est_pub = rospy.Publisher("row_estimate_filtered", RowEstimate, queue_size=10)
+        self.estop_pub = rospy.Publisher("e_stop", Bool, queue_size=10, latch=True)
+        rospy.Subscriber("cmd_vel", Twist, self.cmd_cb, queue_size=50)
+        self.timer = rospy.Timer(rospy.Duration(0.1), self.publish)
+
+    def cmd_cb(self, msg):
+        with self.lock:
+            self.cmds.append((rospy.Time.now().to_sec(), msg.linear.x, msg.angular.z))
+
+    def publish(self, _event):
+        with self.lock:
+            if not self.publishing:
+                return
+            m = RowEstimate()
+            m.header.stamp = rospy.Time.now()
+            m.header.frame_id = "base_link"
+            m.valid = self.valid
+            m.left_valid = m.right_valid = self.valid
+            m.lateral_error = self.lateral if self.valid else float("nan")
+            m.heading_error = 0.0 if self.valid else float("nan")
+            m.confidence = 0.9 if self.valid else 0.0
+            m.row_width = 3.0
+            m.end_of_row_distance = INF if self.valid else float("nan")
+            m.obstacle_distance = self.obstacle
+            self.last_stamp = m.header.stamp.to_sec()
+        self.est_pub.publish(m)
+
+    def wait_for(self, pred, timeout, since=None):
+        """First cmd_vel (time, v, wz) after since satisfying pred, or None."""
+        end = rospy.Time.now().to_sec() + timeout
+        since = rospy.Time.now().to_sec() if since is None else since
+        while rospy.Time.now().to_sec() < end and not rospy.is_shutdown():
+            with self.lock:
+                for c in self.cmds:
+                    if c[0] >= since and pred(c):
+                        return c
+            rospy.sleep(0.01)
+        return None
+
+    def cmds_between(self, t0, t1):
+        with self.lock:
+            return [c for c in self.cmds if t0 <= c[0] <= t1]
+
+    def drive_up(self, test):
+        """Wait for the controller and for full speed."""
+        c = self.wait_for(lambda c: c[1] > 0.35, 10.0)
+        test.assertIsNotNone(c, "controller never reached the speed set-point")
+        test.assertGreater(c[2], 0.0, "lateral_error > 0 (centreline left) must turn left")
+        return c
+
+
+class TestStale(unittest.TestCase):
+    def test_scan_loss_stops_within_max_age(self):
+        rig = ControllerRig()
+        rig.drive_up(self)
+        with rig.lock:
+            rig.publishing = False
+            t_last = rig.last_stamp
+        c = rig.wait_for(lambda c: c[1] == 0.0, 3.0, since=t_last)
+        self.assertIsNotNone(c, "cmd_vel never went to zero after the estimates stopped")
+        latency = c[0] - t_last
+        rospy.loginfo("MEASURED stale stop: zero cmd_vel %.3f s after the last estimate "
+                      "(max_age 0.3 s)", latency)
+        print("MEASURED stale stop latency %.3f s" % latency)
+        self.assertLessEqual(latency, 0.3 + 0.1 + 0.02)
+        self.assertGreater(latency, 0.25)   # not before the age limit
+        # stays zero while nothing comes in
+        later = rig.cmds_between(c[0], c[0] + 1.0)
+        rospy.sleep(1.0)
+        later = rig.cmds_between(c[0], c[0] + 1.0)
+        self.assertTrue(later and all(v == 0.0 for _, v, _ in later))
+
+
+class TestGap(unittest.TestCase):
+    def test_gap_drives_then_stops_after_gap_distance(self):
+        gap = rospy.get_param("~gap_distance")
+        speed = rospy.get_param("~speed")
+        rig = ControllerRig()
+        rig.drive_up(self)
+        with rig.lock:
+            rig.valid = False
+            t0 = rospy.Time.now().to_sec()
+        c = rig.wait_for(lambda c: c[1] == 0.0, gap / speed + 3.0, since=t0)
+        self.assertIsNotNone(c, "never stopped in the gap")
+        elapsed = c[0] - t0
+        rospy.loginfo("MEASURED gap stop after %.2f s (gap_distance/speed %.2f s)",
+                      elapsed, gap / speed)
+        print("MEASURED gap stop after %.3f s, expected %.3f s" % (elapsed, gap / speed))
+        during = rig.cmds_between(t0 + 0.2, c[0] - 0.05)
+        self.assertTrue(during)
+        self.assertTrue(all(v > 0.35 for _, v, _ in during), "kept driving in the gap")
+        self.assertAlmostEqual(elapsed, gap / speed, delta=0.25)
+        rospy.sleep(0.5)
+        self.assertTrue(all(v == 0.0 for _, v, _ in rig.cmds_between(c[0], c[0] + 0.5)))
+
+
+class TestEStop(unittest.TestCase):
+    def test_e_stop_latched_until_resume(self):
+        rig = ControllerRig()
+        rig.drive_up(self)
+        t0 = rospy.Time.now().to_sec()
+        rig.estop_pub.publish(Bool(True))
+        c = rig.wait_for(lambda c: c[1] == 0.0, 1.0, since=t0)
+        self.assertIsNotNone(c, "e_stop did not stop")
+        print("MEASURED e_stop stop latency %.3f s" % (c[0] - t0))
+        self.assertLessEqual(c[0] - t0, 0.15)
+        rospy.wait_for_service("row_controller/resume", 5.0)
+        resume = rospy.ServiceProxy("row_controller/resume", Trigger)
+        r = resume()
+        self.assertFalse(r.success, "resume must be refused while e_stop is true")
+        t1 = rospy.Time.now().to_sec()
+        rig.estop_pub.publish(Bool(False))
+        rospy.sleep(1.5)
+        after_release = rig.cmds_between(c[0], rospy.Time.now().to_sec())
+        self.assertTrue(len(after_release) >= 10)
+        self.assertTrue(all(v == 0.0 for _, v, _ in after_release),
+                        "moved after release without resume")
+        self.assertGreater(rospy.Time.now().to_sec() - t1, 1.4)
+        t2 = rospy.Time.now().to_sec()
+        r = resume()
+        self.assertTrue(r.success, r.message)
+        c = rig.wait_for(lambda c: c[1] > 0.0, 1.0, since=t2)
+        self.assertIsNotNone(c, "did not drive again after resume")
+
+
+class TestObstacle(unittest.TestCase):
+    def test_obstacle_inside_stopping_distance_stops(self):
+        rig = ControllerRig()
+        rig.drive_up(self)
+        # front_overhang 3.2 + stop_margin 1.0 + v^2/2a 0.065 = 4.265 m
+        t0 = rospy.Time.now().to_sec()
+        with rig.lock:
+            rig.obstacle = 4.0
+        c = rig.wait_for(lambda c: c[1] == 0.0, 2.0, since=t0)
+        self.assertIsNotNone(c, "obstacle did not stop the tractor")
+        print("MEASURED obstacle stop after %.3f s (0.36 m/s at 1.0 m/s^2: 0.36 s)"
+              % (c[0] - t0))
+        self.assertLessEqual(c[0] - t0, 0.36 + 0.25)
+        braking = rig.cmds_between(t0, c[0])
+        speeds = [v for _, v, _ in braking]
+        for a, b in zip(speeds, speeds[1:]):
+            # 10 Hz cycle with timer jitter: 1.0 m/s^2 * 0.1 s plus 0.01 m/s
+            self.assertLessEqual(a - b, 1.0 * 0.1 + 0.01, "braked harder than max_decel")
+        with rig.lock:
+            rig.obstacle = INF
+        rospy.sleep(1.0)
+        self.assertTrue(all(v == 0.0 for _, v, _ in rig.cmds_between(c[0], c[0] + 1.0)),
+                        "restarted without resume")
+
+
+SCENARIOS = {"stale": TestStale, "gap": TestGap, "e_stop": TestEStop, "obstacle": TestObstacle}
+
+if __name__ == "__main__":
+    rospy.init_node("controller_stops_test")
+    names = [a for a in sys.argv[1:] if a in SCENARIOS]
+    if len(names) != 1:
+        sys.exit("usage: controller_stops_test.py {%s}" % "|".join(SCENARIOS))
+    rostest.rosrun(PKG, "controller_" + names[0], SCENARIOS[names[0]])
