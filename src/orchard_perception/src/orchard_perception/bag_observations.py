@@ -60,14 +60,19 @@ def read_poses(bag_path: str, topic: str) -> List[Tuple[float, float, float, flo
     return poses
 
 
-def run_fit_wall_lines(bag_path: str, scan_topic: str, tool: Optional[str] = None):
-    """Wall line of each scan: list of (stamp s, E m, kappa deg) from fit_wall_lines."""
+def run_fit_wall_lines(bag_path: str, scan_topic: str, tool: Optional[str] = None,
+                       max_range: float = 15.0):
+    """Wall line of each scan: list of (stamp s, E m, kappa deg) from fit_wall_lines.
+
+    Only returns within max_range (m) of the scanner are used for the line.
+    """
     tool = tool or find_fit_wall_lines()
     if not tool:
         raise ObservationFileError("%s not found in the catkin workspace (build "
                                    "orchard_perception)" % FIT_WALL_LINES)
     try:
-        proc = subprocess.run([tool, "--topic", scan_topic, bag_path], capture_output=True,
+        proc = subprocess.run([tool, "--topic", scan_topic, "--max-range", repr(float(max_range)),
+                               bag_path], capture_output=True,
                               text=True, timeout=600)
     except OSError as err:
         raise ObservationFileError("cannot run %s: %s" % (tool, err)) from err
@@ -108,7 +113,8 @@ def interpolate_pose(poses: Sequence[Tuple[float, float, float, float]], stamp: 
 def observations_from_bag(bag_path: str, wall: Tuple[float, float, float, float],
                           scan_topic: str = "scan", pose_topic: str = "antenna_pose",
                           max_time_offset: float = 0.1,
-                          tool: Optional[str] = None) -> List[Observation]:
+                          tool: Optional[str] = None,
+                          max_range: float = 15.0) -> List[Observation]:
     """Observations of the surveyed wall from a recording.
 
     @param bag_path the bag
@@ -117,6 +123,7 @@ def observations_from_bag(bag_path: str, wall: Tuple[float, float, float, float]
     @param pose_topic geometry_msgs/PoseStamped antenna pose topic (UTM; yaw = heading)
     @param max_time_offset s, largest gap from a scan to the poses around it
     @param tool fit_wall_lines path (default: found in the catkin workspaces)
+    @param max_range m, returns farther from the scanner are not used for the wall line
     @return one observation per scan that has a wall line and a pose
     @raise ObservationFileError if the bag cannot be read or yields no observation
     """
@@ -126,7 +133,7 @@ def observations_from_bag(bag_path: str, wall: Tuple[float, float, float, float]
     if len(poses) < 2:
         raise ObservationFileError("%s: %d message(s) on %s, need antenna poses"
                                    % (bag_path, len(poses), pose_topic))
-    lines = run_fit_wall_lines(bag_path, scan_topic, tool)
+    lines = run_fit_wall_lines(bag_path, scan_topic, tool, max_range)
     if not lines:
         raise ObservationFileError("%s: no wall line found in the scans on %s"
                                    % (bag_path, scan_topic))

@@ -636,6 +636,9 @@ def build_arg_parser():
                              "(default: antenna_pose)")
     parser.add_argument("--max-time-offset", type=float, default=0.1, metavar="S",
                         help="largest gap from a scan to the poses around it (default 0.1 s)")
+    parser.add_argument("--line-max-range", type=float, default=15.0, metavar="M",
+                        help="with --bag: returns farther than this from the scanner are not "
+                             "used for the wall line (default 15 m)")
     parser.add_argument("--save-observations", metavar="CSV",
                         help="with --bag: also write the paired observations as a CSV")
     parser.add_argument("--out", required=True, metavar="YAML", help="calibration file to write")
@@ -672,7 +675,7 @@ def main(argv=None):
             from orchard_perception import bag_observations
             observations = bag_observations.observations_from_bag(
                 args.bag, args.wall, scan_topic=args.scan_topic, pose_topic=args.pose_topic,
-                max_time_offset=args.max_time_offset)
+                max_time_offset=args.max_time_offset, max_range=args.line_max_range)
             source = args.bag
             if args.save_observations:
                 write_observations_csv(args.save_observations, observations)
