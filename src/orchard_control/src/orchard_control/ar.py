@@ -78,6 +78,36 @@ def autocovariance(x, k):
     return out
 
 
+def _levinson(r, k):
+    """Levinson-Durbin on a list of floats R(0..k); plain-Python, for small k.
+
+    :returns: (coeffs, sigma2) as lists of lists / floats, indexed by order.
+    """
+    r0 = r[0]
+    coeffs = [[]]
+    sigma2 = [r0]
+    a = []
+    err = r0
+    for m in range(1, k + 1):
+        # reflection coefficient of order m in the e_t = x_t + sum a_j x_{t-j} convention
+        acc = r[m]
+        for j in range(m - 1):
+            acc += a[j] * r[m - 1 - j]
+        kappa = -acc / err
+        a = [a[j] + kappa * a[m - 2 - j] for j in range(m - 1)] + [kappa]
+        err_new = err * (1.0 - kappa * kappa)
+        if not err_new > _REL_EPS * r0:
+            break
+        err = err_new
+        coeffs.append(a)
+        # eq. 24 evaluated directly (equals err up to rounding)
+        s2 = r0
+        for j in range(m):
+            s2 += a[j] * r[j + 1]
+        sigma2.append(s2)
+    return coeffs, sigma2
+
+
 def levinson_durbin(r, k):
     """Solve the Yule-Walker equations for all orders 1..k in one recursion.
 
@@ -100,23 +130,8 @@ def levinson_durbin(r, k):
         raise ValueError("autocovariances contain NaN or infinite values")
     if not r[0] > 0.0:
         raise ValueError("series has zero variance (R(0)=%g): AR model undefined" % r[0])
-    coeffs = [np.empty(0)]
-    sigma2 = [float(r[0])]
-    a = np.empty(0)
-    err = float(r[0])
-    for m in range(1, k + 1):
-        # reflection coefficient of order m in the e_t = x_t + sum a_j x_{t-j} convention
-        acc = r[m] + (np.dot(a, r[m - 1:0:-1]) if m > 1 else 0.0)
-        kappa = -acc / err
-        a = np.concatenate((a + kappa * a[::-1], [kappa]))
-        err_new = err * (1.0 - kappa * kappa)
-        if not err_new > _REL_EPS * r[0]:
-            break
-        err = err_new
-        coeffs.append(a)
-        # eq. 24 evaluated directly (equals err up to rounding)
-        sigma2.append(float(r[0] + np.dot(a, r[1: m + 1])))
-    return coeffs, sigma2
+    coeffs, sigma2 = _levinson(r[: k + 1].tolist(), k)
+    return [np.array(c, dtype=np.float64) for c in coeffs], sigma2
 
 
 def yule_walker(x, k):
@@ -249,11 +264,11 @@ class ArFilter(object):
         self._buf = np.zeros(2 * self.window)
         self._centred = np.empty(self.window)
         self._r = np.empty(self.max_order + 1)
+        self._fpe = np.full(self.max_order, np.nan)   # FPE(1..max_order) of the last fit
         self.order = 0
         self.coefficients = np.empty(0)
         self.sigma2 = float("nan")
         self.mean = float("nan")
-        self.fpe_values = np.empty(0)
         self.refits = 0
         self.reset(keep_model=False)
 
@@ -279,6 +294,11 @@ class ArFilter(object):
     def fill(self):
         """Samples currently in the window (0..window)."""
         return self._count
+
+    @property
+    def fpe_values(self):
+        """FPE(1..max_order) of the last fit (NaN where not computed)."""
+        return self._fpe.copy()
 
     @property
     def fitted(self):
@@ -341,31 +361,36 @@ class ArFilter(object):
         w = self.window
         start = self._head + w - n + 1
         seg = self._buf[start: start + n]
-        m = float(seg.mean())
+        mean_ = float(seg.mean())
         y = self._centred[:n]
-        np.subtract(seg, m, out=y)
+        np.subtract(seg, mean_, out=y)
         kmax = min(self.max_order, n - 1)
         r = self._r
         for j in range(kmax + 1):
             r[j] = np.dot(y[: n - j], y[j:])
         r[: kmax + 1] /= n
         # a (numerically) constant window: rounding residue only, no model
-        if not r[0] > (1e-12 * max(1.0, abs(m))) ** 2:
+        if not r[0] > (1e-12 * max(1.0, abs(mean_))) ** 2:
             return self.order
-        coeffs, sigma2 = levinson_durbin(r, kmax)
+        coeffs, sigma2 = _levinson(r[: kmax + 1].tolist(), kmax)
         if len(coeffs) < 2:
             return self.order
-        orders = np.arange(1, len(coeffs))
-        values = (n + orders) / (n - orders) * np.asarray(sigma2[1:])
-        best = int(orders[int(np.argmin(values))])
-        a = coeffs[best]
+        # FPE(k) = (n + k) / (n - k) * sigma2(k), k = 1..; the smallest wins
+        best, best_fpe = 1, float("inf")
+        values = self._fpe
+        values[:] = float("nan")
+        for m in range(1, len(coeffs)):
+            v = (n + m) / (n - m) * sigma2[m]
+            values[m - 1] = v
+            if v < best_fpe:
+                best, best_fpe = m, v
+        a = np.array(coeffs[best], dtype=np.float64)
         self.order = best
-        self.coefficients = a.copy()
+        self.coefficients = a
         self._a_rev = a[::-1].copy()
         self.sigma2 = float(sigma2[best])
-        self.mean = m
-        self.fpe_values = values
+        self.mean = mean_
         # p = m - sum a_j (x_{t-j} - m) = m (1 + sum a) - sum a_j x_{t-j}
-        self._c = m * (1.0 + float(a.sum()))
+        self._c = mean_ * (1.0 + float(a.sum()))
         self.refits += 1
         return best

@@ -203,3 +203,36 @@ def test_constant_series_does_not_crash():
     for _ in range(100):
         assert f.update(0.7) == 0.7
     assert not f.fitted
+
+
+def test_filter_refit_matches_batch_functions():
+    signal, x = _slow_plus_noise(500, seed=8)
+    f = ar.ArFilter(window=300, max_order=10, refit_every=10 ** 6, min_fit=300)
+    for v in x:
+        f.update(v)
+    f.refit()
+    win = x[-300:]
+    assert f.order == ar.select_order(win, 10)
+    a, s2 = ar.yule_walker(win, f.order)
+    assert f.coefficients == pytest.approx(a, rel=1e-9, abs=1e-12)
+    assert f.sigma2 == pytest.approx(s2, rel=1e-9)
+    assert f.mean == pytest.approx(win.mean(), rel=1e-12)
+    _, values, _, _ = ar.fpe_all(win, 10)
+    assert f.fpe_values == pytest.approx(values, rel=1e-9)
+
+
+def test_lag_of_each_mode():
+    """Delay (samples) of the estimate behind a slow sine, by least squares."""
+    n = 3000
+    t = np.arange(n) * 0.1
+    signal = 0.2 * np.sin(2 * math.pi * t / 20.0)
+    x = signal + np.random.default_rng(4).normal(0.0, 0.05, n)
+    lags = {}
+    for mode in ("predict", "forecast", "blend"):
+        f = ar.ArFilter(window=300, max_order=10, refit_every=10, mode=mode)
+        est = np.array([f.update(v) for v in x])[500:]
+        errs = [np.mean((est - np.roll(signal, d)[500:]) ** 2) for d in range(-3, 8)]
+        lags[mode] = int(np.argmin(errs)) - 3
+    print("lag in samples behind a 20 s sine:", lags)
+    assert lags["forecast"] <= lags["predict"]
+    assert 0 <= lags["forecast"] <= 3 and 0 <= lags["predict"] <= 4
