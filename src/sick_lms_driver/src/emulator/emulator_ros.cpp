@@ -1,0 +1,97 @@
+// ROS side of lms2xx_emulator: params, sim/scan as range source, ~unplug.
+#include "emulator_ros.h"
+
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_msgs/Float64.h>
+
+#include <cmath>
+#include <limits>
+#include <mutex>
+
+namespace sick_lms_driver
+{
+namespace
+{
+
+/// Ranges from the newest sensor_msgs/LaserScan, sampled at the nearest ray.
+class LaserScanSource : public RangeSource
+{
+public:
+  void update(const sensor_msgs::LaserScan::ConstPtr& msg)
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    scan_ = msg;
+  }
+
+  void fill(double angle_min, double increment, std::size_t n, float* ranges) override
+  {
+    sensor_msgs::LaserScan::ConstPtr scan;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      scan = scan_;
+    }
+    for (std::size_t i = 0; i < n; ++i)
+    {
+      ranges[i] = std::numeric_limits<float>::infinity();
+      if (!scan || scan->ranges.empty() || scan->angle_increment == 0.0f)
+        continue;
+      const double a = angle_min + static_cast<double>(i) * increment;
+      const long j = std::lround((a - scan->angle_min) / scan->angle_increment);
+      if (j < 0 || j >= static_cast<long>(scan->ranges.size()))
+        continue;
+      const float r = scan->ranges[static_cast<std::size_t>(j)];
+      ranges[i] = (std::isfinite(r) && r > scan->range_max) ? std::numeric_limits<float>::infinity() : r;
+    }
+  }
+
+private:
+  std::mutex mutex_;
+  sensor_msgs::LaserScan::ConstPtr scan_;
+};
+
+}  // namespace
+
+int runRosEmulator(int argc, char** argv, EmulatorOptions options)
+{
+  ros::init(argc, argv, "lms2xx_emulator");
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  pnh.param("link", options.link, options.link);
+  int baud = static_cast<int>(options.baud);
+  pnh.param("baud", baud, baud);
+  options.baud = static_cast<uint32_t>(baud);
+  pnh.param("type", options.type, options.type);
+  int corrupt = static_cast<int>(options.corrupt_every), garbage = static_cast<int>(options.garbage_every);
+  pnh.param("corrupt_every", corrupt, corrupt);
+  pnh.param("garbage_every", garbage, garbage);
+  pnh.param("drop_bytes", options.drop_bytes, options.drop_bytes);
+  options.corrupt_every = static_cast<uint32_t>(std::max(0, corrupt));
+  options.garbage_every = static_cast<uint32_t>(std::max(0, garbage));
+  if (options.link.empty())
+  {
+    ROS_FATAL("lms2xx_emulator: parameter ~link (path of the pty symlink) is required");
+    return 2;
+  }
+  Lms2xxEmulator emulator(options);
+  auto source = std::make_shared<LaserScanSource>();
+  emulator.setRangeSource(source);
+  std::string error;
+  if (!emulator.start(&error))
+  {
+    ROS_FATAL("lms2xx_emulator: %s", error.c_str());
+    return 1;
+  }
+  ros::Subscriber scan_sub =
+      nh.subscribe<sensor_msgs::LaserScan>("sim/scan", 1, [source](const sensor_msgs::LaserScan::ConstPtr& m) {
+        source->update(m);
+      });
+  ros::Subscriber unplug_sub = pnh.subscribe<std_msgs::Float64>(
+      "unplug", 1, [&emulator](const std_msgs::Float64::ConstPtr& m) { emulator.unplug(m->data); });
+  ROS_INFO("lms2xx_emulator: %s -> %s at %u Bd", options.link.c_str(), emulator.slaveName().c_str(), options.baud);
+  ros::spin();
+  emulator.stop();
+  return 0;
+}
+
+}  // namespace sick_lms_driver

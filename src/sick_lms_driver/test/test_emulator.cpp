@@ -1,0 +1,547 @@
+// Emulator tests over a real pseudo-terminal, with a small host client built
+// on the protocol core.
+#include <gtest/gtest.h>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <functional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sick_lms_driver/commands.h"
+#include "sick_lms_driver/emulator.h"
+#include "sick_lms_driver/replies.h"
+#include "sick_lms_driver/scan_assembler.h"
+#include "sick_lms_driver/telegram.h"
+
+using namespace sick_lms_driver;
+
+namespace
+{
+
+double now()
+{
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+speed_t toSpeed(uint32_t baud)
+{
+  switch (baud)
+  {
+    case 9600: return B9600;
+    case 19200: return B19200;
+    case 38400: return B38400;
+    default: return B500000;
+  }
+}
+
+struct Event
+{
+  DecodeEvent type;
+  std::vector<uint8_t> bytes;
+  double t;
+  TelegramView view() const { return TelegramView(bytes.data(), bytes.size(), true); }
+  uint8_t code() const { return bytes.size() > 4 ? bytes[4] : 0; }
+};
+
+/// Minimal host side: raw termios, whole-frame writes, decoder with ACK tracking.
+class Client
+{
+public:
+  bool open(const std::string& path, uint32_t baud)
+  {
+    fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+    if (fd_ < 0)
+      return false;
+    return setBaud(baud);
+  }
+  ~Client() { close(); }
+  void close()
+  {
+    if (fd_ >= 0)
+      ::close(fd_);
+    fd_ = -1;
+  }
+  bool setBaud(uint32_t baud)
+  {
+    termios t{};
+    if (tcgetattr(fd_, &t) != 0)
+      return false;
+    cfmakeraw(&t);
+    cfsetispeed(&t, toSpeed(baud));
+    cfsetospeed(&t, toSpeed(baud));
+    decoder_.clear();
+    return tcsetattr(fd_, TCSANOW, &t) == 0;
+  }
+  void flushInput()
+  {
+    tcflush(fd_, TCIFLUSH);
+    decoder_.clear();
+  }
+  void send(const Frame& f)
+  {
+    decoder_.setRequestPending(true);
+    ASSERT_EQ(::write(fd_, f.data(), f.size), static_cast<ssize_t>(f.size));
+  }
+  void sendRaw(const std::vector<uint8_t>& b)
+  {
+    decoder_.setRequestPending(true);
+    ASSERT_EQ(::write(fd_, b.data(), b.size()), static_cast<ssize_t>(b.size()));
+  }
+  /// Reads until \p done returns true or \p timeout [s] passes; returns false on read error/hang-up.
+  bool readFor(double timeout, const std::function<bool(const Event&)>& done)
+  {
+    const double end = now() + timeout;
+    uint8_t buf[4096];
+    bool finished = false;
+    while (!finished)
+    {
+      const double left = end - now();
+      if (left <= 0)
+        return true;
+      pollfd p{ fd_, POLLIN, 0 };
+      const int r = ::poll(&p, 1, static_cast<int>(std::ceil(left * 1000)));
+      if (r <= 0)
+        continue;
+      if (p.revents & (POLLHUP | POLLERR))
+        return false;
+      const ssize_t n = ::read(fd_, buf, sizeof(buf));
+      if (n < 0 && errno == EAGAIN)
+        continue;
+      if (n <= 0)
+        return false;
+      const double t = now();
+      decoder_.feedAll(buf, static_cast<std::size_t>(n), [&](DecodeEvent ev, const TelegramView& v) {
+        if (finished)
+          return;
+        Event e{ ev, {}, t };
+        if (ev == DecodeEvent::kTelegram)
+          e.bytes.assign(v.bytes(), v.bytes() + v.size());
+        finished = done(e);
+      });
+    }
+    return true;
+  }
+  /// Sends a request and collects events until a telegram with \p code (or timeout).
+  std::vector<Event> transact(const Frame& f, uint8_t code, double timeout = 1.0)
+  {
+    std::vector<Event> ev;
+    send(f);
+    readFor(timeout, [&](const Event& e) {
+      ev.push_back(e);
+      return e.type == DecodeEvent::kTelegram && e.code() == code;
+    });
+    return ev;
+  }
+  const DecoderStats& stats() const { return decoder_.stats(); }
+  int fd() const { return fd_; }
+
+private:
+  int fd_ = -1;
+  TelegramDecoder decoder_{ DecoderRole::kHost, 0 };
+};
+
+std::string linkPath(const char* name) { return "/tmp/lms2xx_emu_test_" + std::to_string(getpid()) + "_" + name; }
+
+const Event* findTelegram(const std::vector<Event>& ev, uint8_t code)
+{
+  for (const auto& e : ev)
+    if (e.type == DecodeEvent::kTelegram && e.code() == code)
+      return &e;
+  return nullptr;
+}
+
+/// Switch emulator and client to \p baud.
+void switchBaud(Client& c, uint32_t baud)
+{
+  auto ev = c.transact(makeBaudSwitch(baud), kReplySwitchMode);
+  const Event* a0 = findTelegram(ev, kReplySwitchMode);
+  ASSERT_NE(a0, nullptr);
+  ModeSwitchReply r;
+  ASSERT_TRUE(decodeModeSwitch(a0->view(), &r));
+  ASSERT_TRUE(r.ok());
+  std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(c.setBaud(baud));
+}
+
+/// Counts B0h telegrams over \p seconds after the first one; returns the rate [Hz].
+double measureRate(Client& c, double seconds, std::vector<ScanData>* scans = nullptr, uint8_t mode = 0)
+{
+  double first = -1, last = -1;
+  int n = 0;
+  c.readFor(seconds + 1.0, [&](const Event& e) {
+    if (e.type != DecodeEvent::kTelegram || e.code() != kReplyValues)
+      return false;
+    if (scans)
+    {
+      ScanData s;
+      EXPECT_TRUE(decodeScan(e.view(), mode, &s));
+      scans->push_back(s);
+    }
+    if (first < 0)
+      first = e.t;
+    else
+      ++n;
+    last = e.t;
+    return last - first >= seconds;
+  });
+  return (n > 0 && last > first) ? n / (last - first) : 0.0;
+}
+
+class EmulatorTest : public ::testing::Test
+{
+protected:
+  void startEmulator(const char* name, EmulatorOptions o = EmulatorOptions())
+  {
+    o.link = linkPath(name);
+    link_ = o.link;
+    emu_.reset(new Lms2xxEmulator(o));
+    std::string err;
+    ASSERT_TRUE(emu_->start(&err)) << err;
+    ASSERT_TRUE(client_.open(link_, o.baud));
+  }
+  void TearDown() override
+  {
+    client_.close();
+    if (emu_)
+      emu_->stop();
+    EXPECT_NE(::access(link_.c_str(), F_OK), 0) << "link left behind";
+  }
+  std::unique_ptr<Lms2xxEmulator> emu_;
+  Client client_;
+  std::string link_;
+};
+
+}  // namespace
+
+TEST_F(EmulatorTest, HandshakeStatusTypeConfig)
+{
+  startEmulator("handshake");
+  auto ev = client_.transact(makeStatusRequest(), kReplyStatus);
+  ASSERT_GE(ev.size(), 2u);
+  EXPECT_EQ(ev[0].type, DecodeEvent::kAck);
+  const Event* b1 = findTelegram(ev, kReplyStatus);
+  ASSERT_NE(b1, nullptr);
+  StatusReply st;
+  ASSERT_TRUE(decodeStatus(b1->view(), &st));
+  EXPECT_EQ(st.baud, 9600u);
+  EXPECT_EQ(st.scan_angle_deg, 180);
+  EXPECT_EQ(st.resolution_centideg, 50);
+  EXPECT_EQ(st.units, Units::kCm);
+  EXPECT_EQ(st.measuring_mode, 0x00);
+  EXPECT_EQ(st.operating_mode, kModeOnRequest);
+  EXPECT_FALSE(st.permanent_baud);
+  EXPECT_EQ(st.software_version, "V02.10 ");
+  EXPECT_EQ(st.status, 0x10);
+
+  ev = client_.transact(makeTypeRequest(), kReplyType);
+  const Event* ba = findTelegram(ev, kReplyType);
+  ASSERT_NE(ba, nullptr);
+  std::string type;
+  ASSERT_TRUE(decodeTypeString(ba->view(), &type));
+  EXPECT_EQ(type.rfind("LMS291;S05", 0), 0u) << type;
+
+  ev = client_.transact(makeConfigRequest(), kReplyConfig);
+  const Event* f4 = findTelegram(ev, kReplyConfig);
+  ASSERT_NE(f4, nullptr);
+  ConfigBlock cfg;
+  ASSERT_TRUE(decodeConfig(f4->view(), &cfg));
+  EXPECT_EQ(cfg.units(), Units::kCm);
+  EXPECT_EQ(cfg.measuringMode(), 0x00);
+  EXPECT_FALSE(cfg.realTimeIndices());
+
+  ev = client_.transact(makeVariant(180, 100), kReplyVariant);
+  const Event* bb = findTelegram(ev, kReplyVariant);
+  ASSERT_NE(bb, nullptr);
+  VariantReply vr;
+  ASSERT_TRUE(decodeVariant(bb->view(), &vr));
+  EXPECT_TRUE(vr.ok);
+  EXPECT_EQ(vr.resolution_centideg, 100);
+  ev = client_.transact(makeRequestValues(kValuesFullScan), kReplyValues);
+  const Event* b0 = findTelegram(ev, kReplyValues);
+  ASSERT_NE(b0, nullptr);
+  ScanData s;
+  ASSERT_TRUE(decodeScan(b0->view(), 0, &s));
+  EXPECT_EQ(s.size, 181u);
+  EXPECT_EQ(emu_->stats().requests, 5u);
+}
+
+TEST_F(EmulatorTest, NakOnBadCrcSilenceOnWrongAddressIncorrectCommand)
+{
+  startEmulator("nak");
+  Frame f = makeStatusRequest();
+  f.bytes[f.size - 1] ^= 0x01;
+  std::vector<Event> ev;
+  client_.send(f);
+  client_.readFor(0.3, [&](const Event& e) {
+    ev.push_back(e);
+    return false;
+  });
+  ASSERT_EQ(ev.size(), 1u);
+  EXPECT_EQ(ev[0].type, DecodeEvent::kNak);
+
+  ev.clear();
+  client_.send(makeStatusRequest(7));
+  client_.readFor(0.3, [&](const Event& e) {
+    ev.push_back(e);
+    return false;
+  });
+  EXPECT_TRUE(ev.empty());
+
+  const uint8_t bogus[] = { 0x55 };
+  ev = client_.transact(encodeRequest(0, bogus, 1), kReplyIncorrect);
+  ASSERT_FALSE(ev.empty());
+  EXPECT_EQ(ev[0].type, DecodeEvent::kAck);
+  EXPECT_NE(findTelegram(ev, kReplyIncorrect), nullptr);
+  const uint8_t bad_sub[] = { 0x20, 0x99 };
+  ev = client_.transact(encodeRequest(0, bad_sub, 2), kReplyIncorrect);
+  EXPECT_NE(findTelegram(ev, kReplyIncorrect), nullptr);
+  EXPECT_EQ(emu_->stats().naks, 1u);
+  EXPECT_EQ(emu_->stats().incorrect, 2u);
+}
+
+TEST_F(EmulatorTest, BaudChangeAnsweredAtOldRateAndMismatchGarbles)
+{
+  startEmulator("baud");
+  // Host already at the new rate before the answer: the A0h is garbled.
+  {
+    EmulatorOptions o;
+    (void)o;
+  }
+  auto ev = client_.transact(makeBaudSwitch(38400), kReplySwitchMode);
+  ASSERT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
+  EXPECT_EQ(emu_->deviceBaud(), 38400u);
+  // Still at 9600 on the host: nothing decodes.
+  ev = client_.transact(makeStatusRequest(), kReplyStatus, 0.5);
+  EXPECT_EQ(findTelegram(ev, kReplyStatus), nullptr);
+  EXPECT_GT(emu_->stats().mismatched_bytes, 0u);
+  ASSERT_TRUE(client_.setBaud(38400));
+  client_.flushInput();
+  ev = client_.transact(makeStatusRequest(), kReplyStatus);
+  const Event* b1 = findTelegram(ev, kReplyStatus);
+  ASSERT_NE(b1, nullptr);
+  StatusReply st;
+  ASSERT_TRUE(decodeStatus(b1->view(), &st));
+  EXPECT_EQ(st.baud, 38400u);
+  // To 500k and back to 9600.
+  switchBaud(client_, 500000);
+  ev = client_.transact(makeStatusRequest(), kReplyStatus);
+  ASSERT_NE(findTelegram(ev, kReplyStatus), nullptr);
+  switchBaud(client_, 9600);
+  EXPECT_EQ(emu_->deviceBaud(), 9600u);
+}
+
+TEST_F(EmulatorTest, StreamingRateAt38400)
+{
+  startEmulator("rate38400");
+  switchBaud(client_, 38400);
+  auto ev = client_.transact(makeVariant(180, 100), kReplyVariant);
+  ASSERT_NE(findTelegram(ev, kReplyVariant), nullptr);
+  ev = client_.transact(makeStartContinuous(), kReplySwitchMode);
+  ASSERT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
+  std::vector<ScanData> scans;
+  const double rate = measureRate(client_, 2.0, &scans);
+  const double expected = 1.0 / Lms2xxEmulator::streamPeriod(181, 1, 38400);
+  EXPECT_NEAR(expected, 10.32, 0.05);
+  EXPECT_NEAR(rate, expected, 0.1 * expected);
+  ASSERT_FALSE(scans.empty());
+  EXPECT_EQ(scans[0].size, 181u);
+  EXPECT_EQ(scans[0].count_word.units, Units::kCm);
+  // Ranges are the built-in scene's.
+  OrchardScene scene;
+  ScanAssembler a;
+  AssembledScan out;
+  ASSERT_TRUE(a.add(scans.back(), &out));
+  for (std::size_t i = 0; i < out.size; ++i)
+  {
+    const float want = scene.rayCast(out.angle_min + i * out.angle_increment);
+    if (std::isinf(want))
+      EXPECT_TRUE(std::isinf(out.ranges[i])) << i;
+    else
+      EXPECT_NEAR(out.ranges[i], want, 0.006) << i;
+  }
+  ev = client_.transact(makeStopContinuous(), kReplySwitchMode);
+  EXPECT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
+}
+
+TEST_F(EmulatorTest, StreamingRateAt500k)
+{
+  startEmulator("rate500k");
+  switchBaud(client_, 500000);
+  auto ev = client_.transact(makeVariant(180, 100), kReplyVariant);
+  ASSERT_NE(findTelegram(ev, kReplyVariant), nullptr);
+  ev = client_.transact(makeStartContinuous(), kReplySwitchMode);
+  ASSERT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
+  double rate = measureRate(client_, 1.5);
+  double expected = 1.0 / Lms2xxEmulator::streamPeriod(181, 1, 500000);
+  EXPECT_NEAR(expected, 75.08, 0.1);
+  EXPECT_NEAR(rate, expected, 0.1 * expected);
+  // 0.5 deg: 361 values, two rotations per scan.
+  ev = client_.transact(makeVariant(180, 50), kReplyVariant);
+  ASSERT_NE(findTelegram(ev, kReplyVariant), nullptr);
+  ev = client_.transact(makeStartContinuous(), kReplySwitchMode);
+  ASSERT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
+  std::vector<ScanData> scans;
+  rate = measureRate(client_, 1.0, &scans);
+  expected = 1.0 / Lms2xxEmulator::streamPeriod(361, 2, 500000);
+  EXPECT_NEAR(expected, 37.54, 0.1);
+  EXPECT_NEAR(rate, expected, 0.1 * expected);
+  ASSERT_FALSE(scans.empty());
+  EXPECT_EQ(scans[0].size, 361u);
+  EXPECT_EQ(client_.stats().crc_errors, 0u);
+}
+
+TEST_F(EmulatorTest, InterlacedRasterSequence)
+{
+  startEmulator("interlaced");
+  switchBaud(client_, 500000);
+  auto ev = client_.transact(makeStartPartialScans(), kReplySwitchMode);
+  ASSERT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
+  std::vector<ScanData> scans;
+  const double rate = measureRate(client_, 0.5, &scans);
+  EXPECT_NEAR(rate, 75.08, 7.5);
+  ASSERT_GE(scans.size(), 12u);
+  for (std::size_t i = 1; i < scans.size(); ++i)
+  {
+    EXPECT_TRUE(scans[i].count_word.partial);
+    EXPECT_EQ(scans[i].count_word.raster, (scans[i - 1].count_word.raster + 1) % 4) << i;
+    EXPECT_EQ(scans[i].size, scans[i].count_word.raster == 0 ? 181u : 180u);
+  }
+  ScanAssembler a(0.25);
+  AssembledScan out;
+  int complete = 0;
+  for (const auto& s : scans)
+    complete += a.add(s, &out) ? 1 : 0;
+  EXPECT_GE(complete, 2);
+  EXPECT_EQ(out.size, 721u);
+}
+
+TEST_F(EmulatorTest, ConfigWriteNeedsInstallationMode)
+{
+  startEmulator("config");
+  ConfigBlock cfg;
+  auto ev = client_.transact(makeConfigRequest(), kReplyConfig);
+  ASSERT_NE(findTelegram(ev, kReplyConfig), nullptr);
+  ASSERT_TRUE(decodeConfig(findTelegram(ev, kReplyConfig)->view(), &cfg));
+  cfg.setUnits(Units::kMm);
+  cfg.setRealTimeIndices(true);
+  ev = client_.transact(makeConfigWrite(cfg), kReplyWriteConfig);
+  ConfigWriteReply w;
+  ASSERT_NE(findTelegram(ev, kReplyWriteConfig), nullptr);
+  ASSERT_TRUE(decodeConfigWrite(findTelegram(ev, kReplyWriteConfig)->view(), &w));
+  EXPECT_FALSE(w.accepted);
+  EXPECT_EQ(w.config.units(), Units::kCm);
+
+  ev = client_.transact(makeInstallationMode("WRONG_PW"), kReplySwitchMode);
+  ModeSwitchReply m;
+  ASSERT_TRUE(decodeModeSwitch(findTelegram(ev, kReplySwitchMode)->view(), &m));
+  EXPECT_EQ(m.result, 0x01);
+  ev = client_.transact(makeInstallationMode(), kReplySwitchMode);
+  ASSERT_TRUE(decodeModeSwitch(findTelegram(ev, kReplySwitchMode)->view(), &m));
+  EXPECT_TRUE(m.ok());
+  ev = client_.transact(makeConfigWrite(cfg), kReplyWriteConfig);
+  ASSERT_TRUE(decodeConfigWrite(findTelegram(ev, kReplyWriteConfig)->view(), &w));
+  EXPECT_TRUE(w.accepted);
+  EXPECT_EQ(w.config, cfg);
+  ev = client_.transact(makeStopContinuous(), kReplySwitchMode);
+  ev = client_.transact(makeRequestValues(kValuesFullScan), kReplyValues);
+  ScanData s;
+  ASSERT_TRUE(decodeScan(findTelegram(ev, kReplyValues)->view(), 0, &s));
+  EXPECT_EQ(s.count_word.units, Units::kMm);
+  EXPECT_TRUE(s.has_indices);
+}
+
+TEST_F(EmulatorTest, ResetGives91hThen90h)
+{
+  startEmulator("reset");
+  switchBaud(client_, 38400);
+  std::vector<Event> ev;
+  client_.send(makeReset());
+  client_.readFor(0.3, [&](const Event& e) {
+    ev.push_back(e);
+    return e.type == DecodeEvent::kTelegram && e.code() == kReplyResetAck;
+  });
+  ASSERT_NE(findTelegram(ev, kReplyResetAck), nullptr);
+  // The unit comes back at 9600 and says so with 90h.
+  ASSERT_TRUE(client_.setBaud(9600));
+  ev.clear();
+  client_.readFor(2.0, [&](const Event& e) {
+    ev.push_back(e);
+    return e.type == DecodeEvent::kTelegram && e.code() == kReplyPowerOn;
+  });
+  const Event* p = findTelegram(ev, kReplyPowerOn);
+  ASSERT_NE(p, nullptr);
+  std::string type;
+  ASSERT_TRUE(decodeTypeString(p->view(), &type));
+  EXPECT_EQ(type.rfind("LMS291", 0), 0u);
+  EXPECT_EQ(emu_->deviceBaud(), 9600u);
+}
+
+TEST_F(EmulatorTest, FaultInjectionCorruptAndGarbage)
+{
+  EmulatorOptions o;
+  o.corrupt_every = 5;
+  o.garbage_every = 3;
+  o.baud = 500000;
+  startEmulator("faults", o);
+  auto ev = client_.transact(makeVariant(180, 100), kReplyVariant);
+  ASSERT_NE(findTelegram(ev, kReplyVariant), nullptr);
+  ev = client_.transact(makeStartContinuous(), kReplySwitchMode);
+  ASSERT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
+  const double rate = measureRate(client_, 1.0);
+  // 4 of 5 telegrams survive.
+  EXPECT_NEAR(rate, 0.8 * 75.08, 0.15 * 75.08);
+  EXPECT_GT(client_.stats().crc_errors, 5u);
+  EXPECT_GT(client_.stats().bytes_discarded, 0u);
+  EXPECT_GT(emu_->stats().scans_corrupted, 5u);
+  EXPECT_GT(emu_->stats().garbage_bursts, 5u);
+}
+
+TEST_F(EmulatorTest, UnplugClosesAndRelinks)
+{
+  startEmulator("unplug");
+  auto ev = client_.transact(makeStatusRequest(), kReplyStatus);
+  ASSERT_NE(findTelegram(ev, kReplyStatus), nullptr);
+  const std::string before = emu_->slaveName();
+  emu_->unplug(0.4);
+  // The host sees a hang-up or read error, not a silent line.
+  const double t0 = now();
+  const bool ok = client_.readFor(1.0, [](const Event&) { return false; });
+  EXPECT_FALSE(ok);
+  EXPECT_LT(now() - t0, 0.5);
+  client_.close();
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  EXPECT_NE(::access(link_.c_str(), F_OK), 0);  // gone while unplugged
+  // Back after the unplug time.
+  const double deadline = now() + 2.0;
+  bool reopened = false;
+  while (now() < deadline && !(reopened = client_.open(link_, 9600)))
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  ASSERT_TRUE(reopened);
+  ev = client_.transact(makeStatusRequest(), kReplyStatus);
+  EXPECT_NE(findTelegram(ev, kReplyStatus), nullptr);
+  EXPECT_EQ(emu_->stats().unplugs, 1u);
+}
+
+TEST(OrchardSceneTest, RaysHitTrunks)
+{
+  OrchardScene s;
+  // Straight ahead along the lane: nothing within the rows.
+  EXPECT_TRUE(std::isinf(s.rayCast(0.0)));
+  // Towards the first trunk ahead on the left, (0.5, 1.5).
+  const double a = std::atan2(1.5, 0.5);
+  EXPECT_NEAR(s.rayCast(a), std::hypot(0.5, 1.5) - 0.08, 1e-3);
+  EXPECT_NEAR(s.rayCast(-a), std::hypot(0.5, 1.5) - 0.08, 1e-3);
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
