@@ -40,6 +40,29 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 # ---- end of protocol core section ----
 
+# ---- device emulator: ROS-free core library, executable with a thin ROS wrapper ----
+add_library(sick_lms_emulator src/emulator/emulator.cpp src/emulator/orchard_scene.cpp)
+target_include_directories(sick_lms_emulator PUBLIC include)
+target_compile_options(sick_lms_emulator PRIVATE -Wall -Wextra)
+target_link_libraries(sick_lms_emulator sick_lms_protocol Threads::Threads)
+
+add_executable(lms2xx_emulator src/emulator/emulator_main.cpp src/emulator/emulator_ros.cpp)
+target_include_directories(lms2xx_emulator SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(lms2xx_emulator sick_lms_emulator ${catkin_LIBRARIES})
+add_dependencies(lms2xx_emulator ${catkin_EXPORTED_TARGETS})
+
+install(TARGETS sick_lms_emulator lms2xx_emulator
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_emulator test/test_emulator.cpp TIMEOUT 90)
+  target_link_libraries(test_emulator sick_lms_emulator sick_lms_protocol)
+endif()
+# ---- end of device emulator section ----
+
 # ---- driver: serial port, state machine, ROS wrapper, nodelet, node (driver section) ----
 # ROS-free: serial port + LmsDriver state machine on top of the protocol core.
 add_library(sick_lms_driver_core src/serial_port.cpp src/lms_driver.cpp)
