@@ -100,5 +100,22 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest_gtest(test_driver_bad_param test/driver_bad_param.test test/test_driver_bad_param.cpp)
   target_compile_definitions(test_driver_bad_param PRIVATE LMS_DRIVER_NODE="$<TARGET_FILE:lms_driver_node>")
   add_dependencies(test_driver_bad_param lms_driver_node sick_lms_driver_nodelet)
+
+  # LmsDriver (no ROS) against the emulator core.
+  catkin_add_gtest(test_driver_emulator test/test_driver_emulator.cpp TIMEOUT 120)
+  target_link_libraries(test_driver_emulator sick_lms_driver_core sick_lms_emulator)
+
+  # Node and nodelet against lms2xx_emulator on a pty, checked by a gtest client.
+  catkin_add_executable_with_gtest(test_driver_ros_client test/test_driver_ros_client.cpp EXCLUDE_FROM_ALL)
+  target_include_directories(test_driver_ros_client SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_driver_ros_client sick_lms_emulator ${catkin_LIBRARIES})
+  if(TARGET tests)
+    add_dependencies(tests test_driver_ros_client)
+  endif()
+  foreach(t driver_38400_node driver_38400_nodelet driver_500k_node driver_500k_nodelet
+            driver_fault_crc driver_fault_unplug driver_fault_garbage)
+    add_rostest(test/${t}.test
+      DEPENDENCIES test_driver_ros_client lms_driver_node sick_lms_driver_nodelet lms2xx_emulator)
+  endforeach()
 endif()
 # ---- end of driver section ----

@@ -98,9 +98,11 @@ int LmsDriver::valuesPerScan(int angle, double resolution)
 
 bool LmsDriver::usesInterlaced(int angle, double resolution)
 {
-  // 180 deg at 0.25 deg does not exist as a complete scan (721 values > one telegram);
-  // at 0.5 deg interlacing keeps every telegram a single rotation, 1 deg apart.
-  return angle == 180 && rotationsPerScan(resolution) > 1;
+  // 180 deg at 0.25 deg does not exist as a complete scan (721 values > one telegram), so it
+  // is merged from the four interlaced rotations. 180 deg at 0.5 deg is a complete scan:
+  // interlaced output cycles through all four rasters, so merging the 0.00 and 0.50 rasters
+  // would give one scan per four rotations instead of the device's one per two.
+  return angle == 180 && rotationsPerScan(resolution) == 4;
 }
 
 int LmsDriver::frameBytes(int angle, double resolution)

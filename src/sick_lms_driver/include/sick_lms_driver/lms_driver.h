@@ -100,7 +100,7 @@ struct LmsDriverStatus
  * each, 20h 25h then a 31h probe) -> 20h 4xh switch (A0h at the old rate) ->
  * 3Ah type, 31h status -> 3Bh variant only if it differs -> 74h config, and
  * 77h (installation mode first) only if the units differ -> 20h 24h, or 20h
- * 2Ah for interlaced 0.5/0.25 deg at 180 deg -> stream. On EIO/EOF, a hang-up
+ * 2Ah (interlaced rotations merged) for 0.25 deg at 180 deg -> stream. On EIO/EOF, a hang-up
  * or a stalled stream it closes, backs off and starts over. 66h is never sent.
  */
 class LmsDriver
@@ -148,7 +148,8 @@ public:
   /// Mirror rotations per complete scan: 1, 2 or 4 for 1, 0.5, 0.25 deg.
   static int rotationsPerScan(double resolution);
 
-  /// True if the driver streams interlaced partial scans (20h 2Ah) for this config.
+  /// True if the driver streams interlaced partial scans (20h 2Ah) for this config
+  /// (180 deg at 0.25 deg only; everything else is a complete scan, 20h 24h).
   static bool usesInterlaced(int angle, double resolution);
 
   /// Bytes on the wire per B0h telegram of this config (2N + 10).

@@ -1,0 +1,401 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * LmsDriver (no ROS) against the emulator core on a pty: baud detection and switch,
+ * ranges of the built-in scene, rates, units write, faults, unplug/replug, shutdown.
+ */
+#include "sick_lms_driver/emulator.h"
+#include "sick_lms_driver/lms_driver.h"
+
+#include <gtest/gtest.h>
+
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+using namespace sick_lms_driver;
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0)
+{
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string linkPath(const char* tag)
+{
+  return "/tmp/sick_lms_test_" + std::to_string(getpid()) + "_" + tag;
+}
+
+/// Collects scans from the driver thread.
+struct Sink
+{
+  std::mutex m;
+  std::vector<LmsScan> scans;
+  std::vector<Clock::time_point> times;
+  void operator()(const LmsScan& s)
+  {
+    std::lock_guard<std::mutex> l(m);
+    scans.push_back(s);
+    times.push_back(Clock::now());
+  }
+  std::size_t count()
+  {
+    std::lock_guard<std::mutex> l(m);
+    return scans.size();
+  }
+  LmsScan last()
+  {
+    std::lock_guard<std::mutex> l(m);
+    return scans.back();
+  }
+  /// Scans received in [t0, t1].
+  std::size_t countBetween(Clock::time_point t0, Clock::time_point t1)
+  {
+    std::lock_guard<std::mutex> l(m);
+    std::size_t n = 0;
+    for (auto t : times)
+      n += (t >= t0 && t <= t1) ? 1 : 0;
+    return n;
+  }
+};
+
+bool waitFor(const std::function<bool()>& cond, double timeout_s)
+{
+  auto t0 = Clock::now();
+  while (since(t0) < timeout_s)
+  {
+    if (cond())
+      return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return cond();
+}
+
+class DriverEmulatorTest : public ::testing::Test
+{
+protected:
+  void startEmulator(EmulatorOptions opt)
+  {
+    opt.link = link_;
+    emu_.reset(new Lms2xxEmulator(opt));
+    std::string err;
+    ASSERT_TRUE(emu_->start(&err)) << err;
+  }
+  void startDriver(LmsDriverConfig cfg)
+  {
+    cfg.port = link_;
+    driver_.reset(new LmsDriver(cfg, [this](const LmsScan& s) { sink_(s); }));
+    driver_->start();
+  }
+  void TearDown() override
+  {
+    if (driver_)
+      driver_->stop();
+    if (emu_)
+      emu_->stop();
+  }
+  /// Ranges of the built-in scene at the scan's angles, quantised like the device.
+  void expectSceneRanges(const LmsScan& s, double metres_per_count)
+  {
+    OrchardScene scene;
+    std::size_t finite = 0;
+    for (std::size_t i = 0; i < s.ranges.size(); ++i)
+    {
+      const double a = s.angle_min + i * s.angle_increment;
+      const float want = scene.rayCast(a);
+      const float got = s.ranges[i];
+      if (!std::isfinite(want) || want >= LmsDriver::rangeMax(metres_per_count > 0.005 ? Units::kCm : Units::kMm))
+      {
+        EXPECT_TRUE(std::isinf(got) && got > 0) << "beam " << i << " at " << a << " rad: " << got;
+        continue;
+      }
+      ++finite;
+      EXPECT_NEAR(got, want, metres_per_count * 1.01) << "beam " << i << " at " << a << " rad";
+    }
+    EXPECT_GT(finite, s.ranges.size() / 6) << "the scene should return the trunks";
+  }
+
+  std::string link_ = linkPath("drv");
+  std::unique_ptr<Lms2xxEmulator> emu_;
+  std::unique_ptr<LmsDriver> driver_;
+  Sink sink_;
+};
+
+TEST_F(DriverEmulatorTest, DetectsBaudSwitchesTo38400AndStreamsTheScene)
+{
+  EmulatorOptions opt;  // powered-on unit at 9600 Bd
+  startEmulator(opt);
+  LmsDriverConfig cfg;
+  cfg.baud = 38400;
+  auto t0 = Clock::now();
+  startDriver(cfg);
+  ASSERT_TRUE(waitFor([&] { return sink_.count() >= 3; }, 5.0)) << driver_->status().last_error;
+  const double startup = since(t0);
+  EXPECT_LT(startup, 3.0);
+  EXPECT_EQ(emu_->deviceBaud(), 38400u);
+
+  LmsScan s = sink_.last();
+  ASSERT_EQ(s.ranges.size(), 181u);
+  EXPECT_NEAR(s.angle_min, -M_PI / 2, 1e-6);
+  EXPECT_NEAR(s.angle_increment, M_PI / 180.0, 1e-6);
+  EXPECT_NEAR(s.scan_time, 0.01332, 1e-9);
+  EXPECT_NEAR(s.time_increment, 0.01332 / 360.0, 1e-12);
+  EXPECT_NEAR(s.range_max, 81.82, 0.01);
+  expectSceneRanges(s, 0.01);
+
+  LmsDriverStatus st = driver_->status();
+  EXPECT_EQ(st.state, DriverState::kStreaming);
+  EXPECT_EQ(st.baud, 38400);
+  EXPECT_EQ(st.type.rfind("LMS291", 0), 0u) << st.type;
+  EXPECT_EQ(st.angle, 180);
+  EXPECT_DOUBLE_EQ(st.resolution, 1.0);
+  EXPECT_EQ(st.units, Units::kCm);
+  EXPECT_TRUE(st.status_valid);
+  EXPECT_EQ(st.device_status, 0x10);
+  EXPECT_EQ(st.crc_errors, 0u);
+  EXPECT_EQ(st.reconnects, 0u);
+
+  // Rate over two seconds: whole scans only, bounded by the 38400 Bd line.
+  auto a = Clock::now();
+  std::this_thread::sleep_for(std::chrono::seconds(2));
+  const double rate = sink_.countBetween(a, Clock::now()) / 2.0;
+  const double bound = LmsDriver::expectedRate(180, 1.0, 38400);
+  EXPECT_NEAR(bound, 10.32, 0.05);
+  EXPECT_LE(rate, bound * 1.05);
+  EXPECT_GE(rate, bound * 0.75);
+  std::printf("[ rate     ] 38400 Bd 180/1: %.2f Hz (link bound %.2f Hz), first scan after %.2f s\n", rate, bound,
+              startup);
+}
+
+TEST_F(DriverEmulatorTest, StreamsAt500kAtTheNativeRate)
+{
+  EmulatorOptions opt;
+  startEmulator(opt);
+  LmsDriverConfig cfg;
+  cfg.baud = 500000;
+  startDriver(cfg);
+  ASSERT_TRUE(waitFor([&] { return sink_.count() >= 5; }, 5.0)) << driver_->status().last_error;
+  auto a = Clock::now();
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const double rate = static_cast<double>(sink_.countBetween(a, Clock::now()));
+  EXPECT_NEAR(LmsDriver::expectedRate(180, 1.0, 500000), 75.08, 0.05);
+  EXPECT_GT(rate, 65.0);
+  EXPECT_LT(rate, 80.0);
+  std::printf("[ rate     ] 500000 Bd 180/1: %.1f Hz\n", rate);
+  expectSceneRanges(sink_.last(), 0.01);
+  EXPECT_EQ(driver_->status().baud, 500000);
+}
+
+TEST_F(DriverEmulatorTest, WritesMillimetreUnitsAndSetsThe100DegreeVariant)
+{
+  EmulatorOptions opt;
+  startEmulator(opt);
+  LmsDriverConfig cfg;
+  cfg.baud = 500000;
+  cfg.angle = 100;
+  cfg.resolution = 0.5;
+  cfg.units = Units::kMm;
+  startDriver(cfg);
+  ASSERT_TRUE(waitFor([&] { return sink_.count() >= 3; }, 8.0)) << driver_->status().last_error;
+  LmsScan s = sink_.last();
+  ASSERT_EQ(s.ranges.size(), 201u);
+  EXPECT_NEAR(s.angle_min, -50.0 * M_PI / 180.0, 1e-6);
+  EXPECT_NEAR(s.angle_increment, 0.5 * M_PI / 180.0, 1e-6);
+  EXPECT_NEAR(s.scan_time, 2 * 0.01332, 1e-9);
+  EXPECT_EQ(s.time_increment, 0.0);
+  EXPECT_NEAR(s.range_max, 8.182, 0.001);
+  expectSceneRanges(s, 0.001);
+  LmsDriverStatus st = driver_->status();
+  EXPECT_EQ(st.units, Units::kMm);
+  EXPECT_EQ(st.angle, 100);
+  EXPECT_DOUBLE_EQ(st.resolution, 0.5);
+}
+
+TEST_F(DriverEmulatorTest, HalfDegreeFullScansAndQuarterDegreeInterlacedScans)
+{
+  EmulatorOptions opt;
+  startEmulator(opt);
+  for (double res : { 0.5, 0.25 })
+  {
+    LmsDriverConfig cfg;
+    cfg.baud = 500000;
+    cfg.resolution = res;
+    sink_.scans.clear();
+    sink_.times.clear();
+    driver_.reset();
+    startDriver(cfg);
+    ASSERT_TRUE(waitFor([&] { return sink_.count() >= 3; }, 6.0)) << res << ": " << driver_->status().last_error;
+    auto a = Clock::now();
+    std::this_thread::sleep_for(std::chrono::seconds(1));
+    const double rate = static_cast<double>(sink_.countBetween(a, Clock::now()));
+    LmsScan s = sink_.last();
+    const int rotations = res == 0.5 ? 2 : 4;
+    ASSERT_EQ(s.ranges.size(), static_cast<std::size_t>(180 / res + 1));
+    EXPECT_NEAR(s.angle_min, -M_PI / 2, 1e-6);
+    EXPECT_NEAR(s.angle_increment, res * M_PI / 180.0, 1e-6);
+    EXPECT_NEAR(s.scan_time, rotations * 0.01332, 1e-9);
+    EXPECT_EQ(s.time_increment, 0.0);
+    expectSceneRanges(s, 0.01);
+    EXPECT_GT(rate, 75.08 / rotations * 0.8) << res;
+    EXPECT_LT(rate, 75.08 / rotations * 1.1) << res;
+    EXPECT_EQ(LmsDriver::usesInterlaced(180, res), res == 0.25);
+    std::printf("[ rate     ] 500000 Bd 180/%.2f: %.1f Hz\n", res, rate);
+    driver_->stop();
+  }
+}
+
+TEST_F(DriverEmulatorTest, CorruptCrcsAreCountedAndTheStreamHolds)
+{
+  EmulatorOptions opt;
+  opt.corrupt_every = 4;
+  startEmulator(opt);
+  LmsDriverConfig cfg;
+  cfg.baud = 500000;
+  startDriver(cfg);
+  ASSERT_TRUE(waitFor([&] { return sink_.count() >= 5; }, 5.0)) << driver_->status().last_error;
+  auto a = Clock::now();
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  const double rate = static_cast<double>(sink_.countBetween(a, Clock::now()));
+  LmsDriverStatus st = driver_->status();
+  EXPECT_GT(st.crc_errors, 10u);
+  EXPECT_EQ(st.reconnects, 0u);
+  EXPECT_GT(rate, 75.0 * 0.75 * 0.8);  // every 4th scan lost
+  EXPECT_EQ(st.state, DriverState::kStreaming);
+}
+
+TEST_F(DriverEmulatorTest, GarbageIsSkippedWithoutLosingTheStream)
+{
+  EmulatorOptions opt;
+  opt.garbage_every = 3;
+  opt.seed = 42;
+  startEmulator(opt);
+  LmsDriverConfig cfg;
+  cfg.baud = 500000;
+  startDriver(cfg);
+  ASSERT_TRUE(waitFor([&] { return sink_.count() >= 20; }, 6.0)) << driver_->status().last_error;
+  LmsDriverStatus st = driver_->status();
+  EXPECT_GT(st.bytes_discarded, 0u);
+  EXPECT_EQ(st.state, DriverState::kStreaming);
+  expectSceneRanges(sink_.last(), 0.01);
+}
+
+TEST_F(DriverEmulatorTest, ReconnectsWithinTwoSecondsOfReplug)
+{
+  EmulatorOptions opt;
+  startEmulator(opt);
+  LmsDriverConfig cfg;
+  cfg.baud = 38400;
+  startDriver(cfg);
+  ASSERT_TRUE(waitFor([&] { return sink_.count() >= 3; }, 5.0)) << driver_->status().last_error;
+  const double unplug_s = 1.0;
+  emu_->unplug(unplug_s);
+  const auto unplugged = Clock::now();
+  ASSERT_TRUE(waitFor([&] { return driver_->status().state != DriverState::kStreaming; }, 1.0))
+      << "the loss went unnoticed";
+  const double noticed = since(unplugged);
+  const std::size_t before = sink_.count();
+  const auto replugged = unplugged + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(unplug_s));
+  ASSERT_TRUE(waitFor([&] { return sink_.count() > before; }, unplug_s + 3.0)) << driver_->status().last_error;
+  const double back = std::chrono::duration<double>(Clock::now() - replugged).count();
+  EXPECT_LT(back, 2.0);
+  LmsDriverStatus st = driver_->status();
+  EXPECT_EQ(st.reconnects, 1u);
+  EXPECT_GE(st.connection_losses, 1u);
+  EXPECT_EQ(st.state, DriverState::kStreaming);
+  std::printf("[ reconnect] loss noticed after %.3f s; scans again %.3f s after replug\n", noticed, back);
+}
+
+TEST_F(DriverEmulatorTest, StopIsPromptInEveryState)
+{
+  // No device at all: stop while the driver backs off and retries.
+  LmsDriverConfig cfg;
+  cfg.baud = 38400;
+  startDriver(cfg);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_EQ(driver_->status().state == DriverState::kStreaming, false);
+  auto t0 = Clock::now();
+  driver_->stop();
+  EXPECT_LT(since(t0), 0.5);
+
+  // While streaming.
+  EmulatorOptions opt;
+  startEmulator(opt);
+  driver_.reset();
+  startDriver(cfg);
+  ASSERT_TRUE(waitFor([&] { return sink_.count() >= 2; }, 5.0));
+  t0 = Clock::now();
+  driver_->stop();
+  EXPECT_LT(since(t0), 0.5);
+  EXPECT_EQ(driver_->status().state, DriverState::kStopped);
+
+  // During baud detection (device at a rate the driver tries last).
+  emu_->stop();
+  opt.baud = 500000;
+  startEmulator(opt);
+  driver_.reset();
+  startDriver(cfg);
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  t0 = Clock::now();
+  driver_->stop();
+  EXPECT_LT(since(t0), 0.5);
+}
+
+TEST_F(DriverEmulatorTest, FindsADeviceLeftAt500k)
+{
+  EmulatorOptions opt;
+  opt.baud = 500000;  // a unit left at 500 kBd by an earlier session
+  startEmulator(opt);
+  LmsDriverConfig cfg;
+  cfg.baud = 38400;
+  startDriver(cfg);
+  ASSERT_TRUE(waitFor([&] { return sink_.count() >= 2; }, 6.0)) << driver_->status().last_error;
+  EXPECT_EQ(emu_->deviceBaud(), 38400u);
+  EXPECT_EQ(driver_->status().baud, 38400);
+}
+
+TEST(LmsDriverStatic, RatesAndValidation)
+{
+  EXPECT_EQ(LmsDriver::frameBytes(180, 1.0), 372);
+  EXPECT_EQ(LmsDriver::frameBytes(100, 0.25), 812);
+  EXPECT_NEAR(LmsDriver::expectedRate(180, 1.0, 38400), 10.32, 0.01);
+  EXPECT_NEAR(LmsDriver::expectedRate(180, 1.0, 500000), 75.08, 0.01);
+  EXPECT_NEAR(LmsDriver::expectedRate(180, 1.0, 9600), 2.58, 0.01);
+  EXPECT_NEAR(LmsDriver::expectedRate(100, 0.25, 500000), 18.77, 0.01);
+  EXPECT_NEAR(LmsDriver::expectedRate(180, 0.5, 500000), 37.54, 0.01);
+  EXPECT_TRUE(LmsDriver::usesInterlaced(180, 0.25));
+  EXPECT_FALSE(LmsDriver::usesInterlaced(180, 0.5));
+  EXPECT_EQ(LmsDriver::frameBytes(180, 0.5), 732);
+  EXPECT_NEAR(LmsDriver::expectedRate(180, 0.5, 38400), 5.25, 0.01);
+  EXPECT_NEAR(LmsDriver::expectedRate(180, 0.25, 500000), 18.77, 0.01);
+  EXPECT_FALSE(LmsDriver::usesInterlaced(100, 0.5));
+  LmsDriverConfig c;
+  EXPECT_EQ(LmsDriver::validate(c), "");
+  c.baud = 57600;
+  EXPECT_EQ(LmsDriver::validate(c).rfind("baud:", 0), 0u);
+  c = LmsDriverConfig();
+  c.angle = 90;
+  EXPECT_EQ(LmsDriver::validate(c).rfind("angle:", 0), 0u);
+  c = LmsDriverConfig();
+  c.resolution = 0.3;
+  EXPECT_EQ(LmsDriver::validate(c).rfind("resolution:", 0), 0u);
+  c = LmsDriverConfig();
+  c.address = 200;
+  EXPECT_EQ(LmsDriver::validate(c).rfind("address:", 0), 0u);
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
