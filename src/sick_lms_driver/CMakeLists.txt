@@ -63,6 +63,13 @@ if(CATKIN_ENABLE_TESTING)
 endif()
 # ---- end of device emulator section ----
 
+# ---- decode benchmark (bench/run_bench) ----
+add_executable(lms_decode_bench bench/decode_bench.cpp)
+target_link_libraries(lms_decode_bench sick_lms_protocol)
+install(TARGETS lms_decode_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS bench/run_bench fuzz/run.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
+# ---- end of decode benchmark section ----
+
 # ---- driver: serial port, state machine, ROS wrapper, nodelet, node (driver section) ----
 # ROS-free: serial port + LmsDriver state machine on top of the protocol core.
 add_library(sick_lms_driver_core src/serial_port.cpp src/lms_driver.cpp)
