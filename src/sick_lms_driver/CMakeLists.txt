@@ -51,7 +51,7 @@ target_include_directories(lms2xx_emulator SYSTEM PRIVATE ${catkin_INCLUDE_DIRS}
 target_link_libraries(lms2xx_emulator sick_lms_emulator ${catkin_LIBRARIES})
 add_dependencies(lms2xx_emulator ${catkin_EXPORTED_TARGETS})
 
-install(TARGETS sick_lms_emulator lms2xx_emulator
+install(TARGETS lms2xx_emulator sick_lms_emulator
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -67,7 +67,7 @@ endif()
 add_executable(lms_decode_bench bench/decode_bench.cpp)
 target_link_libraries(lms_decode_bench sick_lms_protocol)
 install(TARGETS lms_decode_bench RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(PROGRAMS bench/run_bench fuzz/run.sh DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
+install(PROGRAMS bench/run_bench fuzz/run.sh DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 # ---- end of decode benchmark section ----
 
 # ---- driver: serial port, state machine, ROS wrapper, nodelet, node (driver section) ----
