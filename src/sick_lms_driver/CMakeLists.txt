@@ -72,24 +72,24 @@ install(PROGRAMS bench/run_bench fuzz/run.sh DESTINATION ${CATKIN_PACKAGE_BIN_DE
 
 # ---- driver: serial port, state machine, ROS wrapper, nodelet, node (driver section) ----
 # ROS-free: serial port + LmsDriver state machine on top of the protocol core.
-add_library(sick_lms_driver_core src/serial_port.cpp src/lms_driver.cpp)
-target_include_directories(sick_lms_driver_core PUBLIC include)
-target_compile_features(sick_lms_driver_core PUBLIC cxx_std_17)
-target_compile_options(sick_lms_driver_core PRIVATE -Wall -Wextra)
-target_link_libraries(sick_lms_driver_core sick_lms_protocol Threads::Threads)
+add_library(${PROJECT_NAME}_core src/lms_driver.cpp src/serial_port.cpp)
+target_include_directories(${PROJECT_NAME}_core PUBLIC include)
+target_compile_features(${PROJECT_NAME}_core PUBLIC cxx_std_17)
+target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
+target_link_libraries(${PROJECT_NAME}_core sick_lms_protocol Threads::Threads)
 
 # ROS wrapper, nodelet plugin and the node that loads it.
-add_library(sick_lms_driver_nodelet src/ros/lms_driver_ros.cpp src/ros/lms_driver_nodelet.cpp)
-target_include_directories(sick_lms_driver_nodelet SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_compile_options(sick_lms_driver_nodelet PRIVATE -Wall -Wextra)
-target_link_libraries(sick_lms_driver_nodelet sick_lms_driver_core ${catkin_LIBRARIES})
-add_dependencies(sick_lms_driver_nodelet ${catkin_EXPORTED_TARGETS})
+add_library(${PROJECT_NAME}_nodelet src/ros/lms_driver_nodelet.cpp src/ros/lms_driver_ros.cpp)
+target_include_directories(${PROJECT_NAME}_nodelet SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_compile_options(${PROJECT_NAME}_nodelet PRIVATE -Wall -Wextra)
+target_link_libraries(${PROJECT_NAME}_nodelet ${PROJECT_NAME}_core ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
 
 add_executable(lms_driver_node src/ros/lms_driver_node.cpp)
 target_include_directories(lms_driver_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(lms_driver_node ${catkin_LIBRARIES})
 
-install(TARGETS sick_lms_driver_core sick_lms_driver_nodelet lms_driver_node
+install(TARGETS lms_driver_node ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -99,18 +99,18 @@ install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_serial_port test/test_serial_port.cpp)
-  target_link_libraries(test_serial_port sick_lms_driver_core util)
+  target_link_libraries(test_serial_port ${PROJECT_NAME}_core util)
 
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch)
   add_rostest_gtest(test_driver_bad_param test/driver_bad_param.test test/test_driver_bad_param.cpp)
   target_compile_definitions(test_driver_bad_param PRIVATE LMS_DRIVER_NODE="$<TARGET_FILE:lms_driver_node>")
-  add_dependencies(test_driver_bad_param lms_driver_node sick_lms_driver_nodelet)
+  add_dependencies(test_driver_bad_param lms_driver_node ${PROJECT_NAME}_nodelet)
 
   # LmsDriver (no ROS) against the emulator core.
   catkin_add_gtest(test_driver_emulator test/test_driver_emulator.cpp TIMEOUT 120)
-  target_link_libraries(test_driver_emulator sick_lms_driver_core sick_lms_emulator)
+  target_link_libraries(test_driver_emulator ${PROJECT_NAME}_core sick_lms_emulator)
 
   # Node and nodelet against lms2xx_emulator on a pty, checked by a gtest client.
   catkin_add_executable_with_gtest(test_driver_ros_client test/test_driver_ros_client.cpp EXCLUDE_FROM_ALL)
@@ -122,7 +122,7 @@ if(CATKIN_ENABLE_TESTING)
   foreach(t driver_38400_node driver_38400_nodelet driver_500k_node driver_500k_nodelet
             driver_fault_crc driver_fault_unplug driver_fault_garbage)
     add_rostest(test/${t}.test
-      DEPENDENCIES test_driver_ros_client lms_driver_node sick_lms_driver_nodelet lms2xx_emulator)
+      DEPENDENCIES test_driver_ros_client lms_driver_node ${PROJECT_NAME}_nodelet lms2xx_emulator)
   endforeach()
 endif()
 # ---- end of driver section ----

@@ -170,7 +170,9 @@ void LmsDriverRos::diagnosticsTimer(const ros::TimerEvent&)
   const LmsDriverStatus s = driver_->status();
   if (!s.type.empty())
   {
-    const std::string id = "SICK " + s.type + " on " + config_.port;
+    // The type string is padded with a trailing space on the wire.
+    const std::string type = s.type.substr(0, s.type.find_last_not_of(' ') + 1);
+    const std::string id = "SICK " + type + " on " + config_.port;
     if (id != hardware_id_)
     {
       hardware_id_ = id;
