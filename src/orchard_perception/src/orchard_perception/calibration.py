@@ -279,25 +279,27 @@ def _least_median_offsets(psi, f, max_condition, max_pairs=2000):
 
     A robust start for the rejection loop: a least-squares start is dragged by
     the outliers it is meant to find. All pairs are tried up to max_pairs, a
-    seeded random sample of them beyond.
+    seeded random sample of them beyond. None if no pair is well conditioned.
     """
     n = len(psi)
-    pairs = [(i, j) for i in range(n) for j in range(i + 1, n)]
-    if len(pairs) > max_pairs:
-        rng = np.random.default_rng(0)
-        pairs = [pairs[k] for k in rng.choice(len(pairs), size=max_pairs, replace=False)]
+    i, j = np.triu_indices(n, k=1)
+    if len(i) > max_pairs:
+        pick = np.random.default_rng(0).choice(len(i), size=max_pairs, replace=False)
+        i, j = i[pick], j[pick]
     c, s = np.cos(psi), np.sin(psi)
-    best, best_cost = None, math.inf
-    for i, j in pairs:
-        m = np.array([[c[i], s[i]], [c[j], s[j]]])
-        # An exact pair fit is only as good as the pair's conditioning.
-        if abs(np.linalg.det(m)) < 1e-9 or np.linalg.cond(m) ** 2 > max_condition:
-            continue
-        a, b = np.linalg.solve(m, -np.array([f[i], f[j]]))
-        cost = float(np.median((f + a * c + b * s) ** 2))
-        if cost < best_cost:
-            best, best_cost = (a, b), cost
-    return best
+    # Rows (c, s) are unit vectors: the pair matrix has condition number^2
+    # (1 + |cos g|) / (1 - |cos g|), g the angle between the two headings.
+    cos_g = np.abs(c[i] * c[j] + s[i] * s[j])
+    ok = (1.0 + cos_g) <= max_condition * (1.0 - cos_g)
+    i, j = i[ok], j[ok]
+    if len(i) == 0:
+        return None
+    det = c[i] * s[j] - s[i] * c[j]
+    a = (s[i] * f[j] - f[i] * s[j]) / det
+    b = (f[i] * c[j] - c[i] * f[j]) / det
+    res = f[None, :] + a[:, None] * c[None, :] + b[:, None] * s[None, :]
+    best = int(np.argmin(np.median(res ** 2, axis=1)))
+    return a[best], b[best]
 
 
 def _initial_inliers(psi, f, delta_u, reject_sigma, max_condition):
