@@ -15,38 +15,52 @@ def cast(ox, oy, oyaw, angles, circles, max_range):
     """First intersection of each beam with the circles.
 
     @param ox, oy: scanner origin (m, map). @param oyaw: scanner heading (rad).
-    @param angles: (B,) beam angles in the scanner frame (rad).
+    @param angles: (B,) beam angles in the scanner frame (rad), evenly spaced
+        and increasing.
     @param circles: (N, 3) x, y, radius (m, map).
     @param max_range: beyond this (m) a beam has no return.
     @return: (B,) ranges (m); +inf where nothing is hit within max_range.
         A beam starting inside a circle returns 0.
     """
     ranges = np.full(angles.shape, np.inf)
-    if len(circles) == 0:
+    if len(circles) == 0 or len(angles) == 0:
         return ranges
     fx = circles[:, 0] - ox
     fy = circles[:, 1] - oy
     r = circles[:, 2]
-    # Only circles that can be hit within range matter.
     dist2 = fx * fx + fy * fy
-    near = dist2 <= (max_range + r) ** 2
-    fx, fy, r, dist2 = fx[near], fy[near], r[near], dist2[near]
+    dist = np.sqrt(dist2)
+    inside = dist <= r
+    # Each circle subtends bearings centre +- asin(r / d): only the beams in
+    # that interval are tested, which keeps the work proportional to the hits.
+    keep = (dist - r <= max_range) & (r > 0.0) | inside
+    fx, fy, r, dist2, dist, inside = (a[keep] for a in (fx, fy, r, dist2, dist, inside))
     if len(r) == 0:
         return ranges
-    a = angles + oyaw
-    dx = np.cos(a)[:, None]
-    dy = np.sin(a)[:, None]
-    tca = dx * fx[None, :] + dy * fy[None, :]              # (B, N)
-    d2 = dist2[None, :] - tca * tca
-    disc = (r * r)[None, :] - d2
+    bearing = np.arctan2(fy, fx) - oyaw
+    bearing = (bearing + np.pi) % (2.0 * np.pi) - np.pi
+    half = np.where(inside, np.pi, np.arcsin(np.minimum(1.0, r / np.maximum(dist, 1e-12))))
+    a0, step, nb = angles[0], (angles[-1] - angles[0]) / max(1, len(angles) - 1), len(angles)
+    if nb == 1:
+        step = 1.0
+    lo = np.maximum(0, np.ceil((bearing - half - a0) / step - 1e-9)).astype(np.int64)
+    hi = np.minimum(nb - 1, np.floor((bearing + half - a0) / step + 1e-9)).astype(np.int64)
+    count = np.maximum(0, hi - lo + 1)
+    if count.sum() == 0:
+        return ranges
+    idx_c = np.repeat(np.arange(len(r)), count)
+    starts = np.repeat(lo - np.concatenate(([0], np.cumsum(count)[:-1])), count)
+    beam = starts + np.arange(len(idx_c))
+    a = angles[beam] + oyaw
+    dx, dy = np.cos(a), np.sin(a)
+    cx, cy, cr = fx[idx_c], fy[idx_c], r[idx_c]
+    tca = dx * cx + dy * cy
+    disc = cr * cr - (dist2[idx_c] - tca * tca)
     hit = disc >= 0.0
-    root = np.sqrt(np.where(hit, disc, 0.0))
-    t = tca - root
-    inside = (dist2 <= r * r)[None, :]
-    t = np.where(inside & hit, 0.0, t)
+    t = tca - np.sqrt(np.where(hit, disc, 0.0))
+    t = np.where(inside[idx_c], 0.0, t)
     valid = hit & (t >= 0.0)
-    t = np.where(valid, t, np.inf)
-    ranges = t.min(axis=1)
+    np.minimum.at(ranges, beam[valid], t[valid])
     ranges[ranges > max_range] = np.inf
     return ranges
 

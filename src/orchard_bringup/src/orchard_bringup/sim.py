@@ -52,6 +52,9 @@ class Simulator:
         self.mount = mount
         self.scene = build_scene(world)
         self.lane = Lane(world)
+        self.lane_bounds = tuple(sorted(self.lane.row_n))
+        c = tractor_cfg
+        self.reach = math.hypot(max(c.front, c.rear), c.half_width) + 1.0
         x, y, yaw_deg = world.start_pose
         self.tractor = Bicycle(tractor_cfg, x, y, math.radians(yaw_deg))
         self.angles = raycast.beam_angles(world.scanner.resolution_deg)
@@ -83,14 +86,21 @@ class Simulator:
     def _referee(self):
         tr = self.tractor
         solid = self.scene.solid_circles(self.t)
-        if footprint_hits(self.cfg, tr.x, tr.y, tr.yaw, solid).any():
+        # Only circles within reach of the footprint need the exact test.
+        near = solid[(np.abs(solid[:, 0] - tr.x) < self.reach)
+                     & (np.abs(solid[:, 1] - tr.y) < self.reach)]
+        if len(near) and footprint_hits(self.cfg, tr.x, tr.y, tr.yaw, near).any():
             self.collision = True
+        lane = self.lane
         if len(self.world.rows) >= 2:
-            _, n = self.lane.to_lane(*tr.footprint().T)
-            lo, hi = sorted(self.lane.row_n)
-            if n.min() <= lo or n.max() >= hi:
-                self.left_lane = True
-        _, _, s = self.lane.truth(tr.x, tr.y, tr.yaw)
+            ox, oy = lane.origin
+            nx, ny = lane.nrm
+            lo, hi = self.lane_bounds
+            for cx, cy in tr.footprint():
+                n = (cx - ox) * nx + (cy - oy) * ny
+                if n <= lo or n >= hi:
+                    self.left_lane = True
+        s = (tr.x - lane.origin[0]) * lane.u[0] + (tr.y - lane.origin[1]) * lane.u[1]
         if s >= self.world.goal_along_lane:
             self.goal_reached = True
 

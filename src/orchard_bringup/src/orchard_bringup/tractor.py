@@ -128,6 +128,11 @@ def load_mount(tractor, calibration_path):
     return laser_mount(tractor, _read_yaml(calibration_path))
 
 
+def _clamp(v, lo, hi):
+    # Scalar clip: np.clip costs ~100x more on Python floats.
+    return lo if v < lo else hi if v > hi else v
+
+
 def steering_from_twist(v, omega, wheelbase, max_angle):
     """Front-wheel angle (rad) that turns at omega (rad/s) when driving at v (m/s).
 
@@ -136,7 +141,7 @@ def steering_from_twist(v, omega, wheelbase, max_angle):
     """
     if abs(v) < 1e-3:
         return 0.0
-    return float(np.clip(math.atan(omega * wheelbase / v), -max_angle, max_angle))
+    return _clamp(math.atan(omega * wheelbase / v), -max_angle, max_angle)
 
 
 class Bicycle:
@@ -155,9 +160,9 @@ class Bicycle:
 
     def command(self, v, steer):
         """Set the commanded speed (m/s) and front-wheel angle (rad); both clamped."""
-        self.v_cmd = float(np.clip(v, -self.cfg.max_speed, self.cfg.max_speed))
-        self.steer_cmd = float(np.clip(steer, -self.cfg.max_steering_angle,
-                                       self.cfg.max_steering_angle))
+        self.v_cmd = _clamp(float(v), -self.cfg.max_speed, self.cfg.max_speed)
+        self.steer_cmd = _clamp(float(steer), -self.cfg.max_steering_angle,
+                                self.cfg.max_steering_angle)
 
     def command_twist(self, v, omega):
         """Set the command from a cmd_vel twist: v (m/s), omega (rad/s)."""
@@ -172,15 +177,15 @@ class Bicycle:
             rate = (self.steer_cmd - self.steer) / max(c.steering_lag_s, dt)
         else:
             rate = (self.steer_cmd - self.steer) / dt
-        rate = float(np.clip(rate, -c.max_steering_rate, c.max_steering_rate))
-        self.steer = float(np.clip(self.steer + rate * dt, -c.max_steering_angle,
-                                   c.max_steering_angle))
+        rate = _clamp(rate, -c.max_steering_rate, c.max_steering_rate)
+        self.steer = _clamp(self.steer + rate * dt, -c.max_steering_angle,
+                            c.max_steering_angle)
         # Speed: accelerate / brake towards the command within the limits.
         dv = self.v_cmd - self.v
         braking = abs(self.v_cmd) < abs(self.v) or self.v_cmd * self.v < 0.0
         limit = (c.max_decel if braking else c.max_accel) * dt
         v0 = self.v
-        self.v += float(np.clip(dv, -limit, limit))
+        self.v += _clamp(dv, -limit, limit)
         v = 0.5 * (v0 + self.v)
         # Exact integration along the arc of constant curvature over dt.
         kappa = math.tan(self.steer) / c.wheelbase
@@ -201,13 +206,12 @@ class Bicycle:
         return self.v * math.tan(self.steer) / self.cfg.wheelbase
 
     def footprint(self):
-        """Corners (4, 2) of the footprint rectangle in the map (m)."""
+        """Corners [(x, y)] * 4 of the footprint rectangle in the map (m)."""
         c = self.cfg
-        local = np.array([[c.front, c.half_width], [c.front, -c.half_width],
-                          [-c.rear, -c.half_width], [-c.rear, c.half_width]])
         cy, sy = math.cos(self.yaw), math.sin(self.yaw)
-        rot = np.array([[cy, -sy], [sy, cy]])
-        return local @ rot.T + np.array([self.x, self.y])
+        return [(self.x + cy * fx - sy * fy, self.y + sy * fx + cy * fy)
+                for fx, fy in ((c.front, c.half_width), (c.front, -c.half_width),
+                               (-c.rear, -c.half_width), (-c.rear, c.half_width))]
 
 
 def footprint_hits(cfg, x, y, yaw, circles):

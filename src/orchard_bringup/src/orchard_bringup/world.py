@@ -331,15 +331,27 @@ class Scene:
     obstacles: np.ndarray         # (J, 3)
     obstacle_appear_s: np.ndarray  # (J,)
 
+    def __post_init__(self):
+        self._cache = {}
+
+    def _stack(self, kind, t):
+        # Rebuild only when another obstacle has appeared.
+        n = int(np.count_nonzero(self.obstacle_appear_s <= t))
+        key = (kind, n)
+        if key not in self._cache:
+            obs = self.obstacles[self.obstacle_appear_s <= t]
+            parts = [self.trunks, self.canopies, self.clutter] if kind == "visible" \
+                else [self.trunks]
+            self._cache[key] = np.vstack(parts + [obs])
+        return self._cache[key]
+
     def visible_circles(self, t):
         """All circles the scanner can see at sim time t (s), (N, 3)."""
-        obs = self.obstacles[self.obstacle_appear_s <= t]
-        return np.vstack([self.trunks, self.canopies, self.clutter, obs])
+        return self._stack("visible", t)
 
     def solid_circles(self, t):
         """Circles the tractor must not touch at sim time t: trunks, obstacles."""
-        obs = self.obstacles[self.obstacle_appear_s <= t]
-        return np.vstack([self.trunks, obs])
+        return self._stack("solid", t)
 
 
 def trunk_positions(row):

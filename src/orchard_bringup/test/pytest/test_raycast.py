@@ -60,3 +60,39 @@ def test_scan_origin_uses_mount():
     m = Mount(x=2.0, y=0.5, z=0.7, yaw=0.1)
     x, y, yaw = scan_origin(1.0, 1.0, math.pi / 2, m)
     assert (x, y, yaw) == pytest.approx((0.5, 3.0, math.pi / 2 + 0.1))
+
+
+def brute_force(ox, oy, oyaw, angles, circles, max_range):
+    out = []
+    for a in angles:
+        dx, dy = math.cos(a + oyaw), math.sin(a + oyaw)
+        best = math.inf
+        for cx, cy, r in circles:
+            fx, fy = cx - ox, cy - oy
+            tca = fx * dx + fy * dy
+            disc = r * r - (fx * fx + fy * fy - tca * tca)
+            if disc < 0.0:
+                continue
+            if fx * fx + fy * fy <= r * r:
+                best = 0.0
+                continue
+            t = tca - math.sqrt(disc)
+            if t >= 0.0:
+                best = min(best, t)
+        out.append(best if best <= max_range else math.inf)
+    return np.array(out)
+
+
+@pytest.mark.parametrize("res", [1.0, 0.5, 0.25])
+def test_matches_brute_force(res):
+    rng = np.random.default_rng(42)
+    circles = np.column_stack([rng.uniform(-20, 20, 150), rng.uniform(-20, 20, 150),
+                               rng.uniform(0.02, 0.6, 150)])
+    angles = beam_angles(res)
+    for ox, oy, oyaw in ((0.0, 0.0, 0.0), (3.0, -2.0, 2.5), (-5.0, 7.0, -1.0)):
+        got = cast(ox, oy, oyaw, angles, circles, 25.0)
+        want = brute_force(ox, oy, oyaw, angles, circles, 25.0)
+        assert np.array_equal(np.isinf(got), np.isinf(want))
+        fin = np.isfinite(want)
+        assert np.allclose(got[fin], want[fin], atol=1e-9)
+        assert fin.sum() > 20
