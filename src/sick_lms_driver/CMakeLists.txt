@@ -60,6 +60,11 @@ install(TARGETS lms2xx_emulator sick_lms_emulator
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_emulator test/test_emulator.cpp TIMEOUT 90)
   target_link_libraries(test_emulator sick_lms_emulator sick_lms_protocol)
+
+  catkin_add_gtest(test_emulator_cli test/test_emulator_cli.cpp TIMEOUT 60)
+  target_link_libraries(test_emulator_cli sick_lms_protocol)
+  target_compile_definitions(test_emulator_cli PRIVATE LMS2XX_EMULATOR="$<TARGET_FILE:lms2xx_emulator>")
+  add_dependencies(test_emulator_cli lms2xx_emulator)
 endif()
 # ---- end of device emulator section ----
 
