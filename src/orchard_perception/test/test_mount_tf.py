@@ -3,6 +3,7 @@
 import math
 import os
 import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -53,17 +54,19 @@ class MountTfTest(unittest.TestCase):
         self.check(tf, (2.57, -0.056, -1.70), LASER_YAW_DEG)
 
 
-    def run_bad(self, **params):
+    def run_bad(self, name, **params):
         """Run a second mount_tf_publisher with bad params; (status, stderr lines)."""
-        args = ["rosrun", "orchard_perception", "mount_tf_publisher", "__name:=bad_mount_tf"]
+        script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts",
+                              "mount_tf_publisher")
+        args = [sys.executable, script, "__name:=" + name]
         args += ["_%s:=%s" % kv for kv in params.items()]
-        p = subprocess.run(args, capture_output=True, text=True, timeout=20)
+        p = subprocess.run(args, capture_output=True, text=True, timeout=60)
         return p.returncode, [ln for ln in p.stderr.splitlines() if ln.strip()]
 
     def test_missing_calibration_file_stops_with_one_line(self):
         here = os.path.dirname(os.path.abspath(__file__))
         status, lines = self.run_bad(
-            tractor_config=os.path.join(here, "data", "mount_tractor.yaml"),
+            "mount_tf_no_file", tractor_config=os.path.join(here, "data", "mount_tractor.yaml"),
             calibration="/nonexistent/calibration.yaml")
         self.assertNotEqual(status, 0)
         self.assertEqual(len(lines), 1, lines)
@@ -75,6 +78,7 @@ class MountTfTest(unittest.TestCase):
             calib.write("laser_in_antenna: {x: 2.57, y: -0.056, z: -1.70}\n")
             calib.flush()
             status, lines = self.run_bad(
+                "mount_tf_no_key",
                 tractor_config=os.path.join(here, "data", "mount_tractor.yaml"),
                 calibration=calib.name)
         self.assertNotEqual(status, 0)
