@@ -529,6 +529,43 @@ TEST_F(EmulatorTest, UnplugClosesAndRelinks)
   EXPECT_EQ(emu_->stats().unplugs, 1u);
 }
 
+TEST_F(EmulatorTest, TelegramTakesItsWireTime)
+{
+  startEmulator("wiretime");
+  auto ev = client_.transact(makeVariant(180, 100), kReplyVariant);
+  ASSERT_NE(findTelegram(ev, kReplyVariant), nullptr);
+  // 181 values = 372 bytes, plus the ACK: 373 * 10 / 9600 = 388.5 ms on the wire.
+  const double t0 = now();
+  ev = client_.transact(makeRequestValues(kValuesFullScan), kReplyValues, 2.0);
+  const Event* b0 = findTelegram(ev, kReplyValues);
+  ASSERT_NE(b0, nullptr);
+  const double wire = 373 * 10.0 / 9600.0;
+  EXPECT_GT(b0->t - t0, wire * 0.9);
+  EXPECT_LT(b0->t - t0, wire * 1.25);
+  ASSERT_EQ(ev[0].type, DecodeEvent::kAck);
+  EXPECT_LT(ev[0].t - t0, 0.06);  // ACK within 60 ms
+}
+
+TEST_F(EmulatorTest, DroppedBytesAreResynchronised)
+{
+  EmulatorOptions o;
+  o.baud = 500000;
+  o.drop_bytes = 0.0005;
+  o.seed = 3;
+  startEmulator("drop", o);
+  auto ev = client_.transact(makeVariant(180, 100), kReplyVariant);
+  ev = client_.transact(makeStartContinuous(), kReplySwitchMode);
+  std::vector<ScanData> scans;
+  const double rate = measureRate(client_, 1.0, &scans);
+  // About 17 % of 372-byte telegrams lose a byte; the rest decode.
+  EXPECT_GT(rate, 0.6 * 75.08);
+  EXPECT_LT(rate, 0.95 * 75.08);
+  EXPECT_GT(emu_->stats().bytes_dropped, 0u);
+  EXPECT_GT(client_.stats().crc_errors + client_.stats().bad_lengths + client_.stats().resyncs, 0u);
+  for (const auto& sc : scans)
+    EXPECT_EQ(sc.size, 181u);
+}
+
 TEST(OrchardSceneTest, RaysHitTrunks)
 {
   OrchardScene s;
