@@ -77,7 +77,7 @@ ConfigBlock factoryConfig()
 constexpr double kResetDuration = 0.5;   // 91h -> 90h [s]
 constexpr double kWriteSlice = 0.002;    // wire time written per write() call [s]
 constexpr double kIdlePoll = 0.02;       // longest sleep of the device loop [s]
-constexpr double kCatchUp = 0.05;        // wire time a late loop may catch up in one burst [s]
+constexpr double kCatchUp = 0.15;        // wire time a late loop may catch up in one burst [s]
 constexpr uint8_t kStatusOk = 0x10;
 
 struct Segment
@@ -137,6 +137,7 @@ struct Lms2xxEmulator::Impl
   double power_on_at = -1.0;
 
   std::deque<Segment> out;
+  std::vector<uint8_t> unwritten;
   double tx_free_at = 0.0;
 
   // ------------------------------------------------------------ pty
@@ -194,6 +195,7 @@ struct Lms2xxEmulator::Impl
     slave = s;
     decoder.clear();
     out.clear();
+    unwritten.clear();
     tx_free_at = monotonicNow();
     std::lock_guard<std::mutex> lock(mutex);
     slave_name = sname;
@@ -208,6 +210,7 @@ struct Lms2xxEmulator::Impl
       ::close(slave);
     master = slave = -1;
     out.clear();
+    unwritten.clear();
     if (remove_link)
     {
       struct stat st{};
@@ -267,6 +270,17 @@ struct Lms2xxEmulator::Impl
   /// Writes what the line can carry by now; returns the time of the next write.
   double pump(double now)
   {
+    // Bytes already "on the wire" that a full pty buffer did not take yet:
+    // they are delivered late rather than lost, so a host stalled by the
+    // scheduler does not see truncated telegrams.
+    if (!unwritten.empty())
+    {
+      const ssize_t w = ::write(master, unwritten.data(), unwritten.size());
+      if (w > 0)
+        unwritten.erase(unwritten.begin(), unwritten.begin() + w);
+      if (!unwritten.empty())
+        return now + 0.001;
+    }
     while (!out.empty())
     {
       const uint32_t baud = device_baud.load();
@@ -303,13 +317,9 @@ struct Lms2xxEmulator::Impl
       if (k > 0)
       {
         const ssize_t w = ::write(master, buf, k);
-        if (w < 0)
-        {
-          if (errno == EAGAIN || errno == EWOULDBLOCK)
-            return now + 0.001;  // host not reading: try again shortly
-          return now + kIdlePoll;
-        }
-        // A short write into a full pty buffer loses the rest, as a full UART FIFO would.
+        const std::size_t done = w > 0 ? static_cast<std::size_t>(w) : 0;
+        if (done < k)
+          unwritten.assign(buf + done, buf + k);
       }
       seg.offset += n;
       tx_free_at = base + n * byte_time;
@@ -326,6 +336,8 @@ struct Lms2xxEmulator::Impl
         if (power_on)
           power_on_at = now + kResetDuration;
       }
+      if (!unwritten.empty())
+        return now + 0.001;
     }
     return now + kIdlePoll;
   }
