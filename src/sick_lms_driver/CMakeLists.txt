@@ -116,6 +116,8 @@ if(CATKIN_ENABLE_TESTING)
   # LmsDriver (no ROS) against the emulator core.
   catkin_add_gtest(test_driver_emulator test/test_driver_emulator.cpp TIMEOUT 120)
   target_link_libraries(test_driver_emulator ${PROJECT_NAME}_core sick_lms_emulator)
+  catkin_add_gtest(test_driver_sequence test/test_driver_sequence.cpp TIMEOUT 60)
+  target_link_libraries(test_driver_sequence ${PROJECT_NAME}_core sick_lms_emulator util)
 
   # Node and nodelet against lms2xx_emulator on a pty, checked by a gtest client.
   catkin_add_executable_with_gtest(test_driver_ros_client test/test_driver_ros_client.cpp EXCLUDE_FROM_ALL)

@@ -505,7 +505,8 @@ LmsDriver::Outcome LmsDriver::request(const Frame& frame, uint8_t reply_code, do
     r = requestOnce(frame, reply_code, reply_timeout, reply);
     if (r == Outcome::kOk || r == Outcome::kRejected || r == Outcome::kDeviceLost || r == Outcome::kStopping)
       return r;
-    if (r == Outcome::kTimeout && streaming_)
+    // Timeouts while probing rates are expected; once the rate is known they are faults.
+    if (r == Outcome::kTimeout && !detecting_)
     {
       std::lock_guard<std::mutex> lock(status_mutex_);
       ++status_.timeouts;
@@ -552,6 +553,18 @@ bool LmsDriver::probeAt(int baud)
 
 bool LmsDriver::detectBaud()
 {
+  struct Flag
+  {
+    bool& f;
+    explicit Flag(bool& flag) : f(flag)
+    {
+      f = true;
+    }
+    ~Flag()
+    {
+      f = false;
+    }
+  } detecting(detecting_);
   std::vector<int> order{ config_.baud };
   for (int b : { 9600, 19200, 38400, 500000 })
     if (b != config_.baud)

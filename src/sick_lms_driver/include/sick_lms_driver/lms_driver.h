@@ -249,6 +249,7 @@ private:
   bool streaming_ = false;
   SerialPort::Clock::time_point last_scan_time_;
   bool ever_connected_ = false;
+  bool detecting_ = false;  // probing baud rates: timeouts are expected
 
   std::atomic<bool> stop_{ false };
   std::thread thread_;

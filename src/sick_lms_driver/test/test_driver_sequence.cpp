@@ -1,0 +1,400 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * What LmsDriver sends, seen on the line. A tap (a second pty pair) sits between
+ * the driver and the emulator, follows the driver's baud rate, logs every request
+ * telegram, and can answer a request with a NAK or swallow it. Checks the start-up
+ * sequence, that 66h is never sent, that 77h is written only when the units differ,
+ * and the NAK / missing-ACK retries with their pauses.
+ */
+#include "sick_lms_driver/commands.h"
+#include "sick_lms_driver/emulator.h"
+#include "sick_lms_driver/lms_driver.h"
+#include "sick_lms_driver/serial_port.h"
+#include "sick_lms_driver/telegram.h"
+
+#include <gtest/gtest.h>
+
+#include <poll.h>
+#include <pty.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <chrono>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+using namespace sick_lms_driver;
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+
+struct Request
+{
+  uint8_t cmd = 0;
+  std::vector<uint8_t> data;
+  int baud = 0;  // host rate when it was sent
+  Clock::time_point time;
+};
+
+/// What the tap does with the Nth request carrying a command.
+struct Rule
+{
+  uint8_t cmd = 0;
+  int occurrence = 1;  // 1 = the first one
+  bool nak = false;    // answer 15h instead of forwarding
+  bool swallow = false;  // forward nothing, answer nothing
+};
+
+int baudOf(speed_t s)
+{
+  switch (s)
+  {
+    case B9600:
+      return 9600;
+    case B19200:
+      return 19200;
+    case B38400:
+      return 38400;
+    case B500000:
+      return 500000;
+    default:
+      return 0;
+  }
+}
+
+class Tap
+{
+public:
+  Tap(std::string device_link, std::string host_link) : device_link_(std::move(device_link)), host_link_(std::move(host_link))
+  {
+  }
+  ~Tap()
+  {
+    stop();
+  }
+
+  bool start(std::vector<Rule> rules)
+  {
+    rules_ = std::move(rules);
+    {
+      std::lock_guard<std::mutex> l(m_);
+      log_.clear();
+      fault_times_.clear();
+    }
+    char name[128];
+    int slave = -1;
+    if (openpty(&master_, &slave, name, nullptr, nullptr) != 0)
+      return false;
+    termios tio{};
+    tcgetattr(master_, &tio);
+    cfmakeraw(&tio);
+    tcsetattr(master_, TCSANOW, &tio);
+    ::close(slave);
+    ::unlink(host_link_.c_str());
+    if (::symlink(name, host_link_.c_str()) != 0)
+      return false;
+    device_.open(device_link_, 9600);
+    run_ = true;
+    thread_ = std::thread([this] { loop(); });
+    return true;
+  }
+
+  void stop()
+  {
+    run_ = false;
+    if (thread_.joinable())
+      thread_.join();
+    device_.close();
+    if (master_ >= 0)
+      ::close(master_);
+    master_ = -1;
+    ::unlink(host_link_.c_str());
+  }
+
+  std::vector<Request> requests()
+  {
+    std::lock_guard<std::mutex> l(m_);
+    return log_;
+  }
+
+  /// Times the tap answered with a NAK or swallowed a request.
+  std::vector<Clock::time_point> faultTimes()
+  {
+    std::lock_guard<std::mutex> l(m_);
+    return fault_times_;
+  }
+
+private:
+  void loop()
+  {
+    TelegramDecoder dec(DecoderRole::kDevice, 0);
+    std::vector<uint8_t> buf(4096);
+    while (run_)
+    {
+      syncBaud();
+      pollfd p[2] = { { master_, POLLIN, 0 }, { device_.fd(), POLLIN, 0 } };
+      if (poll(p, 2, 5) <= 0)
+        continue;
+      if (p[0].revents & POLLIN)
+      {
+        ssize_t n = ::read(master_, buf.data(), buf.size());
+        // The host may have changed rate just before writing these bytes.
+        syncBaud();
+        if (n > 0)
+          dec.feedAll(buf.data(), static_cast<std::size_t>(n), [this](DecodeEvent ev, const TelegramView& t) {
+            if (ev == DecodeEvent::kTelegram)
+              onRequest(t);
+          });
+      }
+      if (p[1].revents & POLLIN)
+      {
+        std::size_t n = 0;
+        if (device_.read(buf.data(), buf.size(), 0.0, &n) == IoStatus::kOk && n > 0)
+          (void)!::write(master_, buf.data(), n);
+      }
+    }
+  }
+
+  /// Applies the host's rate, read back from the shared termios, to the device side.
+  void syncBaud()
+  {
+    termios tio{};
+    if (tcgetattr(master_, &tio) == 0)
+    {
+      int b = baudOf(cfgetospeed(&tio));
+      if (b != 0 && b != device_.baud())
+        device_.setBaud(b);
+    }
+  }
+
+  void onRequest(const TelegramView& t)
+  {
+    Request r;
+    r.cmd = t.command();
+    r.data.assign(t.data(), t.data() + t.dataSize());
+    r.baud = device_.baud();
+    r.time = Clock::now();
+    int seen = 0;
+    {
+      std::lock_guard<std::mutex> l(m_);
+      log_.push_back(r);
+      for (const auto& q : log_)
+        seen += q.cmd == r.cmd ? 1 : 0;
+    }
+    for (const Rule& rule : rules_)
+    {
+      if (rule.cmd != r.cmd || rule.occurrence != seen)
+        continue;
+      std::lock_guard<std::mutex> l(m_);
+      fault_times_.push_back(Clock::now());
+      if (rule.nak)
+      {
+        uint8_t nak = kNak;
+        (void)!::write(master_, &nak, 1);
+      }
+      return;
+    }
+    device_.write(t.bytes(), t.size(), 0.5);
+  }
+
+  std::string device_link_, host_link_;
+  std::vector<Rule> rules_;
+  int master_ = -1;
+  SerialPort device_;
+  std::atomic<bool> run_{ false };
+  std::thread thread_;
+  std::mutex m_;
+  std::vector<Request> log_;
+  std::vector<Clock::time_point> fault_times_;
+};
+
+class SequenceTest : public ::testing::Test
+{
+protected:
+  void SetUp() override
+  {
+    EmulatorOptions opt;
+    opt.link = device_link_;
+    emu_.reset(new Lms2xxEmulator(opt));
+    std::string err;
+    ASSERT_TRUE(emu_->start(&err)) << err;
+  }
+  void TearDown() override
+  {
+    if (driver_)
+      driver_->stop();
+    tap_.stop();
+    emu_->stop();
+  }
+  /// Runs a driver until it streamed a few scans, then stops it.
+  void runDriver(LmsDriverConfig cfg, std::vector<Rule> rules = {})
+  {
+    ASSERT_TRUE(tap_.start(rules));
+    cfg.port = host_link_;
+    scans_ = 0;
+    driver_.reset(new LmsDriver(cfg, [this](const LmsScan&) { ++scans_; }));
+    driver_->start();
+    auto t0 = Clock::now();
+    while (scans_ < 3 && Clock::now() - t0 < std::chrono::seconds(8))
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    status_ = driver_->status();
+    driver_->stop();
+    // The final 20h 25h needs a moment to cross the tap.
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    requests_ = tap_.requests();
+    tap_.stop();
+    ASSERT_GE(scans_.load(), 3) << status_.last_error;
+  }
+  /// The requests as "CMD[/SUB]@baud", e.g. "20/25@9600".
+  std::vector<std::string> summary() const
+  {
+    std::vector<std::string> out;
+    for (const auto& r : requests_)
+    {
+      char s[32];
+      if (r.cmd == kCmdSwitchMode && !r.data.empty())
+        std::snprintf(s, sizeof(s), "%02X/%02X@%d", r.cmd, r.data[0], r.baud);
+      else
+        std::snprintf(s, sizeof(s), "%02X@%d", r.cmd, r.baud);
+      out.push_back(s);
+    }
+    return out;
+  }
+  std::string joined() const
+  {
+    std::string s;
+    for (const auto& x : summary())
+      s += x + " ";
+    return s;
+  }
+  int count(uint8_t cmd) const
+  {
+    int n = 0;
+    for (const auto& r : requests_)
+      n += r.cmd == cmd ? 1 : 0;
+    return n;
+  }
+
+  std::string device_link_ = "/tmp/sick_lms_seq_dev_" + std::to_string(getpid());
+  std::string host_link_ = "/tmp/sick_lms_seq_host_" + std::to_string(getpid());
+  std::unique_ptr<Lms2xxEmulator> emu_;
+  Tap tap_{ device_link_, host_link_ };
+  std::unique_ptr<LmsDriver> driver_;
+  std::atomic<int> scans_{ 0 };
+  LmsDriverStatus status_;
+  std::vector<Request> requests_;
+};
+
+TEST_F(SequenceTest, StartUpSequenceFromAFreshUnit)
+{
+  LmsDriverConfig cfg;
+  cfg.baud = 38400;
+  runDriver(cfg);
+  // Desired rate first (no answer from a unit at 9600), then 9600, where it answers;
+  // the switch goes out at 9600, everything after at 38400. The unit's default variant
+  // is 180/0.5, so 3Bh is needed; its units are already cm, so no 77h.
+  const std::vector<std::string> expected{ "20/25@38400", "31@38400", "31@38400", "20/25@9600", "31@9600",
+                                           "20/40@9600",  "31@38400", "3A@38400", "3B@38400",  "74@38400",
+                                           "20/24@38400", "20/25@38400" };
+  EXPECT_EQ(summary(), expected) << joined();
+  EXPECT_EQ(count(kCmdPermanentBaud), 0);
+  EXPECT_EQ(count(kCmdWriteConfig), 0);
+  for (const auto& r : requests_)
+    if (r.cmd == kCmdVariant)
+    {
+      EXPECT_EQ(r.data, (std::vector<uint8_t>{ 0xB4, 0x00, 0x64, 0x00 }));  // 180 deg, 100/100 deg
+    }
+  EXPECT_EQ(status_.naks, 0u);
+}
+
+TEST_F(SequenceTest, UnitsAreWrittenOnlyWhenTheyDiffer)
+{
+  LmsDriverConfig cfg;
+  cfg.baud = 500000;
+  cfg.units = Units::kMm;
+  runDriver(cfg);
+  // 74h read, installation mode with the password, 77h with units = mm, back to 25h.
+  std::size_t i74 = requests_.size();
+  for (std::size_t i = 0; i < requests_.size(); ++i)
+    if (requests_[i].cmd == kCmdReadConfig)
+    {
+      i74 = i;
+      break;
+    }
+  ASSERT_LT(i74 + 4, requests_.size()) << joined();
+  const std::vector<uint8_t> install{ 0x00, 'S', 'I', 'C', 'K', '_', 'L', 'M', 'S' };
+  EXPECT_EQ(requests_[i74 + 1].cmd, kCmdSwitchMode);
+  EXPECT_EQ(requests_[i74 + 1].data, install);
+  ASSERT_EQ(requests_[i74 + 2].cmd, kCmdWriteConfig) << joined();
+  ASSERT_EQ(requests_[i74 + 2].data.size(), kConfigSize);
+  EXPECT_EQ(requests_[i74 + 2].data[6], 1) << "units byte (block E) must say mm";
+  EXPECT_EQ(requests_[i74 + 3].cmd, kCmdSwitchMode);
+  EXPECT_EQ(requests_[i74 + 3].data, std::vector<uint8_t>{ kModeOnRequest });
+  EXPECT_EQ(requests_[i74 + 4].data, std::vector<uint8_t>{ kModeContinuous });
+  EXPECT_EQ(count(kCmdWriteConfig), 1);
+  EXPECT_EQ(count(kCmdPermanentBaud), 0);
+  EXPECT_EQ(status_.units, Units::kMm);
+
+  // The unit keeps its configuration: the next start reads mm and writes nothing.
+  driver_.reset();
+  runDriver(cfg);
+  EXPECT_EQ(count(kCmdReadConfig), 1) << joined();
+  EXPECT_EQ(count(kCmdWriteConfig), 0) << joined();
+  EXPECT_EQ(count(kCmdSwitchMode) > 0, true);
+  for (const auto& r : requests_)
+    if (r.cmd == kCmdSwitchMode)
+      EXPECT_NE(r.data[0], kModeInstallation) << "installation mode entered without a write";
+}
+
+TEST_F(SequenceTest, NakIsRetriedAfterAtLeast30ms)
+{
+  LmsDriverConfig cfg;
+  cfg.baud = 38400;
+  runDriver(cfg, { Rule{ kCmdType, 1, true, false } });
+  ASSERT_EQ(count(kCmdType), 2) << joined();
+  std::vector<Clock::time_point> nak = tap_.faultTimes();
+  ASSERT_EQ(nak.size(), 1u);
+  Clock::time_point retry;
+  int seen = 0;
+  for (const auto& r : requests_)
+    if (r.cmd == kCmdType && ++seen == 2)
+      retry = r.time;
+  const double gap = std::chrono::duration<double>(retry - nak[0]).count();
+  EXPECT_GE(gap, 0.030) << "retransmitted " << gap * 1000 << " ms after the NAK";
+  EXPECT_LT(gap, 0.3);
+  EXPECT_EQ(status_.naks, 1u);
+  EXPECT_EQ(count(kCmdPermanentBaud), 0);
+}
+
+TEST_F(SequenceTest, MissingAckIsRetriedAfterTheAckWindow)
+{
+  LmsDriverConfig cfg;
+  cfg.baud = 500000;
+  runDriver(cfg, { Rule{ kCmdReadConfig, 1, false, true } });
+  ASSERT_EQ(count(kCmdReadConfig), 2) << joined();
+  std::vector<Clock::time_point> lost = tap_.faultTimes();
+  ASSERT_EQ(lost.size(), 1u);
+  Clock::time_point retry;
+  int seen = 0;
+  for (const auto& r : requests_)
+    if (r.cmd == kCmdReadConfig && ++seen == 2)
+      retry = r.time;
+  const double gap = std::chrono::duration<double>(retry - lost[0]).count();
+  // ACK window 100 ms (60 ms plus margin) and the 40 ms pause before the retry.
+  EXPECT_GE(gap, 0.1);
+  EXPECT_LT(gap, 0.5);
+  EXPECT_EQ(status_.timeouts, 1u);
+}
+
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
