@@ -165,9 +165,11 @@ class TestObstacle(unittest.TestCase):
             rig.obstacle = 4.0
         c = rig.wait_for(lambda c: c[1] == 0.0, 2.0, since=t0)
         self.assertIsNotNone(c, "obstacle did not stop the tractor")
-        print("MEASURED obstacle stop after %.3f s (0.36 m/s at 1.0 m/s^2: 0.36 s)"
-              % (c[0] - t0))
-        self.assertLessEqual(c[0] - t0, 0.36 + 0.25)
+        print("MEASURED obstacle stop after %.3f s (median over 0.3 s of estimates, "
+              "then 0.36 m/s at 1.0 m/s^2: 0.36 s)" % (c[0] - t0))
+        # median confirmation (3 of 4 estimates at 10 Hz: 0.2 s) + braking in
+        # 4 cycles (0.4 s) + cycle alignment 0.1 s + 0.1 s timer/transport jitter
+        self.assertLessEqual(c[0] - t0, 0.2 + 0.4 + 0.1 + 0.1)
         braking = rig.cmds_between(t0, c[0])
         speeds = [v for _, v, _ in braking]
         for a, b in zip(speeds, speeds[1:]):

@@ -118,8 +118,12 @@ class RowControllerNode(object):
     def step(self, _event):
         now = rospy.Time.now().to_sec()
         with self.lock:
+            prev = self.last_cmd
             cmd = self.sup.step(now)
             self.last_cmd = cmd
+        if prev is None or (prev.state, prev.reason) != (cmd.state, cmd.reason):
+            log = rospy.loginfo if cmd.state in ("running", "waiting") else rospy.logwarn
+            log("row_controller: %s%s", cmd.state, (" (%s)" % cmd.reason) if cmd.reason else "")
         twist = Twist()
         twist.linear.x = cmd.speed
         twist.angular.z = cmd.angular_z
@@ -179,7 +183,8 @@ def main():
         ``~max_age`` (0.3, s), ``~gap_distance`` (3.0, m),
         ``~gap_steer_decay`` (1.0, m), ``~max_accel`` (0.5, m/s^2),
         ``~slowdown_decel`` (0.5, m/s^2), ``~stop_margin`` (1.0, m),
-        ``~row_end_offset`` (0.5, m), ``~confidence_full`` (0.5),
+        ``~row_end_offset`` (0.5, m), ``~distance_window`` (0.3, s),
+        ``~confidence_full`` (0.5),
         ``~min_speed_ratio`` (0.5), ``~max_dt`` (0.5, s),
         ``~lookahead_min`` (2.5, m), ``~lookahead_gain`` (1.0, s),
         ``~tractor_config`` (string, "", path of tractor.yaml),

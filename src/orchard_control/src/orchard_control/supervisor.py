@@ -101,6 +101,8 @@ class ControllerParams(object):
         ("front_overhang", 3.2, lambda v: v >= 0.0, "m, base_link to the front bumper"),
         ("row_end_offset", 0.5, lambda v: -50.0 <= v <= 50.0,
          "m, stop base_link this far past end_of_row_distance"),
+        ("distance_window", 0.3, lambda v: 0.0 <= v <= 5.0,
+         "s, obstacle and row-end distances are medians over this window"),
         ("confidence_full", 0.5, lambda v: 0.0 < v <= 1.0, "confidence for full speed"),
         ("min_speed_ratio", 0.5, lambda v: 0.0 <= v <= 1.0, "speed fraction at confidence 0"),
         ("max_dt", 0.5, lambda v: v > 0.0, "s, longest cycle integrated"),
@@ -127,6 +129,60 @@ class ControllerParams(object):
         return [s[0] for s in cls._SPEC]
 
 
+class DistanceWindow(object):
+    """Median of a distance over the estimates of a short time window.
+
+    A distance ahead (m) reported by one estimate is advanced by the travel
+    since that estimate (odometer, m); the median over the estimates whose
+    stamps lie within ``window`` s of the newest one rejects single-scan
+    outliers (a mis-fitted row line that puts a trunk into the corridor)
+    while a real object, seen in most scans, passes with a delay of about
+    half the window.  +Inf (nothing there) takes part in the median; NaN
+    (unknown) is not stored.
+    """
+
+    def __init__(self, window, capacity=256):
+        self.window = float(window)
+        self._items = []          # (stamp s, odometer m, distance m), oldest first
+        self._capacity = capacity
+        self._scratch = []
+
+    def clear(self):
+        del self._items[:]
+
+    def add(self, stamp, odometer, distance):
+        if math.isnan(distance):
+            return
+        items = self._items
+        items.append((stamp, odometer, distance))
+        cut = stamp - self.window
+        drop = 0
+        while drop < len(items) - 1 and (items[drop][0] < cut or len(items) - drop > self._capacity):
+            drop += 1
+        if drop:
+            del items[:drop]
+
+    def __len__(self):
+        return len(self._items)
+
+    def median(self, odometer):
+        """Median distance (m) now, +Inf if nothing stored."""
+        items = self._items
+        if not items:
+            return float("inf")
+        vals = self._scratch
+        del vals[:]
+        for _, odo, d in items:
+            vals.append(d - (odometer - odo))
+        vals.sort()
+        n = len(vals)
+        mid = n // 2
+        if n % 2:
+            return vals[mid]
+        lo, hi = vals[mid - 1], vals[mid]
+        return hi if math.isinf(hi) else 0.5 * (lo + hi)
+
+
 class Supervisor(object):
     """Stop logic, speed profile and steering for the row controller."""
 
@@ -149,7 +205,8 @@ class Supervisor(object):
         self.state = "waiting"
         self.reason = "no_estimate"
         self._last_now = None
-        self._odo_at_estimate = 0.0
+        self._obstacles = DistanceWindow(self.p.distance_window)
+        self._row_ends = DistanceWindow(self.p.distance_window)
         self._hold_steer = 0.0   # steering angle at the last valid estimate
         self._hold_speed = 0.0   # speed target at the last valid estimate
         self._row_end = None     # (distance incl. offset, odometer then)
@@ -160,13 +217,9 @@ class Supervisor(object):
     def set_estimate(self, est):
         """Store the newest estimate (an :class:`Estimate`)."""
         self.estimate = est
-        self._odo_at_estimate = self.odometer
-        if est.valid:
-            d = est.end_of_row_distance
-            if math.isinf(d) and d > 0:
-                self._row_end = None
-            elif math.isfinite(d) and self.latched != "row_end":
-                self._row_end = (d + self.p.row_end_offset, self.odometer)
+        self._obstacles.add(est.stamp, self.odometer, est.obstacle_distance)
+        if est.valid and self.latched != "row_end":
+            self._row_ends.add(est.stamp, self.odometer, est.end_of_row_distance)
 
     def set_e_stop(self, active):
         """E-stop input; true latches a stop until released and resumed."""
@@ -184,12 +237,31 @@ class Supervisor(object):
         was = self.latched
         self.latched = ""
         self._row_end = None
+        self._row_ends.clear()
+        self._obstacles.clear()
         return True, ("resumed after %s" % was) if was else "nothing to resume"
 
     def _latch(self, reason):
         if self.latched != "e_stop":
             self.latched = reason
         self.last_stop_reason = reason
+
+    def _update_row_end(self):
+        """Row-end stop point from the median of recent valid estimates.
+
+        +Inf (rows go on) clears it; with no recent valid estimate (a gap)
+        the last point is kept and counted down by odometry.
+        """
+        if self.latched == "row_end" or not len(self._row_ends):
+            return
+        newest = self._row_ends._items[-1][0]
+        if self.estimate is not None and self.estimate.stamp - newest > self.p.distance_window:
+            return
+        d = self._row_ends.median(self.odometer)
+        if math.isinf(d):
+            self._row_end = None
+        else:
+            self._row_end = (d + self.p.row_end_offset, self.odometer)
 
     def _gap_allowance(self):
         """Blind travel allowed on invalid estimates (m).
@@ -246,19 +318,21 @@ class Supervisor(object):
                 steer_target = self._hold_steer * decay
                 v_target = self._hold_speed
 
-        # Distance-based limits, from the latest fresh estimate (valid or not).
+        # Distance-based limits from the recent estimates (valid or not).
         self.obstacle_clearance = float("inf")
         self.row_end_remaining = float("inf")
         if est is not None and not immediate:
-            moved = self.odometer - self._odo_at_estimate
-            d_obs = est.obstacle_distance
+            d_obs = self._obstacles.median(self.odometer)
             if math.isfinite(d_obs):
-                c = d_obs - moved - p.front_overhang - p.stop_margin
+                c = d_obs - p.front_overhang - p.stop_margin
                 self.obstacle_clearance = c
-                if c <= self.speed * self.speed / (2.0 * p.max_decel):
+                # the median lags by about half the window: add that travel
+                lag = self.speed * 0.5 * p.distance_window
+                if c <= self.speed * self.speed / (2.0 * p.max_decel) + lag:
                     self._latch("obstacle")
                 else:
-                    v_target = min(v_target, math.sqrt(2.0 * p.slowdown_decel * c))
+                    v_target = min(v_target, math.sqrt(2.0 * p.slowdown_decel * (c - lag)))
+            self._update_row_end()
             if self._row_end is not None:
                 rem = self._row_end[0] - (self.odometer - self._row_end[1])
                 self.row_end_remaining = rem

@@ -165,7 +165,10 @@ def test_row_end_stop_at_offset():
     r = Rig(row_end_offset=1.0, gap_distance=3.0)
     r.drive(3.0)
     odo0 = r.sup.odometer
-    r.step(feed=lambda: r.est(eor=3.0))   # 4 m to the stop point, farther than gap_distance
+    for _ in range(5):   # the row end seen for 0.5 s (the median needs most of 0.3 s)
+        moved = r.sup.odometer - odo0
+        r.step(feed=lambda: r.est(eor=3.0 - moved))
+    # 4 m from odo0 to the stop point, farther than gap_distance from the gap start
     # then the rows leave the scanner's view: invalid estimates
     cmd = None
     for _ in range(400):
@@ -182,14 +185,15 @@ def test_row_end_stop_at_offset():
 def test_row_end_far_ahead_does_not_extend_a_gap():
     r = Rig(gap_distance=3.0)
     r.drive(3.0)
+    for _ in range(5):
+        r.step(feed=lambda: r.est(eor=9.0))
     odo0 = r.sup.odometer
-    r.step(feed=lambda: r.est(eor=9.0))
     for _ in range(400):
         cmd = r.step(feed=lambda: r.est(valid=False))
         if cmd.state == "stopped":
             break
     assert cmd.reason == "gap"
-    assert r.sup.odometer - odo0 == pytest.approx(3.0, abs=0.08)
+    assert r.sup.odometer - odo0 == pytest.approx(3.0, abs=0.05)
 
 
 def test_row_end_seen_with_valid_estimates_slows_and_stops():
@@ -203,6 +207,40 @@ def test_row_end_seen_with_valid_estimates_slows_and_stops():
             break
     assert cmd.reason == "row_end"
     assert r.sup.odometer - odo0 == pytest.approx(3.5, abs=0.02)
+
+
+def test_single_scan_outliers_do_not_stop():
+    """A mis-fitted row line putting a trunk into the corridor in one scan."""
+    r = Rig()
+    r.drive(3.0)
+    for i in range(60):
+        obs = 3.4 if i % 3 == 0 else float("inf")      # one estimate in three
+        eor = 0.1 if i % 3 == 1 else float("inf")
+        cmd = r.step(feed=lambda: r.est(obs=obs, eor=eor))
+        assert cmd.state == "running" and cmd.speed == pytest.approx(0.36), (i, cmd)
+
+
+def test_obstacle_seen_in_most_scans_stops():
+    r = Rig()
+    r.drive(3.0)
+    for i in range(20):
+        obs = 4.0 if i % 4 else float("inf")            # missed in one scan in four
+        cmd = r.step(feed=lambda: r.est(obs=obs))
+    assert cmd.state == "stopped" and cmd.reason == "obstacle"
+
+
+def test_distance_window_median():
+    from orchard_control.supervisor import DistanceWindow
+    w = DistanceWindow(0.3)
+    assert math.isinf(w.median(0.0))
+    w.add(0.0, 0.0, 5.0)
+    w.add(0.1, 0.1, float("nan"))       # unknown: not stored
+    w.add(0.1, 0.1, 4.9)
+    w.add(0.2, 0.2, float("inf"))
+    assert len(w) == 3
+    assert w.median(0.5) == pytest.approx(4.5)   # 5.0 - 0.5, 4.9 - 0.4, inf
+    w.add(0.45, 0.45, float("inf"))              # 0.0 and 0.1 leave the window
+    assert len(w) == 2 and math.isinf(w.median(0.5))
 
 
 def test_low_confidence_slows_down():
