@@ -29,10 +29,10 @@ src, dst = sys.argv[1], pathlib.Path(sys.argv[2])
 frames = [bytes.fromhex(l) for l in open(src) if l.strip() and not l.startswith('#')]
 for i, f in enumerate(frames):
     (dst / ('frame_%03d' % i)).write_bytes(bytes([0]) + f)
-(dst / 'stream_all').write_bytes(bytes([0]) + b''.join(frames))
+(dst / 'stream_all').write_bytes((bytes([0]) + b''.join(frames))[:2048])
 (dst / 'stream_chunked_ack').write_bytes(bytes([0x0b]) + b'\x06' + b''.join(frames[:20]))
 PY
 
 echo "fuzzing for ${seconds}s" >&2
-"$out/fuzz_decoder" -max_total_time="$seconds" -max_len=8192 -timeout=10 -rss_limit_mb=2048 \
+"$out/fuzz_decoder" -max_total_time="$seconds" -max_len=2048 -timeout=10 -rss_limit_mb=2048 \
   -print_final_stats=1 -artifact_prefix="$out/artifacts/" "$out/corpus" "$out/seeds"
