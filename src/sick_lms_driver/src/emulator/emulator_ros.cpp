@@ -14,7 +14,9 @@ namespace sick_lms_driver
 namespace
 {
 
-/// Ranges from the newest sensor_msgs/LaserScan, sampled at the nearest ray.
+/// Ranges from the newest sensor_msgs/LaserScan, sampled at the nearest ray;
+/// the built-in scene until the first message arrives (so the node also
+/// works where nothing publishes sim/scan).
 class LaserScanSource : public RangeSource
 {
 public:
@@ -31,10 +33,12 @@ public:
       std::lock_guard<std::mutex> lock(mutex_);
       scan = scan_;
     }
+    if (!scan)
+      return scene_.fill(angle_min, increment, n, ranges);
     for (std::size_t i = 0; i < n; ++i)
     {
       ranges[i] = std::numeric_limits<float>::infinity();
-      if (!scan || scan->ranges.empty() || scan->angle_increment == 0.0f)
+      if (scan->ranges.empty() || scan->angle_increment == 0.0f)
         continue;
       const double a = angle_min + static_cast<double>(i) * increment;
       const long j = std::lround((a - scan->angle_min) / scan->angle_increment);
@@ -48,6 +52,7 @@ public:
 private:
   std::mutex mutex_;
   sensor_msgs::LaserScan::ConstPtr scan_;
+  OrchardScene scene_;
 };
 
 }  // namespace

@@ -1,0 +1,155 @@
+// lms2xx_emulator as a ROS node: the built-in scene before any sim/scan, then
+// the ranges of sim/scan, ~baud, and ~unplug closing and re-linking the pty.
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_msgs/Float64.h>
+
+#include <fcntl.h>
+#include <poll.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "sick_lms_driver/commands.h"
+#include "sick_lms_driver/emulator.h"
+#include "sick_lms_driver/replies.h"
+#include "sick_lms_driver/telegram.h"
+
+using namespace sick_lms_driver;
+
+namespace
+{
+
+std::string g_link;
+
+int openRaw(const std::string& path)
+{
+  const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+  if (fd < 0)
+    return -1;
+  termios t{};
+  tcgetattr(fd, &t);
+  cfmakeraw(&t);
+  cfsetispeed(&t, B38400);
+  cfsetospeed(&t, B38400);
+  tcsetattr(fd, TCSANOW, &t);
+  return fd;
+}
+
+bool waitForLink(bool present, double timeout)
+{
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
+  while (ros::WallTime::now() < end)
+  {
+    if ((::access(g_link.c_str(), F_OK) == 0) == present)
+      return true;
+    ros::WallDuration(0.01).sleep();
+  }
+  return false;
+}
+
+/// One full scan (30h 01h) decoded to counts; empty on timeout.
+std::vector<uint16_t> requestScan(int fd)
+{
+  TelegramDecoder dec(DecoderRole::kHost);
+  const Frame f = makeRequestValues(kValuesFullScan);
+  if (::write(fd, f.data(), f.size) != static_cast<ssize_t>(f.size))
+    return {};
+  std::vector<uint16_t> out;
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(2.0);
+  uint8_t buf[2048];
+  while (out.empty() && ros::WallTime::now() < end)
+  {
+    pollfd p{ fd, POLLIN, 0 };
+    if (::poll(&p, 1, 20) <= 0)
+      continue;
+    const ssize_t n = ::read(fd, buf, sizeof(buf));
+    if (n <= 0)
+      continue;
+    dec.feedAll(buf, static_cast<std::size_t>(n), [&](DecodeEvent ev, const TelegramView& t) {
+      ScanData s;
+      if (ev == DecodeEvent::kTelegram && decodeScan(t, 0, &s))
+        out.assign(s.counts.begin(), s.counts.begin() + s.size);
+    });
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(EmulatorRos, SceneThenSimScanThenUnplug)
+{
+  ros::NodeHandle nh;
+  ros::Publisher scan_pub = nh.advertise<sensor_msgs::LaserScan>("sim/scan", 1, true);
+  ros::Publisher unplug_pub = nh.advertise<std_msgs::Float64>("emulator/unplug", 1);
+  ASSERT_TRUE(waitForLink(true, 15.0)) << g_link;
+  int fd = openRaw(g_link);
+  ASSERT_GE(fd, 0);
+
+  // ~baud = 38400 and the built-in scene while nothing was published.
+  std::vector<uint16_t> counts = requestScan(fd);
+  ASSERT_EQ(counts.size(), 361u);
+  OrchardScene scene;
+  for (std::size_t i = 0; i < counts.size(); ++i)
+  {
+    const float want = scene.rayCast(-M_PI / 2 + i * 0.5 * M_PI / 180);
+    if (std::isinf(want))
+      EXPECT_EQ(counts[i], 8183) << i;
+    else
+      EXPECT_NEAR(counts[i] * 0.01, want, 0.006) << i;
+  }
+
+  // A 1-degree sim/scan: 4 m left half, 6 m right half, one ray without return.
+  sensor_msgs::LaserScan msg;
+  msg.header.frame_id = "laser";
+  msg.angle_min = -M_PI / 2;
+  msg.angle_increment = M_PI / 180;
+  msg.angle_max = M_PI / 2;
+  msg.range_min = 0.1f;
+  msg.range_max = 80.0f;
+  for (int i = 0; i <= 180; ++i)
+    msg.ranges.push_back(i == 90 ? std::numeric_limits<float>::infinity() : (i < 90 ? 6.0f : 4.0f));
+  scan_pub.publish(msg);
+  bool seen = false;
+  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (!seen && ros::WallTime::now() < end)
+  {
+    counts = requestScan(fd);
+    seen = counts.size() == 361u && counts[0] == 600;
+    ros::WallDuration(0.05).sleep();
+  }
+  ASSERT_TRUE(seen);
+  EXPECT_EQ(counts[10], 600);
+  EXPECT_EQ(counts[180], 8183);  // straight ahead: no return
+  EXPECT_EQ(counts[360], 400);
+
+  // ~unplug: the link goes away and comes back.
+  ::close(fd);
+  std_msgs::Float64 u;
+  u.data = 1.0;
+  const ros::WallTime sub_end = ros::WallTime::now() + ros::WallDuration(10.0);
+  while (unplug_pub.getNumSubscribers() == 0 && ros::WallTime::now() < sub_end)
+    ros::WallDuration(0.02).sleep();
+  unplug_pub.publish(u);
+  EXPECT_TRUE(waitForLink(false, 3.0));
+  EXPECT_TRUE(waitForLink(true, 3.0));
+  fd = openRaw(g_link);
+  ASSERT_GE(fd, 0);
+  EXPECT_EQ(requestScan(fd).size(), 361u);
+  ::close(fd);
+}
+
+int main(int argc, char** argv)
+{
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_emulator_ros");
+  ros::NodeHandle pnh("~");
+  pnh.getParam("link", g_link);
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  return RUN_ALL_TESTS();
+}
