@@ -65,12 +65,6 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_emulator_cli sick_lms_protocol)
   target_compile_definitions(test_emulator_cli PRIVATE LMS2XX_EMULATOR="$<TARGET_FILE:lms2xx_emulator>")
   add_dependencies(test_emulator_cli lms2xx_emulator)
-
-  find_package(rostest REQUIRED)
-  add_rostest_gtest(test_emulator_ros test/emulator_ros.test test/test_emulator_ros.cpp)
-  target_include_directories(test_emulator_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-  target_link_libraries(test_emulator_ros sick_lms_emulator ${catkin_LIBRARIES})
-  add_dependencies(test_emulator_ros lms2xx_emulator)
 endif()
 # ---- end of device emulator section ----
 
@@ -139,3 +133,12 @@ if(CATKIN_ENABLE_TESTING)
   endforeach()
 endif()
 # ---- end of driver section ----
+
+# ---- device emulator as a ROS node: rostest (rostest is found in the driver section) ----
+if(CATKIN_ENABLE_TESTING)
+  add_rostest_gtest(test_emulator_ros test/emulator_ros.test test/test_emulator_ros.cpp)
+  target_include_directories(test_emulator_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_emulator_ros sick_lms_emulator ${catkin_LIBRARIES})
+  add_dependencies(test_emulator_ros lms2xx_emulator)
+endif()
+# ---- end of device emulator rostest section ----
