@@ -36,6 +36,7 @@ constexpr double kBaudSettle = 0.1;        // pause after switching the host UAR
 constexpr double kWriteTimeout = 0.2;      // a request is <= 16 bytes: 17 ms at 9600 Bd
 constexpr double kReadSlice = 0.1;         // longest single wait, so stop() is prompt
 constexpr std::size_t kReadChunk = 4096;
+constexpr uint64_t kNoiseBytes = 32;      // garbage that marks a wrong rate while probing
 }  // namespace
 
 const char* toString(DriverState state)
@@ -466,15 +467,21 @@ LmsDriver::Outcome LmsDriver::requestOnce(const Frame& frame, uint8_t reply_code
   if (w == IoStatus::kTimeout)
     return Outcome::kTimeout;
   const Clock::time_point sent = Clock::now();
-  // Our own frame is still on the wire for size * byte time; a frame the device was
-  // already sending (a B0h while streaming) may delay the ACK by its own length.
-  double ack_wait = config_.ack_timeout + frame.size * byte_seconds_;
-  if (streaming_)
-    ack_wait += kMaxFrameBytes * byte_seconds_;
-  const Clock::time_point ack_deadline = sent + toDuration(ack_wait);
+  // Our own frame is still on the wire for size * byte time.
+  Clock::time_point ack_deadline = sent + toDuration(config_.ack_timeout + frame.size * byte_seconds_);
   const Clock::time_point reply_deadline = sent + toDuration(reply_timeout + frame.size * byte_seconds_);
+  // Valid telegrams mean the device talks at our rate and may be finishing a frame (a B0h
+  // while streaming) before it ACKs; garbage at a wrong rate must not hold the window open.
+  uint64_t telegrams_seen = decoder_.stats().telegrams;
+  const uint64_t telegrams_at_send = telegrams_seen;
+  const uint64_t discarded_at_send = decoder_.stats().bytes_discarded;
   for (;;)
   {
+    // While probing rates, a steady flow of garbage without one valid telegram means a
+    // device streaming at another rate; any 06h in it would pass for an ACK, so give up.
+    if (detecting_ && decoder_.stats().telegrams == telegrams_at_send &&
+        decoder_.stats().bytes_discarded - discarded_at_send > kNoiseBytes)
+      return Outcome::kTimeout;
     if (got_reply_)
       return Outcome::kOk;
     if (got_nak_)
@@ -484,9 +491,13 @@ LmsDriver::Outcome LmsDriver::requestOnce(const Frame& frame, uint8_t reply_code
     const Clock::time_point now = Clock::now();
     if (now >= reply_deadline)
       return Outcome::kTimeout;
-    // No ACK and nothing on the way: the request was lost or the rate is wrong.
-    if (!got_ack_ && now >= ack_deadline && decoder_.buffered() == 0)
-      return Outcome::kTimeout;
+    if (!got_ack_ && now >= ack_deadline)
+    {
+      if (decoder_.stats().telegrams == telegrams_seen)
+        return Outcome::kTimeout;  // no ACK: the request was lost or the rate is wrong
+      telegrams_seen = decoder_.stats().telegrams;
+      ack_deadline = now + toDuration(config_.ack_timeout + kMaxFrameBytes * byte_seconds_);
+    }
     const Clock::time_point until = got_ack_ ? reply_deadline : std::min(reply_deadline, ack_deadline);
     Outcome r = readSome(std::max(0.001, secondsBetween(now, until)));
     if (r == Outcome::kDeviceLost || r == Outcome::kStopping)
@@ -529,7 +540,8 @@ bool LmsDriver::probeAt(int baud)
   const uint8_t adr = static_cast<uint8_t>(config_.address);
   // Stop a stream left running at this rate so the status reply is not buried.
   Reply r;
-  Outcome o = request(makeStopContinuous(adr), kReplySwitchMode, config_.mode_timeout, &r, 1);
+  // A stray 06h in noise at a wrong rate looks like an ACK: keep the probe's reply wait short.
+  Outcome o = request(makeStopContinuous(adr), kReplySwitchMode, config_.reply_timeout, &r, 1);
   if (o == Outcome::kDeviceLost || o == Outcome::kStopping)
     throw SerialError(o == Outcome::kStopping ? "stopping" : "device lost", EIO);
   o = request(makeStatusRequest(adr), kReplyStatus, config_.reply_timeout, &r, 2);

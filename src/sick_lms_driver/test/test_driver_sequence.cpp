@@ -16,6 +16,7 @@
 
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
 #include <poll.h>
 #include <pty.h>
 #include <termios.h>
@@ -95,6 +96,8 @@ public:
     cfmakeraw(&tio);
     tcsetattr(master_, TCSANOW, &tio);
     ::close(slave);
+    // A line never blocks the sender: what the host does not read is lost, not queued forever.
+    fcntl(master_, F_SETFL, fcntl(master_, F_GETFL) | O_NONBLOCK);
     ::unlink(host_link_.c_str());
     if (::symlink(name, host_link_.c_str()) != 0)
       return false;
@@ -122,6 +125,12 @@ public:
     return log_;
   }
 
+  /// Cuts the line (both directions) while @p on: like a broken RS-422 cable, no EIO.
+  void mute(bool on)
+  {
+    muted_ = on;
+  }
+
   /// Times the tap answered with a NAK or swallowed a request.
   std::vector<Clock::time_point> faultTimes()
   {
@@ -145,7 +154,7 @@ private:
         ssize_t n = ::read(master_, buf.data(), buf.size());
         // The host may have changed rate just before writing these bytes.
         syncBaud();
-        if (n > 0)
+        if (n > 0 && !muted_)
           dec.feedAll(buf.data(), static_cast<std::size_t>(n), [this](DecodeEvent ev, const TelegramView& t) {
             if (ev == DecodeEvent::kTelegram)
               onRequest(t);
@@ -154,7 +163,7 @@ private:
       if (p[1].revents & POLLIN)
       {
         std::size_t n = 0;
-        if (device_.read(buf.data(), buf.size(), 0.0, &n) == IoStatus::kOk && n > 0)
+        if (device_.read(buf.data(), buf.size(), 0.0, &n) == IoStatus::kOk && n > 0 && !muted_)
           (void)!::write(master_, buf.data(), n);
       }
     }
@@ -207,6 +216,7 @@ private:
   int master_ = -1;
   SerialPort device_;
   std::atomic<bool> run_{ false };
+  std::atomic<bool> muted_{ false };
   std::thread thread_;
   std::mutex m_;
   std::vector<Request> log_;
@@ -389,6 +399,87 @@ TEST_F(SequenceTest, MissingAckIsRetriedAfterTheAckWindow)
   EXPECT_GE(gap, 0.1);
   EXPECT_LT(gap, 0.5);
   EXPECT_EQ(status_.timeouts, 1u);
+}
+
+
+TEST_F(SequenceTest, SilentLineIsDetectedAndRecovered)
+{
+  ASSERT_TRUE(tap_.start({}));
+  LmsDriverConfig cfg;
+  cfg.port = host_link_;
+  cfg.baud = 500000;
+  driver_.reset(new LmsDriver(cfg, [this](const LmsScan&) { ++scans_; }));
+  driver_->start();
+  auto waitFor = [](const std::function<bool()>& cond, double s) {
+    auto t0 = Clock::now();
+    while (!cond() && std::chrono::duration<double>(Clock::now() - t0).count() < s)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return cond();
+  };
+  ASSERT_TRUE(waitFor([this] { return scans_ >= 3; }, 5.0)) << driver_->status().last_error;
+  tap_.mute(true);
+  const auto muted = Clock::now();
+  ASSERT_TRUE(waitFor([this] { return driver_->status().state != DriverState::kStreaming; }, 3.0))
+      << "a silent line went unnoticed";
+  const double noticed = std::chrono::duration<double>(Clock::now() - muted).count();
+  // Two stall periods of max(0.5 s, 5 scan periods) plus one restart attempt.
+  EXPECT_LT(noticed, 1.6);
+  EXPECT_GE(noticed, 0.9);
+  std::this_thread::sleep_until(muted + std::chrono::milliseconds(2000));
+  const int before = scans_;
+  tap_.mute(false);
+  const auto restored = Clock::now();
+  const bool resumed = waitFor([&] { return scans_ > before; }, 4.0);
+  if (!resumed)
+  {
+    requests_ = tap_.requests();
+    FAIL() << "no scans after the line came back: " << toString(driver_->status().state) << ", "
+           << driver_->status().last_error << "; requests: " << joined();
+  }
+  const double back = std::chrono::duration<double>(Clock::now() - restored).count();
+  EXPECT_LT(back, 2.0);
+  LmsDriverStatus st = driver_->status();
+  EXPECT_EQ(st.reconnects, 1u);
+  EXPECT_GE(st.connection_losses, 1u);
+  EXPECT_GE(st.timeouts, 2u);
+  std::printf("[ silence  ] stall noticed after %.3f s; scans again %.3f s after the line came back\n", noticed, back);
+}
+
+
+TEST_F(SequenceTest, FindsAUnitStillStreamingAtAnotherRate)
+{
+  ASSERT_TRUE(tap_.start({}));
+  LmsDriverConfig cfg;
+  cfg.port = host_link_;
+  cfg.baud = 500000;
+  auto waitFor = [](const std::function<bool()>& cond, double s) {
+    auto t0 = Clock::now();
+    while (!cond() && std::chrono::duration<double>(Clock::now() - t0).count() < s)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    return cond();
+  };
+  driver_.reset(new LmsDriver(cfg, [this](const LmsScan&) { ++scans_; }));
+  driver_->start();
+  ASSERT_TRUE(waitFor([this] { return scans_ >= 3; }, 5.0)) << driver_->status().last_error;
+  // A host that died without stopping the stream: the unit keeps sending at 500 kBd.
+  tap_.mute(true);
+  driver_->stop();
+  tap_.mute(false);
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_EQ(emu_->deviceBaud(), 500000u);
+
+  // The next host wants 38400: its probes at 38400, 9600 and 19200 drown in noise.
+  cfg.baud = 38400;
+  scans_ = 0;
+  const auto t0 = Clock::now();
+  driver_.reset(new LmsDriver(cfg, [this](const LmsScan&) { ++scans_; }));
+  driver_->start();
+  ASSERT_TRUE(waitFor([this] { return scans_ >= 1; }, 6.0)) << driver_->status().last_error;
+  const double took = std::chrono::duration<double>(Clock::now() - t0).count();
+  EXPECT_LT(took, 3.0);
+  EXPECT_EQ(emu_->deviceBaud(), 38400u);
+  EXPECT_EQ(driver_->status().baud, 38400);
+  std::printf("[ detect   ] unit streaming at 500000 Bd found and switched to 38400 Bd in %.3f s\n", took);
 }
 
 }  // namespace
