@@ -99,6 +99,26 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size)
     check(device.buffered() <= kMaxFrameBytes);
     off += n;
   }
+  // The reply decoders must also survive any view whose LEN fits, CRC or not.
+  if (size >= kFrameOverhead + 1 && size <= kMaxFrameBytes)
+  {
+    const TelegramView raw(data, size, true);
+    if (raw.valid())
+    {
+      ScanData s;
+      for (uint8_t mode : { 0x00, 0x04, 0x0F })
+        if (decodeScan(raw, mode, &s))
+          check(s.size <= kMaxValuesPerTelegram);
+      StatusReply st;
+      decodeStatus(raw, &st);
+      ConfigWriteReply w;
+      decodeConfigWrite(raw, &w);
+      std::vector<ErrorEntry> e;
+      decodeErrorLog(raw, &e);
+      std::string type;
+      decodeTypeString(raw, &type);
+    }
+  }
   const DecoderStats& s = host.stats();
   check(s.bytes_discarded <= size);
   return 0;

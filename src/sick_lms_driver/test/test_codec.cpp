@@ -84,12 +84,6 @@ TEST(Crc, LastByteChangesOnlyLowByte)
 
 // ------------------------------------------------------------------ host -> sensor vectors (section 1.5)
 
-struct RequestVector
-{
-  const char* wire;
-  Frame (*build)();
-};
-
 TEST(Commands, Section15Vectors)
 {
   const std::vector<std::pair<std::string, Frame>> cases = {
@@ -228,6 +222,21 @@ TEST(Replies, Section15Vectors)
     EXPECT_TRUE(decodeAll(dec, hex("02 80 17 00 90 \"LMS200;301063;V02.10 \" 10 63 56")).empty());
   }
   EXPECT_EQ(dec.stats().crc_errors, 1u);
+}
+
+TEST(Replies, ViewsWithInconsistentLengthAreInvalid)
+{
+  // LEN 1 in a reply leaves no room for the status byte.
+  const uint8_t short_reply[] = { 0x02, 0x80, 0x01, 0x00, 0xB0, 0x00, 0x00 };
+  EXPECT_FALSE(TelegramView(short_reply, sizeof(short_reply), true).valid());
+  EXPECT_TRUE(TelegramView(short_reply, sizeof(short_reply), false).valid());
+  ScanData s;
+  EXPECT_FALSE(decodeScan(TelegramView(short_reply, sizeof(short_reply), true), 0, &s));
+  // LEN larger than the bytes the view holds.
+  const uint8_t a0[] = { 0x02, 0x80, 0x09, 0x00, 0xA0, 0x00, 0x10, 0x16, 0x0A };
+  EXPECT_FALSE(TelegramView(a0, sizeof(a0), true).valid());
+  ModeSwitchReply m;
+  EXPECT_FALSE(decodeModeSwitch(TelegramView(a0, sizeof(a0), true), &m));
 }
 
 TEST(Replies, EncodeReplyMatchesVectors)

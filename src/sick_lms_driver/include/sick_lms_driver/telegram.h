@@ -47,8 +47,14 @@ public:
   /// \param reply  true if it is a sensor->host telegram (has a status byte)
   TelegramView(const uint8_t* bytes, std::size_t size, bool reply) : bytes_(bytes), size_(size), reply_(reply) {}
 
-  /// \return true if the view points at a telegram
-  bool valid() const { return bytes_ != nullptr && size_ >= kFrameOverhead + 1; }
+  /// \return true if the view points at a telegram whose LEN matches its size
+  /// (at least the code byte, plus the status byte for replies); the CRC is
+  /// not checked here (verifyFrame())
+  bool valid() const
+  {
+    return bytes_ != nullptr && size_ >= kFrameOverhead + 1 && size_ <= kMaxFrameBytes &&
+           static_cast<std::size_t>(length()) + kFrameOverhead == size_ && length() >= (reply_ ? 2u : 1u);
+  }
   /// \return the ADR byte as sent (0x80|address for replies)
   uint8_t address() const { return bytes_[1]; }
   /// \return the LEN field [bytes]
