@@ -36,7 +36,9 @@ constexpr double kBaudSettle = 0.1;        // pause after switching the host UAR
 constexpr double kWriteTimeout = 0.2;      // a request is <= 16 bytes: 17 ms at 9600 Bd
 constexpr double kReadSlice = 0.1;         // longest single wait, so stop() is prompt
 constexpr std::size_t kReadChunk = 4096;
-constexpr uint64_t kNoiseBytes = 32;      // garbage that marks a wrong rate while probing
+// Garbage that marks a wrong rate while probing: more than the tail of one frame (a port
+// opened mid-telegram at the right rate discards up to a frame before it syncs).
+constexpr uint64_t kNoiseBytes = kMaxFrameBytes + 64;
 }  // namespace
 
 const char* toString(DriverState state)
@@ -477,7 +479,7 @@ LmsDriver::Outcome LmsDriver::requestOnce(const Frame& frame, uint8_t reply_code
   const uint64_t discarded_at_send = decoder_.stats().bytes_discarded;
   for (;;)
   {
-    // While probing rates, a steady flow of garbage without one valid telegram means a
+    // While probing rates, more garbage than a frame without one valid telegram means a
     // device streaming at another rate; any 06h in it would pass for an ACK, so give up.
     if (detecting_ && decoder_.stats().telegrams == telegrams_at_send &&
         decoder_.stats().bytes_discarded - discarded_at_send > kNoiseBytes)
