@@ -137,6 +137,7 @@ struct Lms2xxEmulator::Impl
   double power_on_at = -1.0;
 
   std::deque<Segment> out;
+  std::vector<Segment> spare;  // written segments kept for their buffers: no allocation per telegram
   std::vector<uint8_t> unwritten;
   double tx_free_at = 0.0;
 
@@ -230,11 +231,31 @@ struct Lms2xxEmulator::Impl
   }
 
   // ------------------------------------------------------------ output
+  Segment newSegment()
+  {
+    if (spare.empty())
+      return Segment();
+    Segment s = std::move(spare.back());
+    spare.pop_back();
+    s.bytes.clear();
+    s.offset = 0;
+    s.stream = false;
+    s.baud_after = 0;
+    s.power_on_after = false;
+    return s;
+  }
+
+  void recycle(Segment&& s)
+  {
+    if (spare.size() < 16)
+      spare.push_back(std::move(s));
+  }
+
   void enqueue(const Frame& f, bool stream_data = false)
   {
     if (out.empty() && !stream_data)
       tx_free_at = std::max(tx_free_at, monotonicNow());
-    Segment s;
+    Segment s = newSegment();
     s.bytes.assign(f.bytes.begin(), f.bytes.begin() + f.size);
     s.stream = stream_data;
     out.push_back(std::move(s));
@@ -244,7 +265,7 @@ struct Lms2xxEmulator::Impl
   {
     if (out.empty())
       tx_free_at = std::max(tx_free_at, monotonicNow());
-    Segment s;
+    Segment s = newSegment();
     s.bytes.push_back(b);
     out.push_back(std::move(s));
   }
@@ -261,7 +282,10 @@ struct Lms2xxEmulator::Impl
     for (auto it = out.begin(); it != out.end();)
     {
       if (it->stream && it->offset == 0)
+      {
+        recycle(std::move(*it));
         it = out.erase(it);
+      }
       else
         ++it;
     }
@@ -327,6 +351,7 @@ struct Lms2xxEmulator::Impl
       {
         const uint32_t next_baud = seg.baud_after;
         const bool power_on = seg.power_on_after;
+        recycle(std::move(out.front()));
         out.pop_front();
         if (next_baud != 0)
         {
@@ -400,7 +425,7 @@ struct Lms2xxEmulator::Impl
     ++scans_built;
     if (opt.garbage_every > 0 && scans_built % opt.garbage_every == 0)
     {
-      Segment g;
+      Segment g = newSegment();
       g.stream = true;
       const int len = 8 + static_cast<int>(rng() % 33);
       for (int i = 0; i < len; ++i)
@@ -514,7 +539,7 @@ struct Lms2xxEmulator::Impl
     {
       // The answer goes out at the old rate; the switch follows it.
       Frame f = encodeReply(opt.address, std::vector<uint8_t>{ kReplySwitchMode, 0x00 }.data(), 2, kStatusOk);
-      Segment s;
+      Segment s = newSegment();
       s.bytes.assign(f.bytes.begin(), f.bytes.begin() + f.size);
       s.baud_after = baud;
       out.push_back(std::move(s));
@@ -562,7 +587,7 @@ struct Lms2xxEmulator::Impl
         installation = false;
         operating_mode = kModeOnRequest;
         Frame f = encodeReply(opt.address, std::vector<uint8_t>{ kReplyResetAck }.data(), 1, kStatusOk);
-        Segment s;
+        Segment s = newSegment();
         s.bytes.assign(f.bytes.begin(), f.bytes.begin() + f.size);
         s.power_on_after = true;
         out.push_back(std::move(s));
