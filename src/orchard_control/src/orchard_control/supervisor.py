@@ -33,8 +33,6 @@ REASONS = ("", "no_estimate", "stale", "gap", "e_stop", "obstacle", "row_end")
 _LATCHING = ("e_stop", "obstacle", "row_end")
 # Below this remaining distance (m) the row-end target counts as reached.
 _ARRIVED = 0.005
-#: m: a row-end stop point up to gap_distance + this ahead may be reached blind.
-ROW_END_GAP_EXTRA = 1.5
 
 
 class Estimate(object):
@@ -101,6 +99,8 @@ class ControllerParams(object):
         ("front_overhang", 3.2, lambda v: v >= 0.0, "m, base_link to the front bumper"),
         ("row_end_offset", 0.5, lambda v: -50.0 <= v <= 50.0,
          "m, stop base_link this far past end_of_row_distance"),
+        ("row_end_blind_extra", 2.5, lambda v: v >= 0.0,
+         "m, a row-end point up to gap_distance + this ahead is reached blind"),
         ("distance_window", 0.3, lambda v: 0.0 <= v <= 5.0,
          "s, obstacle and row-end distances are medians over this window"),
         ("confidence_full", 0.5, lambda v: 0.0 < v <= 1.0, "confidence for full speed"),
@@ -266,17 +266,19 @@ class Supervisor(object):
     def _gap_allowance(self):
         """Blind travel allowed on invalid estimates (m).
 
-        gap_distance, except near a row end already seen: the scanner loses
-        the rows once it passes the last tree (2.9 m ahead of base_link), so
-        the remaining way to the row-end stop point is driven blind and the
-        stop there is the row-end stop, as long as that point was at most
-        gap_distance + ROW_END_GAP_EXTRA ahead when the gap began.
+        gap_distance, except near a row end already seen: the detector loses
+        the rows while the last trees are still a few metres ahead (in the
+        simulator: last tree 4.1 m ahead of base_link, 1.2 m ahead of the
+        scanner), so the remaining way to the row-end stop point is driven
+        blind and the stop there is the row-end stop, as long as that point
+        was at most gap_distance + row_end_blind_extra ahead when the gap
+        began.
         """
         if self._row_end is None:
             return self.p.gap_distance
         rem_at_gap_start = (self._row_end[0] - (self.odometer - self._row_end[1])
                             + self.gap_travel)
-        if rem_at_gap_start <= self.p.gap_distance + ROW_END_GAP_EXTRA:
+        if rem_at_gap_start <= self.p.gap_distance + self.p.row_end_blind_extra:
             return max(self.p.gap_distance, rem_at_gap_start + 0.05)
         return self.p.gap_distance
 

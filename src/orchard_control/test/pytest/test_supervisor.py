@@ -182,6 +182,25 @@ def test_row_end_stop_at_offset():
     assert r.drive(2.0).speed > 0.0
 
 
+@pytest.mark.parametrize("eor, offset", [(4.1, 0.5), (4.9, 0.5)])
+def test_rows_lost_before_their_end_still_stop_at_row_end(eor, offset):
+    """The detector loses the rows with the last tree ~4 m ahead of base_link."""
+    r = Rig(row_end_offset=offset, gap_distance=3.0)
+    r.drive(3.0)
+    odo0 = r.sup.odometer
+    for _ in range(5):
+        moved = r.sup.odometer - odo0
+        r.step(feed=lambda: r.est(eor=eor - moved))
+    odo_last = r.sup.odometer
+    for _ in range(400):
+        cmd = r.step(feed=lambda: r.est(valid=False))
+        if cmd.state == "stopped":
+            break
+    assert cmd.reason == "row_end"
+    assert r.sup.odometer - odo0 == pytest.approx(eor + offset, abs=0.02)
+    assert r.sup.odometer - odo_last > 3.0   # farther than gap_distance, blind
+
+
 def test_row_end_far_ahead_does_not_extend_a_gap():
     r = Rig(gap_distance=3.0)
     r.drive(3.0)
