@@ -1,9 +1,23 @@
 cmake_minimum_required(VERSION 3.0.2)
 project(orchard_perception)
 
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+
 find_package(catkin REQUIRED COMPONENTS
-  message_generation std_msgs sensor_msgs geometry_msgs visualization_msgs
-  roscpp nodelet pluginlib tf2 tf2_ros diagnostic_updater cv_bridge)
+  cv_bridge
+  diagnostic_updater
+  geometry_msgs
+  message_generation
+  nodelet
+  pluginlib
+  roscpp
+  sensor_msgs
+  std_msgs
+  tf2
+  tf2_ros
+  visualization_msgs
+)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(Eigen3 REQUIRED)
 
@@ -14,15 +28,88 @@ add_message_files(FILES RowEstimate.msg)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
-  CATKIN_DEPENDS message_runtime std_msgs sensor_msgs geometry_msgs visualization_msgs
-    roscpp nodelet pluginlib tf2 tf2_ros diagnostic_updater cv_bridge
+  INCLUDE_DIRS include
+  LIBRARIES orchard_row_detector row_detector_nodelet
+  CATKIN_DEPENDS
+    cv_bridge
+    diagnostic_updater
+    geometry_msgs
+    message_runtime
+    nodelet
+    pluginlib
+    roscpp
+    sensor_msgs
+    std_msgs
+    tf2
+    tf2_ros
+    visualization_msgs
+  DEPENDS OpenCV
 )
+
+include_directories(include ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
+
+# ---- ROS-free core: rasteriser, Hough line finder, row detector ----
+add_library(orchard_row_detector
+  src/line_finder.cpp
+  src/line_geometry.cpp
+  src/row_detector.cpp
+  src/scan_rasterizer.cpp
+)
+target_link_libraries(orchard_row_detector ${OpenCV_LIBRARIES})
+
+# ---- ROS wrapper + nodelet, and the node that loads it ----
+add_library(row_detector_nodelet
+  src/row_detector_nodelet.cpp
+  src/row_detector_ros.cpp
+)
+add_dependencies(row_detector_nodelet ${${PROJECT_NAME}_EXPORTED_TARGETS} ${catkin_EXPORTED_TARGETS})
+target_link_libraries(row_detector_nodelet orchard_row_detector ${catkin_LIBRARIES})
+
+add_executable(row_detector_node src/row_detector_node.cpp)
+target_link_libraries(row_detector_node ${catkin_LIBRARIES})
+
+# ---- Benchmark (make bench: bench/run_bench) ----
+add_executable(bench_row_detector bench/bench_row_detector.cpp)
+target_link_libraries(bench_row_detector orchard_row_detector)
+
+install(TARGETS orchard_row_detector row_detector_nodelet row_detector_node
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
+)
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION}
+)
+install(DIRECTORY config launch
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+install(FILES nodelets.xml
+  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+
+# ---- Tests ----
+if(CATKIN_ENABLE_TESTING)
+  find_package(roslaunch REQUIRED)
+  find_package(rostest REQUIRED)
+  roslaunch_add_file_check(launch)
+
+  catkin_add_gtest(test_row_detector
+    test/test_line_geometry.cpp
+    test/test_row_detector.cpp
+  )
+  target_link_libraries(test_row_detector orchard_row_detector)
+
+  add_executable(synthetic_scan_publisher test/synthetic_scan_publisher.cpp)
+  target_link_libraries(synthetic_scan_publisher ${catkin_LIBRARIES})
+
+  add_rostest_gtest(test_row_detector_nodelet test/row_detector_nodelet.test test/test_row_detector_ros.cpp)
+  add_dependencies(test_row_detector_nodelet
+    ${${PROJECT_NAME}_EXPORTED_TARGETS} row_detector_nodelet row_detector_node synthetic_scan_publisher)
+  target_link_libraries(test_row_detector_nodelet ${catkin_LIBRARIES})
+  add_rostest(test/row_detector_node.test DEPENDENCIES test_row_detector_nodelet)
+  add_rostest(test/test_mount_tf.test)
+endif()
 
 # Scanner mounting calibration tool and the static mount tf publisher.
 catkin_install_python(PROGRAMS scripts/calibrate_lms scripts/mount_tf_publisher
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-
-if(CATKIN_ENABLE_TESTING)
-  find_package(rostest REQUIRED)
-  add_rostest(test/test_mount_tf.test)
-endif()

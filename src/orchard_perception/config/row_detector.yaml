@@ -1,0 +1,50 @@
+# Row detector (orchard_perception/RowDetectorNodelet, row_detector_node) parameters.
+# Units: m, rad, Hz. See README.md "Node API" for every parameter.
+reference_frame: base_link    # frame of the estimate; the laser mount comes from tf (static)
+method: grid_hough            # grid_hough (cv::HoughLines on the grid) | polar_hough (paper eq. 3)
+
+# Region searched, in reference_frame, and the grid cell
+cell_size: 0.1                # m
+grid_x_min: 0.0               # m
+grid_x_max: 12.0              # m
+grid_half_width: 5.0          # m, the grid spans y in [-half_width, +half_width]
+
+# Hough
+max_heading_error: 0.35       # rad, lines searched within +-this of the travel direction
+theta_resolution: 0.008727    # rad (0.5 deg)
+hough_threshold: 5            # votes
+nms_offset: 0.4               # m, weaker peaks this close in offset ...
+nms_angle: 0.15               # rad, ... and angle to a stronger one are suppressed
+max_lines: 8
+
+# Least-squares refinement over the inliers of each row
+refine_initial_gate: 0.3      # m
+refine_min_gate: 0.03         # m
+refine_gate_sigmas: 3.0       # robust sigmas (1.4826 MAD)
+refine_iterations: 4
+surface_offset: 0.0           # m, move returns this far along the beam before fitting (0: off)
+
+# Row pair choice and the learned row width
+expected_row_width: 3.0       # m, prior for one-row inference; 0: unknown until both rows are seen
+min_row_width: 1.5            # m
+max_row_width: 8.0            # m
+row_width_tolerance: 0.5      # m
+row_width_alpha: 0.1          # exponential-average weight of a new pair
+relearn_after: 20             # scans of rejected pairs before the width is learned afresh
+max_parallel_error: 0.1       # rad
+min_row_distance: 0.3         # m
+single_row_min_votes: 8
+confidence_votes: 25.0        # votes of a fully supported row
+
+# End of row and obstacles
+end_of_row_margin: 1.5        # m
+corridor_margin: 0.3          # m
+obstacle_min_points: 2
+obstacle_cluster_radius: 0.3  # m
+
+# Wrapper
+tf_recheck_period: 5.0        # s
+marker_lifetime: 0.3          # s
+marker_length: 10.0           # m, drawn length of lines whose rows run on
+min_rate: 5.0                 # Hz, diagnostics: expected estimate rate range
+max_rate: 100.0               # Hz

@@ -1,0 +1,141 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ */
+#ifndef ORCHARD_PERCEPTION_ROW_DETECTOR_H
+#define ORCHARD_PERCEPTION_ROW_DETECTOR_H
+
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "orchard_perception/line_finder.h"
+#include "orchard_perception/line_geometry.h"
+#include "orchard_perception/scan_rasterizer.h"
+
+namespace orchard_perception
+{
+/**
+ * @brief Parameters of the row detector (see README for the ROS parameter names).
+ */
+struct RowDetectorConfig
+{
+  /// Hough search; direction is the travel direction (0) and direction_range
+  /// the largest heading error searched (rad).
+  LineFinderConfig finder;
+  /// Least-squares refinement of the chosen row lines.
+  RefineConfig refine;
+
+  double expected_row_width = 3.0;  ///< m, prior row width; 0: unknown until both rows are seen
+  double min_row_width = 1.5;       ///< m, narrower pairs are never rows
+  double max_row_width = 8.0;       ///< m, wider pairs are never rows
+  double row_width_tolerance = 0.5; ///< m, a pair further than this from the learned width is rejected
+  double row_width_alpha = 0.1;     ///< weight of a new pair in the learned width (exponential average)
+  int relearn_after = 20;           ///< consecutive rejected pairs after which the width is learned afresh
+  double max_parallel_error = 0.1;  ///< rad, largest angle between the two row lines of a pair
+  double min_row_distance = 0.3;    ///< m, a row line must pass at least this far from the reference point
+  int single_row_min_votes = 8;     ///< votes a lone row needs to give an estimate
+  double support_bin = 0.5;         ///< m, along-line bin of the support count used to rank lines
+  int single_row_min_support = 4;   ///< support bins a lone row needs
+  double confidence_votes = 25.0;   ///< votes at which one row counts as fully supported
+  double end_of_row_margin = 1.5;   ///< m, rows whose last inlier is this far short of the view end have ended
+  double corridor_margin = 0.3;     ///< m, the obstacle corridor stays this far inside each row line
+  int obstacle_min_points = 2;      ///< returns within obstacle_cluster_radius that make an obstacle
+  double obstacle_cluster_radius = 0.3;  ///< m
+
+  /// @brief Empty string when usable, else the name of the first bad field and why.
+  std::string validate() const;
+};
+
+/**
+ * @brief Everything the detector knows about one scan; the fields of
+ * orchard_perception/RowEstimate plus diagnostics. Frame: the reference frame.
+ */
+struct RowEstimateResult
+{
+  static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+  static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+  bool valid = false;          ///< a centreline was found
+  bool left_valid = false;     ///< the left (+y) row was seen
+  bool right_valid = false;    ///< the right (-y) row was seen
+  double lateral_error = kNaN; ///< m, (r_L - r_R) / 2: signed perpendicular offset of the centreline, + left
+  double heading_error = kNaN; ///< rad, row direction in (-pi/2, pi/2], + rows turn left
+  double left_distance = kNaN; ///< m, r_L >= 0
+  double right_distance = kNaN;///< m, r_R >= 0
+  double left_angle = kNaN;    ///< rad
+  double right_angle = kNaN;   ///< rad
+  double row_width = kNaN;     ///< m, measured, or the learned value with one row
+  double confidence = 0.0;     ///< 0..1
+  double end_of_row_distance = kNaN;  ///< m along the lane; +Inf when the rows go on past the view
+  double obstacle_distance = kInf;    ///< m along the lane; +Inf when clear
+  std::string failure;         ///< empty when valid, else why not
+
+  Line left_line;    ///< the left row line (when left_valid)
+  Line right_line;   ///< the right row line (when right_valid)
+  Line centre_line;  ///< the target course (when valid)
+};
+
+/**
+ * @brief Finds the two tree rows of an orchard lane in a scan.
+ *
+ * Rasterise, Hough (grid or the paper's polar form) within the heading
+ * range, non-maximum suppression, choice of the left/right pair that is
+ * parallel and agrees with the learned row width, robust least-squares
+ * refinement of both lines, then the lane's errors, width, confidence, end of
+ * row and nearest obstacle. The row width is learned (exponential average)
+ * while both rows are seen and used to infer the centreline from one row.
+ * Not thread-safe; one instance per scan stream. No allocation per call once
+ * buffers have grown.
+ */
+class RowDetector
+{
+public:
+  /// @param config must pass RowDetectorConfig::validate() (throws std::invalid_argument).
+  explicit RowDetector(const RowDetectorConfig& config = RowDetectorConfig());
+
+  /**
+   * @brief Processes one scan. Never throws on bad data: invalid input gives valid = false.
+   * @param scan ranges and beam geometry in the laser frame.
+   * @param laser_in_ref pose of the laser in the reference frame (m, rad).
+   * @return the estimate, valid until the next call.
+   */
+  const RowEstimateResult& detect(const ScanView& scan, const Pose2D& laser_in_ref);
+
+  /// @brief Forgets the learned row width (back to expected_row_width).
+  void reset();
+
+  /// @return the learned row width (m), NaN when none is known.
+  double learnedRowWidth() const { return width_known_ ? learned_width_ : RowEstimateResult::kNaN; }
+  /// @return Hough candidates of the last scan (reference frame, most votes first, unrefined).
+  const std::vector<Line>& candidates() const { return *candidates_; }
+  /// @return the line finder (grid and points of the last scan).
+  const LineFinder& lineFinder() const { return finder_; }
+  const RowDetectorConfig& config() const { return config_; }
+
+private:
+  bool choosePair(int* left, int* right);
+  int chooseSingle() const;
+  void computeSupport();
+  void finish(RowEstimateResult* r, const ScanView& scan, const Pose2D& laser_in_ref);
+  double viewEnd(const Line& l, const ScanView& scan, const Pose2D& laser_in_ref) const;
+  double obstacleDistance(const RowEstimateResult& r);
+
+  RowDetectorConfig config_;
+  LineFinder finder_;
+  RowEstimateResult result_;
+  const std::vector<Line>* candidates_;
+  std::vector<float> scratch_;
+  std::vector<int> support_;  // per candidate: along-line bins holding returns
+  std::vector<float> corridor_;  // along-lane coordinates of corridor returns
+  std::vector<float> corridor_u_;
+  std::vector<int> order_;
+  double learned_width_ = 0.0;
+  bool width_known_ = false;   // a width is available for single-row inference
+  bool width_measured_ = false;  // the width comes from seen pairs (gates new pairs)
+  int rejected_pairs_ = 0;
+  bool pair_rejected_ = false;  // the last choosePair() turned down a pair for its width
+};
+
+}  // namespace orchard_perception
+
+#endif  // ORCHARD_PERCEPTION_ROW_DETECTOR_H

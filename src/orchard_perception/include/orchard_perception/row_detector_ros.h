@@ -1,0 +1,109 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ */
+#ifndef ORCHARD_PERCEPTION_ROW_DETECTOR_ROS_H
+#define ORCHARD_PERCEPTION_ROW_DETECTOR_ROS_H
+
+#include <array>
+#include <memory>
+#include <string>
+#include <unordered_map>
+
+#include <ros/ros.h>
+
+#include <cv_bridge/cv_bridge.h>
+#include <diagnostic_updater/diagnostic_updater.h>
+#include <diagnostic_updater/update_functions.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/LaserScan.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "orchard_perception/RowEstimate.h"
+#include "orchard_perception/row_detector.h"
+
+namespace orchard_perception
+{
+/**
+ * @brief ROS wrapper of RowDetector: parameters, tf, topics, diagnostics.
+ *
+ * Subscribes `scan`; publishes `row_estimate`, `row_markers` and `row_grid`
+ * (only while subscribed). The laser mount is looked up in tf once per scan
+ * frame_id and re-checked every `~tf_recheck_period` seconds. Callbacks must
+ * run on one thread (the nodelet uses its single-threaded handle).
+ */
+class RowDetectorRos
+{
+public:
+  /**
+   * @brief Reads and validates all parameters, then advertises and subscribes.
+   * @param nh node handle for topics. @param pnh private handle for `~` parameters.
+   * @throws std::invalid_argument with one line naming the bad parameter.
+   */
+  RowDetectorRos(ros::NodeHandle nh, ros::NodeHandle pnh);
+
+  /// @brief Reads the `~` parameters into a detector configuration (no ROS I/O besides the reads).
+  /// @throws std::invalid_argument naming the first bad parameter.
+  static RowDetectorConfig readConfig(const ros::NodeHandle& pnh);
+
+private:
+  struct Mount
+  {
+    Pose2D pose;
+    bool ok = false;
+    ros::Time checked;
+  };
+
+  void scanCb(const sensor_msgs::LaserScan::ConstPtr& msg);
+  const Mount* lookupMount(const std::string& frame);
+  void publishMarkers(const RowEstimateResult& r, const std_msgs::Header& header);
+  void setLineMarker(visualization_msgs::Marker* m, const Line& l, bool show, double length);
+  void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
+
+  ros::NodeHandle nh_;
+  ros::NodeHandle pnh_;
+  std::unique_ptr<RowDetector> detector_;
+  std::string reference_frame_;
+  std::string method_name_;
+  double tf_recheck_period_ = 5.0;
+  double marker_lifetime_ = 0.3;
+  double marker_length_ = 10.0;
+  double min_rate_ = 5.0;
+  double max_rate_ = 100.0;
+
+  tf2_ros::Buffer tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  std::unordered_map<std::string, Mount> mounts_;
+
+  ros::Subscriber scan_sub_;
+  ros::Publisher estimate_pub_;
+  ros::Publisher marker_pub_;
+  ros::Publisher grid_pub_;
+  ros::Timer diag_timer_;
+
+  orchard_perception::RowEstimate estimate_msg_;
+  visualization_msgs::MarkerArray markers_;
+  cv_bridge::CvImage grid_image_;
+  sensor_msgs::Image grid_msg_;
+  std::array<char, 160> text_buf_{};
+
+  diagnostic_updater::Updater updater_;
+  std::unique_ptr<diagnostic_updater::FrequencyStatus> freq_;
+
+  // Statistics for diagnostics.
+  static constexpr int kWindow = 100;
+  std::array<bool, kWindow> recent_valid_{};
+  int recent_count_ = 0;
+  int recent_pos_ = 0;
+  unsigned long scans_ = 0;
+  unsigned long corrupt_ = 0;
+  unsigned long tf_failures_ = 0;
+  unsigned long published_ = 0;
+  std::string last_failure_;
+  std::string tf_error_;
+};
+
+}  // namespace orchard_perception
+
+#endif  // ORCHARD_PERCEPTION_ROW_DETECTOR_ROS_H

@@ -1,0 +1,428 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ */
+#include "orchard_perception/row_detector.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <stdexcept>
+
+namespace orchard_perception
+{
+constexpr double RowEstimateResult::kNaN;
+constexpr double RowEstimateResult::kInf;
+
+std::string RowDetectorConfig::validate() const
+{
+  std::string e = finder.validate();
+  if (!e.empty())
+    return e;
+  e = refine.validate();
+  if (!e.empty())
+    return e;
+  if (!std::isfinite(min_row_width) || min_row_width <= 0.0)
+    return "min_row_width must be > 0";
+  if (!std::isfinite(max_row_width) || max_row_width <= min_row_width)
+    return "max_row_width must be > min_row_width";
+  if (!std::isfinite(expected_row_width) ||
+      (expected_row_width != 0.0 && (expected_row_width < min_row_width || expected_row_width > max_row_width)))
+    return "expected_row_width must be 0 or within [min_row_width, max_row_width]";
+  if (!std::isfinite(row_width_tolerance) || row_width_tolerance <= 0.0)
+    return "row_width_tolerance must be > 0";
+  if (!std::isfinite(row_width_alpha) || row_width_alpha <= 0.0 || row_width_alpha > 1.0)
+    return "row_width_alpha must be in (0, 1]";
+  if (relearn_after < 1)
+    return "relearn_after must be >= 1";
+  if (!std::isfinite(max_parallel_error) || max_parallel_error <= 0.0)
+    return "max_parallel_error must be > 0";
+  if (!std::isfinite(min_row_distance) || min_row_distance < 0.0)
+    return "min_row_distance must be >= 0";
+  if (!std::isfinite(support_bin) || support_bin < 0.05)
+    return "support_bin must be >= 0.05";
+  if (single_row_min_support < 1)
+    return "single_row_min_support must be >= 1";
+  if (single_row_min_votes < 2)
+    return "single_row_min_votes must be >= 2";
+  if (!std::isfinite(confidence_votes) || confidence_votes <= 0.0)
+    return "confidence_votes must be > 0";
+  if (!std::isfinite(end_of_row_margin) || end_of_row_margin < 0.0)
+    return "end_of_row_margin must be >= 0";
+  if (!std::isfinite(corridor_margin) || corridor_margin < 0.0)
+    return "corridor_margin must be >= 0";
+  if (obstacle_min_points < 1)
+    return "obstacle_min_points must be >= 1";
+  if (!std::isfinite(obstacle_cluster_radius) || obstacle_cluster_radius <= 0.0)
+    return "obstacle_cluster_radius must be > 0";
+  return std::string();
+}
+
+namespace
+{
+const RowDetectorConfig& checked(const RowDetectorConfig& c)
+{
+  const std::string e = c.validate();
+  if (!e.empty())
+    throw std::invalid_argument("RowDetectorConfig: " + e);
+  return c;
+}
+}  // namespace
+
+RowDetector::RowDetector(const RowDetectorConfig& config)
+  : config_(checked(config)), finder_(config.finder), candidates_(nullptr)
+{
+  static const std::vector<Line> kNone;
+  candidates_ = &kNone;
+  scratch_.reserve(2048);
+  corridor_.reserve(2048);
+  corridor_u_.reserve(2048);
+  order_.reserve(2048);
+  support_.reserve(static_cast<std::size_t>(config_.finder.max_lines));
+  result_.failure.reserve(64);
+  reset();
+}
+
+void RowDetector::reset()
+{
+  learned_width_ = config_.expected_row_width;
+  width_known_ = config_.expected_row_width > 0.0;
+  width_measured_ = false;
+  rejected_pairs_ = 0;
+}
+
+bool RowDetector::choosePair(int* left, int* right)
+{
+  pair_rejected_ = false;
+  const std::vector<Line>& c = *candidates_;
+  double best = 0.0;
+  *left = *right = -1;
+  for (std::size_t i = 0; i < c.size(); ++i)
+  {
+    if (c[i].offset < config_.min_row_distance)
+      continue;
+    for (std::size_t j = 0; j < c.size(); ++j)
+    {
+      if (c[j].offset > -config_.min_row_distance)
+        continue;
+      if (std::fabs(wrapLineAngle(c[i].angle - c[j].angle)) > config_.max_parallel_error)
+        continue;
+      const double w = c[i].offset - c[j].offset;
+      if (w < config_.min_row_width || w > config_.max_row_width)
+        continue;
+      double score = support_[i] + support_[j];
+      if (width_measured_)
+      {
+        const double dw = (w - learned_width_) / config_.row_width_tolerance;
+        if (std::fabs(dw) > 1.0)
+        {
+          pair_rejected_ = true;
+          continue;
+        }
+        score *= std::exp(-0.5 * dw * dw);
+      }
+      if (score > best)
+      {
+        best = score;
+        *left = static_cast<int>(i);
+        *right = static_cast<int>(j);
+      }
+    }
+  }
+  return *left >= 0;
+}
+
+int RowDetector::chooseSingle() const
+{
+  const std::vector<Line>& c = *candidates_;
+  // The best-supported line far enough from the vehicle.
+  int best = -1;
+  for (std::size_t i = 0; i < c.size(); ++i)
+  {
+    if (std::fabs(c[i].offset) >= config_.min_row_distance && c[i].votes >= config_.single_row_min_votes &&
+        support_[i] >= config_.single_row_min_support && (best < 0 || support_[i] > support_[static_cast<std::size_t>(best)]))
+      best = static_cast<int>(i);
+  }
+  return best;
+}
+
+void RowDetector::computeSupport()
+{
+  // Support = how many support_bin stretches along the line hold a return near
+  // it: a row of trees covers many, a line through one dense blob (a near
+  // canopy, a bush) only a few, however many votes it has.
+  const std::vector<Line>& c = *candidates_;
+  const std::vector<ScanPoint>& pts = finder_.rasterizer().points();
+  const double gate = 0.5 * config_.refine.initial_gate;
+  const double inv_bin = 1.0 / config_.support_bin;
+  support_.assign(c.size(), 0);
+  for (std::size_t i = 0; i < c.size(); ++i)
+  {
+    std::uint64_t bits[4] = { 0, 0, 0, 0 };
+    for (const ScanPoint& p : pts)
+    {
+      if (!p.in_grid || std::fabs(signedDistance(c[i], p.x, p.y)) > gate)
+        continue;
+      const double t = alongLine(c[i], p.x, p.y);
+      const int b = static_cast<int>(std::floor(t * inv_bin)) + 64;
+      if (b < 0 || b >= 256)
+        continue;
+      bits[b >> 6] |= std::uint64_t(1) << (b & 63);
+    }
+    int n = 0;
+    for (std::uint64_t w : bits)
+      n += __builtin_popcountll(w);
+    support_[i] = n;
+  }
+}
+
+double RowDetector::viewEnd(const Line& l, const ScanView& scan, const Pose2D& laser_in_ref) const
+{
+  const GridConfig& g = config_.finder.grid;
+  const double dx = std::cos(l.angle);
+  const double dy = std::sin(l.angle);
+  const double fx = -dy * l.offset;
+  const double fy = dx * l.offset;
+  double t = RowEstimateResult::kInf;
+  if (dx > 1e-9)
+    t = std::min(t, (g.x_max - fx) / dx);
+  if (dy > 1e-9)
+    t = std::min(t, (g.y_max - fy) / dy);
+  else if (dy < -1e-9)
+    t = std::min(t, (g.y_min - fy) / dy);
+  if (std::isfinite(scan.range_max) && scan.range_max > 0.0)
+  {
+    // Where the line leaves the scanner's range circle.
+    const double qx = fx - laser_in_ref.x;
+    const double qy = fy - laser_in_ref.y;
+    const double b = qx * dx + qy * dy;
+    const double disc = b * b - (qx * qx + qy * qy) + scan.range_max * scan.range_max;
+    if (disc >= 0.0)
+      t = std::min(t, -b + std::sqrt(disc));
+  }
+  return t;
+}
+
+double RowDetector::obstacleDistance(const RowEstimateResult& r)
+{
+  const double half = 0.5 * r.row_width - config_.corridor_margin;
+  if (!(half > 0.0))
+    return RowEstimateResult::kInf;
+  corridor_.clear();
+  corridor_u_.clear();
+  order_.clear();
+  for (const ScanPoint& p : finder_.rasterizer().points())
+  {
+    const double u = signedDistance(r.centre_line, p.x, p.y);
+    const double t = alongLine(r.centre_line, p.x, p.y);
+    if (t > 0.0 && std::fabs(u) < half)
+    {
+      order_.push_back(static_cast<int>(corridor_.size()));
+      corridor_.push_back(static_cast<float>(t));
+      corridor_u_.push_back(static_cast<float>(u));
+    }
+  }
+  std::sort(order_.begin(), order_.end(), [this](int a, int b) { return corridor_[a] < corridor_[b]; });
+  const float r2 = static_cast<float>(config_.obstacle_cluster_radius * config_.obstacle_cluster_radius);
+  for (int i : order_)
+  {
+    // A single stray return (a weed, a raindrop) is not an obstacle.
+    int support = 1;
+    for (std::size_t j = 0; j < corridor_.size() && support < config_.obstacle_min_points; ++j)
+    {
+      if (static_cast<int>(j) == i)
+        continue;
+      const float dt = corridor_[j] - corridor_[i];
+      const float du = corridor_u_[j] - corridor_u_[i];
+      if (dt * dt + du * du <= r2)
+        ++support;
+    }
+    if (support >= config_.obstacle_min_points)
+      return corridor_[i];
+  }
+  return RowEstimateResult::kInf;
+}
+
+void RowDetector::finish(RowEstimateResult* r, const ScanView& scan, const Pose2D& laser_in_ref)
+{
+  const double v = config_.confidence_votes;
+  if (r->left_valid && r->right_valid)
+  {
+    const double wl = std::max(1, r->left_line.inliers);
+    const double wr = std::max(1, r->right_line.inliers);
+    // Average the two directions on the same branch before weighting.
+    const double diff = wrapLineAngle(r->right_line.angle - r->left_line.angle);
+    r->heading_error = wrapLineAngle(r->left_line.angle + diff * wr / (wl + wr));
+    r->lateral_error = 0.5 * (r->left_line.offset + r->right_line.offset);
+    r->confidence *= 0.5 * (std::min(1.0, r->left_line.votes / v) + std::min(1.0, r->right_line.votes / v));
+  }
+  else
+  {
+    const Line& l = r->left_valid ? r->left_line : r->right_line;
+    r->heading_error = l.angle;
+    r->lateral_error = r->left_valid ? l.offset - 0.5 * r->row_width : l.offset + 0.5 * r->row_width;
+    r->confidence = 0.5 * std::min(1.0, l.votes / v);
+  }
+  r->centre_line.angle = r->heading_error;
+  r->centre_line.offset = r->lateral_error;
+  r->centre_line.votes = 0;
+
+  if (r->left_valid)
+  {
+    r->left_distance = r->left_line.offset;
+    r->left_angle = r->left_line.angle;
+  }
+  if (r->right_valid)
+  {
+    r->right_distance = -r->right_line.offset;
+    r->right_angle = r->right_line.angle;
+  }
+
+  // End of row: the farthest inlier of the seen rows, unless a row runs on to the edge of the view.
+  const double gate = config_.refine.initial_gate;
+  const std::vector<ScanPoint>& pts = finder_.rasterizer().points();
+  bool ended = true;
+  double last = -RowEstimateResult::kInf;
+  for (int side = 0; side < 2; ++side)
+  {
+    const bool seen = side == 0 ? r->left_valid : r->right_valid;
+    if (!seen)
+      continue;
+    const Line& l = side == 0 ? r->left_line : r->right_line;
+    const LineExtent e = lineExtent(pts, l, gate);
+    if (!(e.along_max >= e.along_min))
+      continue;
+    last = std::max(last, e.along_max);
+    if (e.along_max >= viewEnd(l, scan, laser_in_ref) - config_.end_of_row_margin)
+      ended = false;
+  }
+  r->end_of_row_distance = ended && std::isfinite(last) ? std::max(0.0, last) : RowEstimateResult::kInf;
+  r->obstacle_distance = obstacleDistance(*r);
+  r->valid = true;
+  r->failure.clear();
+}
+
+const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D& laser_in_ref)
+{
+  RowEstimateResult& r = result_;
+  r.valid = r.left_valid = r.right_valid = false;
+  r.lateral_error = r.heading_error = RowEstimateResult::kNaN;
+  r.left_distance = r.right_distance = r.left_angle = r.right_angle = RowEstimateResult::kNaN;
+  r.row_width = RowEstimateResult::kNaN;
+  r.confidence = 0.0;
+  r.end_of_row_distance = RowEstimateResult::kNaN;
+  r.obstacle_distance = RowEstimateResult::kInf;
+  r.left_line = r.right_line = r.centre_line = Line();
+  r.failure.clear();
+  static const std::vector<Line> kNone;
+  candidates_ = &kNone;
+
+  if (scan.ranges == nullptr || scan.count == 0)
+  {
+    r.failure.assign("empty scan");
+    return r;
+  }
+  if (!std::isfinite(scan.angle_min) || !std::isfinite(scan.angle_increment) || scan.angle_increment == 0.0)
+  {
+    r.failure.assign("bad scan angles");
+    return r;
+  }
+  if (!std::isfinite(laser_in_ref.x) || !std::isfinite(laser_in_ref.y) || !std::isfinite(laser_in_ref.yaw))
+  {
+    r.failure.assign("bad laser pose");
+    return r;
+  }
+  candidates_ = &finder_.findLines(scan, laser_in_ref);
+  const ScanRasterizer& ras = finder_.rasterizer();
+  if (ras.points().empty())
+  {
+    r.failure.assign("no valid returns");
+    return r;
+  }
+  if (ras.inGridCount() < static_cast<std::size_t>(config_.finder.threshold))
+  {
+    r.failure.assign("too few returns in the grid");
+    return r;
+  }
+  if (candidates_->empty())
+  {
+    r.failure.assign("no line found");
+    return r;
+  }
+
+  const std::vector<ScanPoint>& pts = ras.points();
+  computeSupport();
+  int li = -1;
+  int ri = -1;
+  if (choosePair(&li, &ri))
+  {
+    const Line& cl = (*candidates_)[static_cast<std::size_t>(li)];
+    const Line& cr = (*candidates_)[static_cast<std::size_t>(ri)];
+    Line fl = refineLine(pts, cl, config_.refine, &scratch_);
+    Line fr = refineLine(pts, cr, config_.refine, &scratch_);
+    double w = fl.offset - fr.offset;
+    // A refinement that breaks the pair's geometry is not trusted.
+    if (std::fabs(wrapLineAngle(fl.angle - fr.angle)) > config_.max_parallel_error || w < config_.min_row_width ||
+        w > config_.max_row_width)
+    {
+      fl = cl;
+      fr = cr;
+      w = fl.offset - fr.offset;
+    }
+    r.left_valid = r.right_valid = true;
+    r.left_line = fl;
+    r.right_line = fr;
+    r.row_width = w;
+    r.confidence = 1.0;
+    if (width_measured_)
+    {
+      const double dw = (w - learned_width_) / config_.row_width_tolerance;
+      r.confidence = std::exp(-0.5 * dw * dw);
+      learned_width_ += config_.row_width_alpha * (w - learned_width_);
+    }
+    else
+    {
+      learned_width_ = w;
+    }
+    width_known_ = width_measured_ = true;
+    rejected_pairs_ = 0;
+    finish(&r, scan, laser_in_ref);
+    return r;
+  }
+
+  if (width_measured_ && pair_rejected_)
+  {
+    // Pairs keep disagreeing with the learned width: the lane may have changed.
+    if (++rejected_pairs_ >= config_.relearn_after)
+    {
+      width_measured_ = false;
+      rejected_pairs_ = 0;
+    }
+  }
+  const int si = chooseSingle();
+  if (si < 0)
+  {
+    r.failure.assign("no row line with enough votes");
+    return r;
+  }
+  if (!width_known_)
+  {
+    r.failure.assign("one row seen and no row width known");
+    return r;
+  }
+  const Line fl = refineLine(pts, (*candidates_)[static_cast<std::size_t>(si)], config_.refine, &scratch_);
+  if (fl.offset > 0.0)
+  {
+    r.left_valid = true;
+    r.left_line = fl;
+  }
+  else
+  {
+    r.right_valid = true;
+    r.right_line = fl;
+  }
+  r.row_width = learned_width_;
+  finish(&r, scan, laser_in_ref);
+  return r;
+}
+
+}  // namespace orchard_perception

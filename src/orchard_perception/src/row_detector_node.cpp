@@ -1,0 +1,19 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ */
+// Standalone row detector: loads orchard_perception/RowDetectorNodelet into this process.
+#include <ros/ros.h>
+
+#include <nodelet/loader.h>
+
+int main(int argc, char** argv)
+{
+  ros::init(argc, argv, "row_detector");
+  nodelet::Loader loader;
+  const nodelet::M_string remappings(ros::names::getRemappings());
+  const nodelet::V_string my_argv;
+  if (!loader.load(ros::this_node::getName(), "orchard_perception/RowDetectorNodelet", remappings, my_argv))
+    return 1;
+  ros::spin();
+  return 0;
+}

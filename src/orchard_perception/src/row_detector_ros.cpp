@@ -1,0 +1,347 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ */
+#include "orchard_perception/row_detector_ros.h"
+
+#include <cmath>
+#include <cstdio>
+#include <stdexcept>
+
+#include <geometry_msgs/TransformStamped.h>
+#include <sensor_msgs/image_encodings.h>
+#include <tf2/LinearMath/Matrix3x3.h>
+#include <tf2/LinearMath/Quaternion.h>
+
+namespace orchard_perception
+{
+namespace
+{
+[[noreturn]] void badParam(const ros::NodeHandle& pnh, const std::string& name, const std::string& why)
+{
+  throw std::invalid_argument("parameter " + pnh.resolveName(name) + ": " + why);
+}
+
+// Reads ~name into *value (left at its default when unset); a value of the wrong type is an error.
+template <typename T>
+void readParam(const ros::NodeHandle& pnh, const std::string& name, T* value)
+{
+  if (pnh.hasParam(name) && !pnh.getParam(name, *value))
+    badParam(pnh, name, "wrong type");
+}
+
+void readDouble(const ros::NodeHandle& pnh, const std::string& name, double* value, double lo, double hi,
+                bool lo_open = false)
+{
+  readParam(pnh, name, value);
+  if (!std::isfinite(*value) || *value < lo || *value > hi || (lo_open && *value == lo))
+    badParam(pnh, name,
+             "must be in " + std::string(lo_open ? "(" : "[") + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+
+void readInt(const ros::NodeHandle& pnh, const std::string& name, int* value, int lo, int hi)
+{
+  readParam(pnh, name, value);
+  if (*value < lo || *value > hi)
+    badParam(pnh, name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+}
+}  // namespace
+
+RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
+{
+  RowDetectorConfig c;
+  std::string method = "grid_hough";
+  readParam(pnh, "method", &method);
+  if (!parseHoughMethod(method, &c.finder.method))
+    badParam(pnh, "method", "must be grid_hough or polar_hough, got '" + method + "'");
+
+  GridConfig& g = c.finder.grid;
+  double half_width = 5.0;
+  readDouble(pnh, "cell_size", &g.cell_size, 0.01, 1.0);
+  readDouble(pnh, "grid_x_min", &g.x_min, -50.0, 50.0);
+  g.x_max = 12.0;
+  readDouble(pnh, "grid_x_max", &g.x_max, -50.0, 80.0);
+  if (g.x_max <= g.x_min)
+    badParam(pnh, "grid_x_max", "must be > ~grid_x_min");
+  readDouble(pnh, "grid_half_width", &half_width, 0.5, 50.0);
+  g.y_min = -half_width;
+  g.y_max = half_width;
+  if (!g.validate().empty())
+    badParam(pnh, "cell_size", g.validate());
+
+  readDouble(pnh, "max_heading_error", &c.finder.direction_range, 0.01, M_PI_2);
+  readDouble(pnh, "theta_resolution", &c.finder.theta_resolution, 1e-4, 0.2);
+  readInt(pnh, "hough_threshold", &c.finder.threshold, 2, 100000);
+  readDouble(pnh, "nms_offset", &c.finder.nms_offset, 0.0, 10.0);
+  readDouble(pnh, "nms_angle", &c.finder.nms_angle, 0.0, M_PI_2);
+  readInt(pnh, "max_lines", &c.finder.max_lines, 2, 100);
+
+  readDouble(pnh, "refine_initial_gate", &c.refine.initial_gate, 0.0, 5.0, true);
+  readDouble(pnh, "refine_min_gate", &c.refine.min_gate, 0.0, c.refine.initial_gate, true);
+  readDouble(pnh, "refine_gate_sigmas", &c.refine.gate_sigmas, 0.0, 100.0, true);
+  readInt(pnh, "refine_iterations", &c.refine.iterations, 1, 50);
+  readDouble(pnh, "surface_offset", &c.refine.surface_offset, 0.0, 1.0);
+
+  readDouble(pnh, "min_row_width", &c.min_row_width, 0.0, 50.0, true);
+  readDouble(pnh, "max_row_width", &c.max_row_width, 0.0, 100.0, true);
+  if (c.max_row_width <= c.min_row_width)
+    badParam(pnh, "max_row_width", "must be > ~min_row_width");
+  readDouble(pnh, "expected_row_width", &c.expected_row_width, 0.0, 100.0);
+  if (c.expected_row_width != 0.0 &&
+      (c.expected_row_width < c.min_row_width || c.expected_row_width > c.max_row_width))
+    badParam(pnh, "expected_row_width", "must be 0 (unknown) or within [~min_row_width, ~max_row_width]");
+  readDouble(pnh, "row_width_tolerance", &c.row_width_tolerance, 0.0, 10.0, true);
+  readDouble(pnh, "row_width_alpha", &c.row_width_alpha, 0.0, 1.0, true);
+  readInt(pnh, "relearn_after", &c.relearn_after, 1, 1000000);
+  readDouble(pnh, "max_parallel_error", &c.max_parallel_error, 0.0, M_PI_2, true);
+  readDouble(pnh, "min_row_distance", &c.min_row_distance, 0.0, 10.0);
+  readInt(pnh, "single_row_min_votes", &c.single_row_min_votes, 2, 100000);
+  readDouble(pnh, "confidence_votes", &c.confidence_votes, 0.0, 100000.0, true);
+  readDouble(pnh, "end_of_row_margin", &c.end_of_row_margin, 0.0, 50.0);
+  readDouble(pnh, "corridor_margin", &c.corridor_margin, 0.0, 10.0);
+  readInt(pnh, "obstacle_min_points", &c.obstacle_min_points, 1, 1000);
+  readDouble(pnh, "obstacle_cluster_radius", &c.obstacle_cluster_radius, 0.0, 10.0, true);
+
+  const std::string e = c.validate();
+  if (!e.empty())
+    throw std::invalid_argument("parameters of " + pnh.getNamespace() + ": " + e);
+  return c;
+}
+
+RowDetectorRos::RowDetectorRos(ros::NodeHandle nh, ros::NodeHandle pnh)
+  : nh_(nh), pnh_(pnh), updater_(nh, pnh)
+{
+  const RowDetectorConfig config = readConfig(pnh_);
+  method_name_ = houghMethodName(config.finder.method);
+  reference_frame_ = "base_link";
+  readParam(pnh_, "reference_frame", &reference_frame_);
+  if (reference_frame_.empty())
+    badParam(pnh_, "reference_frame", "must not be empty");
+  readDouble(pnh_, "tf_recheck_period", &tf_recheck_period_, 0.0, 3600.0, true);
+  readDouble(pnh_, "marker_lifetime", &marker_lifetime_, 0.0, 60.0, true);
+  readDouble(pnh_, "marker_length", &marker_length_, 0.0, 100.0, true);
+  readDouble(pnh_, "min_rate", &min_rate_, 0.0, 1000.0, true);
+  readDouble(pnh_, "max_rate", &max_rate_, 0.0, 10000.0, true);
+  if (max_rate_ < min_rate_)
+    badParam(pnh_, "max_rate", "must be >= ~min_rate");
+
+  detector_ = std::make_unique<RowDetector>(config);
+  tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_, nh_);
+
+  // Messages are built once; each scan only overwrites their fields.
+  markers_.markers.resize(4);
+  const char* ns[4] = { "rows", "rows", "course", "text" };
+  const int ids[4] = { 0, 1, 0, 0 };
+  for (int i = 0; i < 4; ++i)
+  {
+    visualization_msgs::Marker& m = markers_.markers[static_cast<std::size_t>(i)];
+    m.ns = ns[i];
+    m.id = ids[i];
+    m.type = i < 3 ? visualization_msgs::Marker::LINE_STRIP : visualization_msgs::Marker::TEXT_VIEW_FACING;
+    m.pose.orientation.w = 1.0;
+    m.lifetime = ros::Duration(marker_lifetime_);
+    m.scale.x = i < 2 ? 0.08 : 0.05;
+    m.scale.z = 0.3;
+    m.color.a = 1.0;
+    m.points.resize(i < 3 ? 2 : 0);
+    m.text.reserve(sizeof(text_buf_));
+  }
+  markers_.markers[0].color.r = 0.1f;
+  markers_.markers[0].color.g = 0.4f;
+  markers_.markers[0].color.b = 1.0f;
+  markers_.markers[1].color = markers_.markers[0].color;
+  markers_.markers[2].color.g = 1.0f;
+  markers_.markers[3].color.r = markers_.markers[3].color.g = markers_.markers[3].color.b = 1.0f;
+  grid_image_.encoding = sensor_msgs::image_encodings::MONO8;
+  last_failure_.reserve(64);
+
+  updater_.setHardwareID("none");
+  freq_ = std::make_unique<diagnostic_updater::FrequencyStatus>(
+      diagnostic_updater::FrequencyStatusParam(&min_rate_, &max_rate_, 0.1, 10));
+  updater_.add(*freq_);
+  updater_.add("Row detector", this, &RowDetectorRos::diagnose);
+  diag_timer_ = nh_.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_.update(); });
+
+  estimate_pub_ = nh_.advertise<orchard_perception::RowEstimate>("row_estimate", 10);
+  marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("row_markers", 2);
+  grid_pub_ = nh_.advertise<sensor_msgs::Image>("row_grid", 1);
+  scan_sub_ = nh_.subscribe("scan", 5, &RowDetectorRos::scanCb, this);
+}
+
+const RowDetectorRos::Mount* RowDetectorRos::lookupMount(const std::string& frame)
+{
+  const ros::Time now = ros::Time::now();
+  auto it = mounts_.find(frame);
+  if (it != mounts_.end() && it->second.ok && (now - it->second.checked).toSec() < tf_recheck_period_ &&
+      now >= it->second.checked)
+    return &it->second;
+  if (it == mounts_.end())
+    it = mounts_.emplace(frame, Mount()).first;
+  Mount& m = it->second;
+  try
+  {
+    // The mount is static: the latest transform is the one.
+    const geometry_msgs::TransformStamped t = tf_buffer_.lookupTransform(reference_frame_, frame, ros::Time(0));
+    const tf2::Quaternion q(t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
+                            t.transform.rotation.w);
+    double roll, pitch, yaw;
+    tf2::Matrix3x3(q).getRPY(roll, pitch, yaw);
+    m.pose.x = t.transform.translation.x;
+    m.pose.y = t.transform.translation.y;
+    m.pose.yaw = yaw;
+    m.ok = true;
+    m.checked = now;
+    tf_error_.clear();
+    if (std::fabs(roll) > 0.1 || std::fabs(pitch) > 0.1)
+      ROS_WARN_THROTTLE(10.0, "row_detector: laser frame %s is tilted (roll %.2f, pitch %.2f rad); the scan is "
+                              "treated as planar",
+                        frame.c_str(), roll, pitch);
+  }
+  catch (const tf2::TransformException& e)
+  {
+    ++tf_failures_;
+    tf_error_ = e.what();
+    // A mount seen before stays usable: it is static, tf only went quiet.
+    if (!m.ok)
+    {
+      ROS_WARN_THROTTLE(5.0, "row_detector: no transform %s <- %s yet: %s", reference_frame_.c_str(),
+                        frame.c_str(), e.what());
+      return nullptr;
+    }
+    m.checked = now;
+  }
+  return &m;
+}
+
+void RowDetectorRos::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
+{
+  ++scans_;
+  if (msg->ranges.empty() || !std::isfinite(msg->angle_increment) || msg->angle_increment == 0.0f ||
+      !std::isfinite(msg->angle_min))
+  {
+    // Corrupt input: counted, skipped.
+    ++corrupt_;
+    last_failure_.assign("corrupt scan (no ranges or bad angles)");
+    ROS_WARN_THROTTLE(5.0, "row_detector: skipping corrupt scan (%zu ranges, angle_increment %g)",
+                      msg->ranges.size(), static_cast<double>(msg->angle_increment));
+    return;
+  }
+  const Mount* mount = lookupMount(msg->header.frame_id);
+  if (mount == nullptr)
+  {
+    last_failure_.assign("no tf from the scan frame to the reference frame");
+    return;
+  }
+
+  ScanView view;
+  view.ranges = msg->ranges.data();
+  view.count = msg->ranges.size();
+  view.angle_min = msg->angle_min;
+  view.angle_increment = msg->angle_increment;
+  view.range_min = msg->range_min;
+  view.range_max = msg->range_max > 0.0f ? msg->range_max : std::numeric_limits<double>::infinity();
+  const RowEstimateResult& r = detector_->detect(view, mount->pose);
+
+  RowEstimate& e = estimate_msg_;
+  e.header.stamp = msg->header.stamp;
+  e.header.frame_id = reference_frame_;
+  e.header.seq = msg->header.seq;
+  e.valid = r.valid;
+  e.left_valid = r.left_valid;
+  e.right_valid = r.right_valid;
+  e.lateral_error = r.lateral_error;
+  e.heading_error = r.heading_error;
+  e.left_distance = r.left_distance;
+  e.right_distance = r.right_distance;
+  e.left_angle = r.left_angle;
+  e.right_angle = r.right_angle;
+  e.row_width = r.row_width;
+  e.confidence = r.confidence;
+  e.end_of_row_distance = r.end_of_row_distance;
+  e.obstacle_distance = r.obstacle_distance;
+  estimate_pub_.publish(e);
+  ++published_;
+  freq_->tick();
+
+  recent_valid_[static_cast<std::size_t>(recent_pos_)] = r.valid;
+  recent_pos_ = (recent_pos_ + 1) % kWindow;
+  recent_count_ = std::min(recent_count_ + 1, kWindow);
+  if (!r.valid)
+    last_failure_.assign(r.failure);
+
+  if (marker_pub_.getNumSubscribers() > 0)
+    publishMarkers(r, e.header);
+  if (grid_pub_.getNumSubscribers() > 0)
+  {
+    grid_image_.header = e.header;
+    grid_image_.image = detector_->lineFinder().rasterizer().grid();
+    grid_image_.toImageMsg(grid_msg_);
+    grid_pub_.publish(grid_msg_);
+  }
+}
+
+void RowDetectorRos::setLineMarker(visualization_msgs::Marker* m, const Line& l, bool show, double length)
+{
+  m->action = show ? visualization_msgs::Marker::ADD : visualization_msgs::Marker::DELETE;
+  if (!show)
+    return;
+  const double dx = std::cos(l.angle);
+  const double dy = std::sin(l.angle);
+  const double fx = -dy * l.offset;
+  const double fy = dx * l.offset;
+  m->points[0].x = fx;
+  m->points[0].y = fy;
+  m->points[1].x = fx + length * dx;
+  m->points[1].y = fy + length * dy;
+}
+
+void RowDetectorRos::publishMarkers(const RowEstimateResult& r, const std_msgs::Header& header)
+{
+  for (visualization_msgs::Marker& m : markers_.markers)
+    m.header = header;
+  const double length = std::isfinite(r.end_of_row_distance) ? r.end_of_row_distance : marker_length_;
+  setLineMarker(&markers_.markers[0], r.left_line, r.left_valid, length);
+  setLineMarker(&markers_.markers[1], r.right_line, r.right_valid, length);
+  setLineMarker(&markers_.markers[2], r.centre_line, r.valid, length);
+  visualization_msgs::Marker& t = markers_.markers[3];
+  t.action = visualization_msgs::Marker::ADD;
+  t.pose.position.x = 1.0;
+  t.pose.position.y = r.valid ? r.lateral_error : 0.0;
+  t.pose.position.z = 1.0;
+  if (r.valid)
+    std::snprintf(text_buf_.data(), text_buf_.size(), "lat %+.3f m  head %+.1f deg  w %.2f m  conf %.2f",
+                  r.lateral_error, r.heading_error * 180.0 / M_PI, r.row_width, r.confidence);
+  else
+    std::snprintf(text_buf_.data(), text_buf_.size(), "no estimate: %s", r.failure.c_str());
+  t.text.assign(text_buf_.data());
+  marker_pub_.publish(markers_);
+}
+
+void RowDetectorRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
+{
+  int valid = 0;
+  for (int i = 0; i < recent_count_; ++i)
+    valid += recent_valid_[static_cast<std::size_t>(i)] ? 1 : 0;
+  const double share = recent_count_ > 0 ? static_cast<double>(valid) / recent_count_ : 0.0;
+  if (!tf_error_.empty() && published_ == 0)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no tf for the laser mount");
+  else if (scans_ == 0)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no scans received");
+  else if (recent_count_ == 0)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no estimates published");
+  else if (share < 0.5)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "rows found in less than half of the scans");
+  else
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "rows found");
+  stat.add("Method", method_name_);
+  stat.add("Reference frame", reference_frame_);
+  stat.add("Scans received", scans_);
+  stat.add("Estimates published", published_);
+  stat.addf("Valid share (last scans)", "%.2f", share);
+  stat.add("Corrupt scans skipped", corrupt_);
+  stat.add("tf lookup failures", tf_failures_);
+  stat.add("Last tf error", tf_error_);
+  stat.add("Last failure reason", last_failure_);
+  stat.addf("Learned row width (m)", "%.3f", detector_->learnedRowWidth());
+}
+
+}  // namespace orchard_perception

@@ -1,0 +1,148 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ */
+#ifndef ORCHARD_PERCEPTION_SYNTHETIC_ORCHARD_H
+#define ORCHARD_PERCEPTION_SYNTHETIC_ORCHARD_H
+
+// Synthetic orchard lanes for tests and benchmarks: two rows of trunk circles
+// (optionally canopies, jitter, gaps, clutter, obstacles), ray-cast from a
+// laser mounted on the vehicle. Everything is built in the vehicle's
+// reference frame (base_link), so the true lane errors are known exactly.
+
+#include <cmath>
+#include <limits>
+#include <random>
+#include <vector>
+
+#include "orchard_perception/line_geometry.h"
+#include "orchard_perception/scan_rasterizer.h"
+
+namespace orchard_perception
+{
+namespace synthetic
+{
+struct Circle
+{
+  double x, y, r;
+};
+
+struct LaneParams
+{
+  double lateral = 0.0;      // m, true (r_L - r_R)/2: signed perpendicular offset of the centreline, + left
+  double heading = 0.0;      // rad, true row direction in the reference frame
+  double row_width = 3.0;    // m, between the trunk centre lines
+  double tree_spacing = 1.0; // m
+  double trunk_radius = 0.08;
+  double along_start = -4.0; // m, first tree along the lane (from the reference point's foot)
+  double along_end = 40.0;   // m, last tree
+  double jitter = 0.0;       // m, std dev of each trunk's position
+  double missing_prob = 0.0; // chance a tree is missing
+  double canopy_prob = 0.0;  // chance a tree has a canopy circle seen by the scan
+  double canopy_radius = 0.3;
+  bool left_row = true;
+  bool right_row = true;
+  int clutter = 0;           // number of small clutter returns (weeds) in the lane
+  double clutter_radius = 0.02;
+  double clutter_along_max = 12.0;
+};
+
+struct ScanParams
+{
+  double resolution = M_PI / 180.0;  // rad
+  double range_max = 80.0;           // m
+  double noise = 0.0;                // m, std dev of the range noise
+  Pose2D laser{ 1.8, 0.03, 0.01 };   // laser in the reference frame
+};
+
+// Left normal and direction of the lane.
+inline void laneAxes(double heading, double* dx, double* dy, double* nx, double* ny)
+{
+  *dx = std::cos(heading);
+  *dy = std::sin(heading);
+  *nx = -*dy;
+  *ny = *dx;
+}
+
+// Circles of the lane in the reference frame.
+inline std::vector<Circle> makeLane(const LaneParams& p, std::mt19937* rng)
+{
+  std::vector<Circle> out;
+  std::normal_distribution<double> jit(0.0, 1.0);
+  std::uniform_real_distribution<double> uni(0.0, 1.0);
+  double dx, dy, nx, ny;
+  laneAxes(p.heading, &dx, &dy, &nx, &ny);
+  for (int side = 0; side < 2; ++side)
+  {
+    if ((side == 0 && !p.left_row) || (side == 1 && !p.right_row))
+      continue;
+    const double o = p.lateral + (side == 0 ? 0.5 : -0.5) * p.row_width;
+    for (double t = p.along_start; t <= p.along_end + 1e-9; t += p.tree_spacing)
+    {
+      const double j1 = p.jitter > 0.0 ? p.jitter * jit(*rng) : 0.0;
+      const double j2 = p.jitter > 0.0 ? p.jitter * jit(*rng) : 0.0;
+      const double miss = uni(*rng);
+      const double can = uni(*rng);
+      if (miss < p.missing_prob)
+        continue;
+      const double cx = (t + j1) * dx + (o + j2) * nx;
+      const double cy = (t + j1) * dy + (o + j2) * ny;
+      out.push_back({ cx, cy, p.trunk_radius });
+      if (can < p.canopy_prob)
+        out.push_back({ cx, cy, p.canopy_radius });
+    }
+  }
+  std::uniform_real_distribution<double> along(0.5, p.clutter_along_max);
+  std::uniform_real_distribution<double> across(-0.5 * p.row_width + 0.3, 0.5 * p.row_width - 0.3);
+  for (int i = 0; i < p.clutter; ++i)
+  {
+    const double t = along(*rng);
+    const double o = p.lateral + across(*rng);
+    out.push_back({ t * dx + o * nx, t * dy + o * ny, p.clutter_radius });
+  }
+  return out;
+}
+
+// Ray-casts the circles from the laser; +Inf where nothing is hit within range_max.
+inline void castScan(const std::vector<Circle>& circles, const ScanParams& s, std::mt19937* rng,
+                     std::vector<float>* ranges, ScanView* view)
+{
+  const int n = static_cast<int>(std::lround(M_PI / s.resolution)) + 1;
+  ranges->assign(static_cast<std::size_t>(n), std::numeric_limits<float>::infinity());
+  std::normal_distribution<double> noise(0.0, 1.0);
+  for (int i = 0; i < n; ++i)
+  {
+    const double a = -M_PI_2 + i * s.resolution + s.laser.yaw;
+    const double ux = std::cos(a);
+    const double uy = std::sin(a);
+    double best = std::numeric_limits<double>::infinity();
+    for (const Circle& c : circles)
+    {
+      const double qx = s.laser.x - c.x;
+      const double qy = s.laser.y - c.y;
+      const double b = qx * ux + qy * uy;
+      const double cc = qx * qx + qy * qy - c.r * c.r;
+      const double disc = b * b - cc;
+      if (disc < 0.0)
+        continue;
+      const double d = -b - std::sqrt(disc);
+      if (d > 0.0 && d < best)
+        best = d;
+    }
+    if (best <= s.range_max)
+    {
+      const double e = s.noise > 0.0 ? s.noise * noise(*rng) : 0.0;
+      (*ranges)[static_cast<std::size_t>(i)] = static_cast<float>(best + e);
+    }
+  }
+  view->ranges = ranges->data();
+  view->count = ranges->size();
+  view->angle_min = -M_PI_2;
+  view->angle_increment = s.resolution;
+  view->range_min = 0.05;
+  view->range_max = s.range_max;
+}
+
+}  // namespace synthetic
+}  // namespace orchard_perception
+
+#endif  // ORCHARD_PERCEPTION_SYNTHETIC_ORCHARD_H

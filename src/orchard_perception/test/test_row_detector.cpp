@@ -1,0 +1,618 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ */
+// Core tests on synthetic orchard scans (seeded). The tolerances asserted here
+// are the ones stated in README.md.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <random>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "orchard_perception/line_finder.h"
+#include "orchard_perception/row_detector.h"
+#include "orchard_perception/scan_rasterizer.h"
+#include "synthetic_orchard.h"
+
+using namespace orchard_perception;  // NOLINT
+namespace syn = orchard_perception::synthetic;
+
+namespace
+{
+const double kDeg = M_PI / 180.0;
+
+// Stated tolerances (README "Accuracy").
+const double kCleanLateral = 0.02;      // m, at 0.5 and 0.25 deg
+const double kCleanLateral1Deg = 0.025; // m, at 1 deg (fewest returns per trunk)
+const double kCleanHeading = 0.5 * kDeg;
+const double kEndOfRowTol = 0.35;       // m
+const double kObstacleTol = 0.15;       // m
+
+struct Scan
+{
+  std::vector<float> ranges;
+  ScanView view;
+};
+
+RowDetectorConfig configFor(HoughMethod m)
+{
+  RowDetectorConfig c;
+  c.finder.method = m;
+  return c;
+}
+
+class BothMethods : public ::testing::TestWithParam<HoughMethod>
+{
+};
+
+std::string methodName(const ::testing::TestParamInfo<HoughMethod>& info)
+{
+  return info.param == HoughMethod::Grid ? "grid" : "polar";
+}
+
+}  // namespace
+
+TEST(ScanRasterizer, SkipsInvalidAndDropsOutOfGrid)
+{
+  GridConfig g;
+  g.cell_size = 0.1;
+  g.x_min = 0.0;
+  g.x_max = 5.0;
+  g.y_min = -2.0;
+  g.y_max = 2.0;
+  ScanRasterizer ras(g);
+  EXPECT_EQ(ras.rows(), 40);
+  EXPECT_EQ(ras.cols(), 50);
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  // Beams every 90 deg from -90 deg, laser at x = 1.02 in the reference frame.
+  std::vector<float> r = { 1.55f, 2.0f, nan, inf, -inf, 30.0f, 0.01f };
+  ScanView v;
+  v.ranges = r.data();
+  v.count = r.size();
+  v.angle_min = -M_PI_2;
+  v.angle_increment = M_PI_2;
+  v.range_min = 0.05;
+  v.range_max = 80.0;
+  const cv::Mat& grid = ras.rasterize(v, Pose2D{ 1.02, 0.0, 0.0 });
+  const uchar* data = grid.data;
+  // Returns: (1.02, -1.55) and (3.02, 0) in the grid, 30 m ahead (beam 5, 360 deg) out of it;
+  // NaN, +-Inf and the return below range_min skipped.
+  EXPECT_EQ(ras.points().size(), 3u);
+  EXPECT_EQ(ras.inGridCount(), 2u);
+  EXPECT_EQ(cv::countNonZero(grid), 2);
+  // (3.02, 0): col 30, row 20 (y = 0 is the lower edge of row 19, so it falls in row 20).
+  EXPECT_EQ(grid.at<uchar>(20, 30), 255);
+  // (1.02, -1.55): col 10, row floor((2 + 1.55) / 0.1) = 35.
+  EXPECT_EQ(grid.at<uchar>(35, 10), 255);
+  // The grid buffer is reused.
+  ras.rasterize(v, Pose2D{ 1.02, 0.0, 0.0 });
+  EXPECT_EQ(ras.grid().data, data);
+  // Cell centres map back to metres.
+  EXPECT_NEAR(ras.cellCentreX(30), 3.05, 1e-9);
+  EXPECT_NEAR(ras.cellCentreY(20), -0.05, 1e-9);
+}
+
+TEST(ScanRasterizer, RejectsBadConfig)
+{
+  GridConfig g;
+  g.cell_size = 0.0;
+  EXPECT_THROW(ScanRasterizer r(g), std::invalid_argument);
+  g.cell_size = 0.1;
+  g.x_max = g.x_min;
+  EXPECT_THROW(ScanRasterizer r(g), std::invalid_argument);
+}
+
+// The paper's check line (r = 6.06, theta = 40 deg, i.e. y = -1.19 x + 9.4) found by
+// both Hough forms in a scan of a wall along it, through the line conversion helpers.
+TEST_P(BothMethods, FindsPaperCheckLine)
+{
+  const NormalLine truth{ 6.06, 40.0 * kDeg };
+  double m = 0.0;
+  double c = 0.0;
+  ASSERT_TRUE(toSlopeIntercept(truth, &m, &c));
+  // A flat wall along the line, scanned by a laser at the origin.
+  std::vector<float> ranges(361);
+  ScanView v;
+  v.angle_min = -M_PI_2;
+  v.angle_increment = 0.5 * kDeg;
+  v.range_max = 80.0;
+  for (std::size_t i = 0; i < ranges.size(); ++i)
+  {
+    const double a = v.angle_min + i * v.angle_increment;
+    const double denom = std::cos(a - truth.theta);
+    ranges[i] = denom > 1e-3 ? static_cast<float>(truth.r / denom) : std::numeric_limits<float>::infinity();
+  }
+  v.ranges = ranges.data();
+  v.count = ranges.size();
+  LineFinderConfig fc;
+  fc.method = GetParam();
+  fc.grid.x_min = -2.0;
+  fc.grid.x_max = 12.0;
+  fc.grid.y_min = -2.0;
+  fc.grid.y_max = 12.0;
+  fc.grid.cell_size = 0.05;
+  fc.direction_range = M_PI_2;  // all directions, as a wall tool would search
+  LineFinder finder(fc);
+  const std::vector<Line>& lines = finder.findRefinedLines(v, Pose2D(), RefineConfig());
+  ASSERT_FALSE(lines.empty());
+  const NormalLine found = toNormalForm(lines.front());
+  EXPECT_NEAR(found.r, 6.06, 0.01);
+  EXPECT_NEAR(found.theta, 40.0 * kDeg, 0.2 * kDeg);
+  double fm = 0.0;
+  double fcpt = 0.0;
+  ASSERT_TRUE(toSlopeIntercept(found, &fm, &fcpt));
+  EXPECT_NEAR(fm, -1.19, 0.01);
+  EXPECT_NEAR(fcpt, 9.4, 0.05);
+}
+
+// Clean rows across offsets, headings, widths and resolutions.
+TEST_P(BothMethods, CleanRowsWithinTwoCentimetresAndHalfDegree)
+{
+  std::mt19937 rng(11);
+  double worst_lat = 0.0;
+  double worst_head = 0.0;
+  double worst_fine = 0.0;
+  int n = 0;
+  for (double res : { 1.0, 0.5, 0.25 })
+    for (double w : { 2.5, 3.0, 4.0, 5.0 })
+      for (double off : { -0.5, -0.25, 0.0, 0.25, 0.5 })
+        for (double hd : { -15.0, -7.5, 0.0, 7.5, 15.0 })
+        {
+          RowDetectorConfig c = configFor(GetParam());
+          c.expected_row_width = 0.0;  // nothing known: the first pair is taken as it is
+          RowDetector det(c);
+          syn::LaneParams lp;
+          lp.lateral = off;
+          lp.heading = hd * kDeg;
+          lp.row_width = w;
+          syn::ScanParams sp;
+          sp.resolution = res * kDeg;
+          Scan s;
+          syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+          const RowEstimateResult& r = det.detect(s.view, sp.laser);
+          ++n;
+          ASSERT_TRUE(r.valid) << "res " << res << " w " << w << " off " << off << " hd " << hd << ": " << r.failure;
+          EXPECT_TRUE(r.left_valid && r.right_valid);
+          const double el = r.lateral_error - off;
+          const double eh = r.heading_error - lp.heading;
+          EXPECT_LE(std::fabs(el), res > 0.75 ? kCleanLateral1Deg : kCleanLateral) << "res " << res << " w " << w << " off " << off << " hd " << hd;
+          EXPECT_LE(std::fabs(eh), kCleanHeading) << "res " << res << " w " << w << " off " << off << " hd " << hd;
+          // The scan sees the trunks' faces, so the width is short by about a trunk diameter.
+          EXPECT_NEAR(r.row_width, w - 2.0 * lp.trunk_radius, 0.1);
+          EXPECT_NEAR(r.left_distance, off + 0.5 * w - lp.trunk_radius, 0.08);
+          EXPECT_NEAR(r.right_distance, 0.5 * w - off - lp.trunk_radius, 0.08);
+          EXPECT_GT(r.confidence, 0.3);
+          EXPECT_LE(r.confidence, 1.0);
+          EXPECT_TRUE(std::isinf(r.end_of_row_distance));
+          EXPECT_TRUE(std::isinf(r.obstacle_distance));
+          worst_lat = std::max(worst_lat, std::fabs(el));
+          worst_head = std::max(worst_head, std::fabs(eh));
+          if (res < 0.75)
+            worst_fine = std::max(worst_fine, std::fabs(el));
+        }
+  std::printf("[ clean %s ] %d scans: worst lateral %.4f m (%.4f m at 0.5/0.25 deg), worst heading %.3f deg\n",
+              GetParam() == HoughMethod::Grid ? "grid" : "polar", n, worst_lat, worst_fine, worst_head / kDeg);
+}
+
+// Realistic lanes: sigma = 2.5 cm range noise, 3 cm trunk jitter, 15 % of the
+// trees missing, 12 clutter returns (weeds) in the lane, plus per scenario
+// canopies and one row out of view. Runs of scans so the width is learned.
+struct Scenario
+{
+  const char* name;
+  double canopy_prob;      // chance a tree shows a canopy circle (r = 0.3 m)
+  bool drop_row;           // after 3 scans, one row is out of view
+  // Stated tolerances: RMS and 95th percentile of the errors, and the share of
+  // gross errors (|lateral| > 0.15 m or |heading| > 3 deg) an AR filter must ride out.
+  double lateral_rms;      // m
+  double lateral_p95;      // m
+  double heading_rms;      // rad
+  double heading_p95;      // rad
+  double gross_share;
+};
+
+const Scenario kScenarios[] = {
+  { "noise_jitter_gaps_clutter", 0.0, false, 0.05, 0.06, 0.3 * kDeg, 0.6 * kDeg, 0.02 },
+  { "full_canopies", 1.0, false, 0.06, 0.10, 0.6 * kDeg, 1.0 * kDeg, 0.03 },
+  { "partial_canopies", 0.25, false, 0.10, 0.18, 1.5 * kDeg, 2.0 * kDeg, 0.07 },
+  { "one_row_absent", 0.0, true, 0.25, 0.10, 2.0 * kDeg, 1.2 * kDeg, 0.06 },
+};
+
+class Realistic : public ::testing::TestWithParam<std::tuple<HoughMethod, int>>
+{
+};
+
+double percentile(std::vector<double> v, double q)
+{
+  std::sort(v.begin(), v.end());
+  return v[std::min(v.size() - 1, static_cast<std::size_t>(q * v.size()))];
+}
+
+TEST_P(Realistic, WithinStatedTolerances)
+{
+  const HoughMethod method = std::get<0>(GetParam());
+  const Scenario& sc = kScenarios[std::get<1>(GetParam())];
+  std::mt19937 rng(23);
+  std::uniform_real_distribution<double> off_d(-0.5, 0.5);
+  std::uniform_real_distribution<double> hd_d(-15.0 * kDeg, 15.0 * kDeg);
+  std::uniform_real_distribution<double> w_d(2.5, 5.0);
+  std::vector<double> lat;
+  std::vector<double> head;
+  int n = 0;
+  int invalid = 0;
+  int gross = 0;
+  for (double res : { 1.0, 0.5, 0.25 })
+  {
+    for (int lane = 0; lane < 10; ++lane)
+    {
+      RowDetector det(configFor(method));
+      const double w = w_d(rng);
+      syn::ScanParams sp;
+      sp.resolution = res * kDeg;
+      sp.noise = 0.025;
+      for (int k = 0; k < 6; ++k)
+      {
+        syn::LaneParams lp;
+        lp.lateral = off_d(rng);
+        lp.heading = hd_d(rng);
+        lp.row_width = w;
+        lp.jitter = 0.03;
+        lp.missing_prob = 0.15;
+        lp.clutter = 12;
+        lp.canopy_prob = sc.canopy_prob;
+        lp.canopy_radius = 0.3;
+        const bool drop = sc.drop_row && k >= 3;
+        if (drop)
+        {
+          lp.left_row = (k % 2) == 0;
+          lp.right_row = !lp.left_row;
+        }
+        Scan s;
+        syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+        const RowEstimateResult& r = det.detect(s.view, sp.laser);
+        ++n;
+        if (!r.valid)
+        {
+          ++invalid;
+          continue;
+        }
+        const double el = r.lateral_error - lp.lateral;
+        const double eh = r.heading_error - lp.heading;
+        if (std::fabs(el) > 0.15 || std::fabs(eh) > 3.0 * kDeg)
+        {
+          ++gross;
+          std::printf("  gross: res %.2f lane %d scan %d width %.2f truth (%.3f m, %.2f deg) got (%.3f m, %.2f deg) "
+                      "L%d (%.3f m, %.2f deg) R%d (%.3f m, %.2f deg) w %.2f\n",
+                      res, lane, k, w, lp.lateral, lp.heading / kDeg, r.lateral_error, r.heading_error / kDeg,
+                      r.left_valid, r.left_line.offset, r.left_line.angle / kDeg, r.right_valid, r.right_line.offset,
+                      r.right_line.angle / kDeg, r.row_width);
+        }
+        lat.push_back(std::fabs(el));
+        head.push_back(std::fabs(eh));
+      }
+    }
+  }
+  ASSERT_FALSE(lat.empty());
+  double sl = 0.0;
+  double sh = 0.0;
+  for (std::size_t i = 0; i < lat.size(); ++i)
+  {
+    sl += lat[i] * lat[i];
+    sh += head[i] * head[i];
+  }
+  const double rms_lat = std::sqrt(sl / lat.size());
+  const double rms_head = std::sqrt(sh / head.size());
+  const double p95_lat = percentile(lat, 0.95);
+  const double p95_head = percentile(head, 0.95);
+  const double gross_share = static_cast<double>(gross) / n;
+  std::printf("[ %s %s ] %d scans, %d invalid, %d gross: lateral rms %.4f p95 %.4f max %.4f m; heading rms %.3f p95 "
+              "%.3f max %.3f deg\n",
+              sc.name, houghMethodName(method).c_str(), n, invalid, gross, rms_lat, p95_lat, percentile(lat, 1.0),
+              rms_head / kDeg, p95_head / kDeg, percentile(head, 1.0) / kDeg);
+  EXPECT_LE(static_cast<double>(invalid) / n, 0.05);
+  EXPECT_LE(rms_lat, sc.lateral_rms);
+  EXPECT_LE(p95_lat, sc.lateral_p95);
+  EXPECT_LE(rms_head, sc.heading_rms);
+  EXPECT_LE(p95_head, sc.heading_p95);
+  EXPECT_LE(gross_share, sc.gross_share);
+}
+
+INSTANTIATE_TEST_SUITE_P(Scenarios, Realistic,
+                         ::testing::Combine(::testing::Values(HoughMethod::Grid, HoughMethod::Polar),
+                                            ::testing::Range(0, 4)),
+                         [](const ::testing::TestParamInfo<std::tuple<HoughMethod, int>>& info) {
+                           return std::string(std::get<0>(info.param) == HoughMethod::Grid ? "grid_" : "polar_") +
+                                  kScenarios[std::get<1>(info.param)].name;
+                         });
+
+TEST_P(BothMethods, RowEndDetectedAtTheLastTree)
+{
+  std::mt19937 rng(5);
+  for (double end : { 4.0, 6.0, 8.0 })
+  {
+    RowDetector det(configFor(GetParam()));
+    syn::LaneParams lp;
+    lp.lateral = 0.2;
+    lp.heading = 3.0 * kDeg;
+    lp.along_end = end;
+    syn::ScanParams sp;
+    sp.resolution = 0.5 * kDeg;
+    sp.noise = 0.025;
+    Scan s;
+    syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+    const RowEstimateResult& r = det.detect(s.view, sp.laser);
+    ASSERT_TRUE(r.valid) << r.failure;
+    EXPECT_NEAR(r.end_of_row_distance, end, kEndOfRowTol) << "end " << end;
+  }
+  // Rows running past the view: +Inf.
+  RowDetector det(configFor(GetParam()));
+  syn::LaneParams lp;
+  syn::ScanParams sp;
+  Scan s;
+  syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+  const RowEstimateResult& r = det.detect(s.view, sp.laser);
+  ASSERT_TRUE(r.valid);
+  EXPECT_TRUE(std::isinf(r.end_of_row_distance) && r.end_of_row_distance > 0.0);
+}
+
+TEST_P(BothMethods, ObstacleInTheLaneAtTheRightDistance)
+{
+  std::mt19937 rng(9);
+  for (double along : { 4.0, 7.0, 10.0 })
+  {
+    RowDetector det(configFor(GetParam()));
+    syn::LaneParams lp;
+    lp.lateral = -0.3;
+    lp.heading = -4.0 * kDeg;
+    lp.clutter = 1;  // one obstacle: the clutter generator with a large radius
+    lp.clutter_radius = 0.3;
+    lp.clutter_along_max = along + 1e-9;
+    syn::ScanParams sp;
+    sp.resolution = 1.0 * kDeg;
+    sp.noise = 0.025;
+    // Place it on the centreline at `along` instead of at random.
+    std::vector<syn::Circle> circles = syn::makeLane([&] {
+      syn::LaneParams q = lp;
+      q.clutter = 0;
+      return q;
+    }(), &rng);
+    double dx, dy, nx, ny;
+    syn::laneAxes(lp.heading, &dx, &dy, &nx, &ny);
+    circles.push_back({ along * dx + lp.lateral * nx, along * dy + lp.lateral * ny, 0.3 });
+    Scan s;
+    syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+    const RowEstimateResult& r = det.detect(s.view, sp.laser);
+    ASSERT_TRUE(r.valid) << r.failure;
+    // The scan sees the obstacle's near face, 0.3 m before its centre.
+    EXPECT_NEAR(r.obstacle_distance, along - 0.3, kObstacleTol) << "along " << along;
+    EXPECT_TRUE(std::isinf(r.end_of_row_distance));
+  }
+}
+
+TEST_P(BothMethods, BadScansGiveInvalidAndNeverThrow)
+{
+  RowDetector det(configFor(GetParam()));
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const float inf = std::numeric_limits<float>::infinity();
+  ScanView v;
+  v.angle_min = -M_PI_2;
+  v.angle_increment = kDeg;
+  v.range_max = 80.0;
+  const Pose2D mount{ 1.8, 0.0, 0.0 };
+
+  // Empty.
+  EXPECT_NO_THROW(det.detect(v, mount));
+  EXPECT_FALSE(det.detect(v, mount).valid);
+  EXPECT_FALSE(det.detect(v, mount).failure.empty());
+
+  std::vector<float> r(181, nan);
+  v.ranges = r.data();
+  v.count = r.size();
+  EXPECT_FALSE(det.detect(v, mount).valid);  // all NaN
+  std::fill(r.begin(), r.end(), inf);
+  EXPECT_FALSE(det.detect(v, mount).valid);  // all +Inf
+  std::fill(r.begin(), r.end(), -inf);
+  EXPECT_FALSE(det.detect(v, mount).valid);
+  std::fill(r.begin(), r.end(), -1.0f);
+  EXPECT_FALSE(det.detect(v, mount).valid);  // negative ranges
+  std::fill(r.begin(), r.end(), 0.0f);
+  v.range_min = 0.05;
+  EXPECT_FALSE(det.detect(v, mount).valid);  // below range_min
+  // Short scans.
+  std::vector<float> shortr = { 1.5f, 2.0f, 1.5f };
+  v.ranges = shortr.data();
+  v.count = shortr.size();
+  EXPECT_FALSE(det.detect(v, mount).valid);
+  v.count = 1;
+  EXPECT_FALSE(det.detect(v, mount).valid);
+  // Bad geometry.
+  std::mt19937 rng(1);
+  syn::LaneParams lp;
+  syn::ScanParams sp;
+  Scan s;
+  syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+  ScanView bad = s.view;
+  bad.angle_increment = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_FALSE(det.detect(bad, mount).valid);
+  bad.angle_increment = 0.0;
+  EXPECT_FALSE(det.detect(bad, mount).valid);
+  EXPECT_FALSE(det.detect(s.view, Pose2D{ nan, 0.0, 0.0 }).valid);
+  // Half the beams NaN/Inf: still fine (REP 117 values are just skipped).
+  for (std::size_t i = 0; i < s.ranges.size(); i += 2)
+    s.ranges[i] = (i % 4 == 0) ? nan : inf;
+  const RowEstimateResult& ok = det.detect(s.view, sp.laser);
+  EXPECT_TRUE(ok.valid) << ok.failure;
+  EXPECT_NEAR(ok.lateral_error, 0.0, 0.05);
+  // Invalid outputs carry NaN errors.
+  std::vector<float> nothing(181, inf);
+  v.ranges = nothing.data();
+  v.count = nothing.size();
+  const RowEstimateResult& no = det.detect(v, mount);
+  EXPECT_FALSE(no.valid);
+  EXPECT_TRUE(std::isnan(no.lateral_error) && std::isnan(no.heading_error));
+  EXPECT_EQ(no.confidence, 0.0);
+}
+
+TEST_P(BothMethods, LearnsWidthAndInfersCentrelineFromOneRow)
+{
+  std::mt19937 rng(31);
+  RowDetectorConfig c = configFor(GetParam());
+  c.expected_row_width = 0.0;
+  RowDetector det(c);
+  syn::ScanParams sp;
+  sp.resolution = 0.5 * kDeg;
+  sp.noise = 0.025;
+  syn::LaneParams lp;
+  lp.row_width = 4.2;
+  lp.lateral = 0.3;
+  Scan s;
+  // One row before any width is known: no estimate.
+  lp.right_row = false;
+  syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+  EXPECT_FALSE(det.detect(s.view, sp.laser).valid);
+  EXPECT_TRUE(std::isnan(det.learnedRowWidth()));
+  // Both rows: learned.
+  lp.right_row = true;
+  for (int i = 0; i < 5; ++i)
+  {
+    syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+    ASSERT_TRUE(det.detect(s.view, sp.laser).valid);
+  }
+  EXPECT_NEAR(det.learnedRowWidth(), 4.2 - 0.16, 0.1);
+  // Left row only, then right row only.
+  for (int side = 0; side < 2; ++side)
+  {
+    lp.left_row = side == 0;
+    lp.right_row = side == 1;
+    lp.lateral = side == 0 ? -0.2 : 0.4;
+    syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+    const RowEstimateResult& r = det.detect(s.view, sp.laser);
+    ASSERT_TRUE(r.valid) << r.failure;
+    EXPECT_EQ(r.left_valid, side == 0);
+    EXPECT_EQ(r.right_valid, side == 1);
+    EXPECT_NEAR(r.lateral_error, lp.lateral, 0.05);
+    EXPECT_NEAR(r.row_width, det.learnedRowWidth(), 1e-9);
+    EXPECT_LE(r.confidence, 0.5);
+    EXPECT_TRUE(side == 0 ? std::isnan(r.right_distance) : std::isnan(r.left_distance));
+  }
+}
+
+// Neighbouring lanes' rows are in view: the pair that matches the learned width is chosen.
+TEST_P(BothMethods, RejectsPairsInconsistentWithLearnedWidth)
+{
+  std::mt19937 rng(41);
+  RowDetector det(configFor(GetParam()));
+  syn::ScanParams sp;
+  sp.resolution = 0.5 * kDeg;
+  sp.noise = 0.025;
+  const double w = 3.0;
+  for (int k = 0; k < 8; ++k)
+  {
+    syn::LaneParams lp;
+    lp.row_width = w;
+    lp.lateral = k < 2 ? 0.0 : -0.4 + 0.1 * k;
+    std::vector<syn::Circle> circles = syn::makeLane(lp, &rng);
+    if (k >= 2)
+    {
+      // Outer rows of the next lanes, denser than ours (more votes).
+      for (double y : { lp.lateral + 1.5 * w, lp.lateral - 1.5 * w })
+        for (double x = -4.0; x < 40.0; x += 0.5)
+          circles.push_back({ x, y, 0.1 });
+      // Remove the inner right row near the vehicle to make it weaker.
+    }
+    Scan s;
+    syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+    const RowEstimateResult& r = det.detect(s.view, sp.laser);
+    ASSERT_TRUE(r.valid) << r.failure;
+    EXPECT_NEAR(r.lateral_error, lp.lateral, 0.05) << "scan " << k;
+    EXPECT_NEAR(r.row_width, w - 0.16, 0.15) << "scan " << k;
+  }
+}
+
+TEST_P(BothMethods, MountTransformIsApplied)
+{
+  std::mt19937 rng(3);
+  for (const Pose2D& mount : { Pose2D{ 2.57, -0.056, 2.8 * kDeg }, Pose2D{ 0.5, 0.3, -5.0 * kDeg } })
+  {
+    RowDetector det(configFor(GetParam()));
+    syn::LaneParams lp;
+    lp.lateral = 0.25;
+    lp.heading = -6.0 * kDeg;
+    syn::ScanParams sp;
+    sp.resolution = 0.5 * kDeg;
+    sp.laser = mount;
+    Scan s;
+    syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+    const RowEstimateResult& r = det.detect(s.view, mount);
+    ASSERT_TRUE(r.valid) << r.failure;
+    EXPECT_NEAR(r.lateral_error, lp.lateral, kCleanLateral);
+    EXPECT_NEAR(r.heading_error, lp.heading, kCleanHeading);
+  }
+}
+
+// The polar form votes correctly on its own: its unrefined best lines are the rows.
+TEST(LineFinder, PolarAndGridHoughPeaksAgreeWithTruth)
+{
+  std::mt19937 rng(8);
+  syn::LaneParams lp;
+  lp.lateral = 0.4;
+  lp.heading = 10.0 * kDeg;
+  syn::ScanParams sp;
+  sp.resolution = 0.5 * kDeg;
+  sp.laser = Pose2D{ 2.0, 0.1, 3.0 * kDeg };
+  Scan s;
+  syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+  for (HoughMethod m : { HoughMethod::Grid, HoughMethod::Polar })
+  {
+    LineFinderConfig fc;
+    fc.method = m;
+    LineFinder f(fc);
+    const std::vector<Line>& lines = f.findLines(s.view, sp.laser);
+    ASSERT_GE(lines.size(), 2u);
+    bool left = false;
+    bool right = false;
+    for (std::size_t i = 0; i < 2; ++i)
+    {
+      const Line& l = lines[i];
+      EXPECT_NEAR(l.angle, lp.heading, 1.5 * kDeg) << houghMethodName(m);
+      const double want_left = lp.lateral + 1.5 - lp.trunk_radius;
+      const double want_right = lp.lateral - 1.5 + lp.trunk_radius;
+      if (std::fabs(l.offset - want_left) < 0.15)
+        left = true;
+      if (std::fabs(l.offset - want_right) < 0.15)
+        right = true;
+    }
+    EXPECT_TRUE(left && right) << houghMethodName(m);
+  }
+  HoughMethod parsed;
+  EXPECT_TRUE(parseHoughMethod("polar_hough", &parsed));
+  EXPECT_EQ(parsed, HoughMethod::Polar);
+  EXPECT_FALSE(parseHoughMethod("hough", &parsed));
+}
+
+TEST(RowDetector, RejectsBadConfig)
+{
+  RowDetectorConfig c;
+  c.max_row_width = c.min_row_width;
+  EXPECT_THROW(RowDetector d(c), std::invalid_argument);
+  c = RowDetectorConfig();
+  c.expected_row_width = 20.0;
+  EXPECT_THROW(RowDetector d(c), std::invalid_argument);
+  c = RowDetectorConfig();
+  c.finder.threshold = 1;
+  EXPECT_THROW(RowDetector d(c), std::invalid_argument);
+}
+
+INSTANTIATE_TEST_SUITE_P(Methods, BothMethods, ::testing::Values(HoughMethod::Grid, HoughMethod::Polar), methodName);
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}

@@ -1,0 +1,141 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ */
+// rostest client: the row detector (node or nodelet) runs on synthetic scans
+// with a static laser mount; checks row_estimate, row_markers, row_grid and
+// the diagnostics. Private params: ~lateral, ~heading (the published truth),
+// ~method (the detector's), ~timeout (s).
+#include <cmath>
+#include <mutex>
+#include <set>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <ros/ros.h>
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <sensor_msgs/Image.h>
+#include <sensor_msgs/LaserScan.h>
+#include <visualization_msgs/MarkerArray.h>
+
+#include "orchard_perception/RowEstimate.h"
+
+namespace
+{
+std::mutex g_mutex;
+std::set<double> g_scan_stamps;
+std::vector<orchard_perception::RowEstimate> g_estimates;
+std::set<std::string> g_marker_ns;
+int g_images = 0;
+std::string g_image_encoding;
+bool g_diag_seen = false;
+std::string g_diag_method;
+
+void scanCb(const sensor_msgs::LaserScan::ConstPtr& m)
+{
+  std::lock_guard<std::mutex> l(g_mutex);
+  g_scan_stamps.insert(m->header.stamp.toSec());
+}
+
+void estimateCb(const orchard_perception::RowEstimate::ConstPtr& m)
+{
+  std::lock_guard<std::mutex> l(g_mutex);
+  g_estimates.push_back(*m);
+}
+
+void markerCb(const visualization_msgs::MarkerArray::ConstPtr& m)
+{
+  std::lock_guard<std::mutex> l(g_mutex);
+  for (const auto& mk : m->markers)
+    if (mk.action == visualization_msgs::Marker::ADD)
+      g_marker_ns.insert(mk.ns);
+}
+
+void gridCb(const sensor_msgs::Image::ConstPtr& m)
+{
+  std::lock_guard<std::mutex> l(g_mutex);
+  ++g_images;
+  g_image_encoding = m->encoding;
+}
+
+void diagCb(const diagnostic_msgs::DiagnosticArray::ConstPtr& m)
+{
+  std::lock_guard<std::mutex> l(g_mutex);
+  for (const auto& s : m->status)
+    if (s.name.find("Row detector") != std::string::npos)
+    {
+      g_diag_seen = true;
+      for (const auto& kv : s.values)
+        if (kv.key == "Method")
+          g_diag_method = kv.value;
+    }
+}
+}  // namespace
+
+TEST(RowDetectorRos, PublishesEstimatesOfSyntheticScans)
+{
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  double lateral = 0.0;
+  double heading = 0.0;
+  double timeout = 30.0;
+  std::string method = "grid_hough";
+  pnh.param("lateral", lateral, 0.0);
+  pnh.param("heading", heading, 0.0);
+  pnh.param("timeout", timeout, 30.0);
+  pnh.param("method", method, method);
+
+  ros::Subscriber scan_sub = nh.subscribe("scan", 50, scanCb);
+  ros::Subscriber est_sub = nh.subscribe("row_estimate", 50, estimateCb);
+  ros::Subscriber marker_sub = nh.subscribe("row_markers", 10, markerCb);
+  ros::Subscriber grid_sub = nh.subscribe("row_grid", 10, gridCb);
+  ros::Subscriber diag_sub = nh.subscribe("/diagnostics", 10, diagCb);
+
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
+  while (ros::WallTime::now() < deadline)
+  {
+    {
+      std::lock_guard<std::mutex> l(g_mutex);
+      if (g_estimates.size() >= 20 && g_marker_ns.size() >= 3 && g_images > 0 && g_diag_seen)
+        break;
+    }
+    ros::WallDuration(0.05).sleep();
+  }
+  spinner.stop();
+
+  std::lock_guard<std::mutex> l(g_mutex);
+  ASSERT_GE(g_estimates.size(), 20u);
+  int valid = 0;
+  for (const auto& e : g_estimates)
+  {
+    EXPECT_EQ(e.header.frame_id, "base_link");
+    // Each estimate carries the stamp of the scan it was made from.
+    EXPECT_EQ(g_scan_stamps.count(e.header.stamp.toSec()), 1u) << e.header.stamp;
+    if (!e.valid)
+      continue;
+    ++valid;
+    EXPECT_TRUE(e.left_valid && e.right_valid);
+    EXPECT_NEAR(e.lateral_error, lateral, 0.03);
+    EXPECT_NEAR(e.heading_error, heading, 0.5 * M_PI / 180.0);
+    EXPECT_NEAR(e.row_width, 3.0 - 0.16, 0.1);
+    EXPECT_GT(e.confidence, 0.3);
+    EXPECT_TRUE(std::isinf(e.obstacle_distance));
+  }
+  EXPECT_EQ(valid, static_cast<int>(g_estimates.size()));
+  EXPECT_EQ(g_marker_ns.count("rows"), 1u);
+  EXPECT_EQ(g_marker_ns.count("course"), 1u);
+  EXPECT_EQ(g_marker_ns.count("text"), 1u);
+  EXPECT_GT(g_images, 0);
+  EXPECT_EQ(g_image_encoding, "mono8");
+  EXPECT_TRUE(g_diag_seen);
+  EXPECT_EQ(g_diag_method, method);
+}
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_row_detector_ros");
+  return RUN_ALL_TESTS();
+}
