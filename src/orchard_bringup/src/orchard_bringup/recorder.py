@@ -105,6 +105,8 @@ def main(argv=None):
     ap.add_argument("--wall-timeout", type=float, default=600.0, help="wall seconds")
     ap.add_argument("--stall", type=float, default=20.0,
                     help="sim seconds standing still (after moving) that end the run")
+    ap.add_argument("--no-estimate", type=float, default=30.0,
+                    help="sim seconds without any row_estimate that end the run")
     args = ap.parse_args(argv)
     wall0 = time.monotonic()
     while not rosgraph.is_master_online():
@@ -138,6 +140,8 @@ def main(argv=None):
                 reason, end_t = "timeout", t
             if end_t is None and moved_t is not None and t - moved_t > args.stall:
                 reason, end_t = "stalled", t
+            if end_t is None and t > args.no_estimate and not rec.raw:
+                reason, end_t = "no row_estimate", t
         elif t >= end_t + TAIL_S:
             break
     data = rec.dump()

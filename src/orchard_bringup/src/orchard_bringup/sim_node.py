@@ -57,6 +57,10 @@ class SimNode:
         self.truth_rate = float(rospy.get_param("~truth_rate", 50.0))
         if not self.truth_rate > 0.0:
             raise ValueError("~truth_rate: must be > 0 Hz, got %g" % self.truth_rate)
+        self.max_wall_scan_rate = float(rospy.get_param("~max_wall_scan_rate", 150.0))
+        if not self.max_wall_scan_rate > 0.0:
+            raise ValueError("~max_wall_scan_rate: must be > 0 Hz, got %g"
+                             % self.max_wall_scan_rate)
         self.frame_id = rospy.get_param("~frame_id", "laser")
         self.publish_clock = bool(rospy.get_param("~publish_clock",
                                                   rospy.get_param("/use_sim_time", False)))
@@ -165,6 +169,10 @@ class SimNode:
         wall0 = time.monotonic()
         next_scan = next_truth = next_status = 0.0
         last_flags = None
+        # Faster than real time, scans beyond what the emulator can sample
+        # (one per 13.3 ms wall rotation) are not ray-cast at all.
+        min_scan_wall = 1.0 / self.max_wall_scan_rate
+        last_scan_wall = -1.0
         while not rospy.is_shutdown():
             with self.lock:
                 cmd, self.pending_cmd = self.pending_cmd, None
@@ -179,7 +187,10 @@ class SimNode:
                 self._publish_truth(stamp)
                 next_truth += 1.0 / self.truth_rate
             if t >= next_scan:
-                self._publish_scan(stamp)
+                now = time.monotonic()
+                if now - last_scan_wall >= min_scan_wall:
+                    self._publish_scan(stamp)
+                    last_scan_wall = now
                 next_scan += 1.0 / self.scan_rate
             s = self.sim
             flags = (s.collision, s.left_lane, s.goal_reached)
@@ -219,6 +230,8 @@ def main():
         ~world (string, required): world YAML file.
         ~time_scale (double, 1.0): sim seconds per wall second.
         ~scan_rate (double, 75.0 Hz, sim time): rate of sim/scan.
+        ~max_wall_scan_rate (double, 150.0 Hz, wall time): scans due sooner
+            than this after the last one are skipped (faster than real time).
         ~step (double, 0.005 s): integration step, also the /clock period.
         ~truth_rate (double, 50.0 Hz): rate of sim/ground_truth and the tf.
         ~frame_id (string, laser): frame of sim/scan.

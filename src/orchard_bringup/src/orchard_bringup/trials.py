@@ -8,7 +8,6 @@ and finally writes ``report.json``, ``report.md`` and the plots.
 
 import argparse
 import json
-import math
 import os
 import signal
 import socket
@@ -35,21 +34,30 @@ def free_port():
 
 
 def _stop(proc, grace_s=10.0):
-    """SIGINT the process group of a child we started, then SIGKILL if needed."""
-    if proc.poll() is not None:
-        return
-    try:
-        os.killpg(proc.pid, signal.SIGINT)
-    except ProcessLookupError:
-        return
-    try:
-        proc.wait(grace_s)
-    except subprocess.TimeoutExpired:
+    """Stop the process group of a child we started: SIGINT, SIGTERM, SIGKILL."""
+    for sig, wait_s in ((signal.SIGINT, grace_s), (signal.SIGTERM, 5.0),
+                        (signal.SIGKILL, 5.0)):
+        if proc.poll() is not None:
+            break
         try:
-            os.killpg(proc.pid, signal.SIGKILL)
+            os.killpg(proc.pid, sig)
         except ProcessLookupError:
-            pass
-        proc.wait()
+            break
+        try:
+            proc.wait(wait_s)
+        except subprocess.TimeoutExpired:
+            continue
+    # Nodes left behind by roslaunch share its process group.
+    try:
+        os.killpg(proc.pid, signal.SIGKILL)
+    except ProcessLookupError:
+        pass
+
+
+def _default_signals():
+    # A shell that started us in the background ignores SIGINT; roslaunch
+    # must see it to shut its nodes down.
+    signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
 def record_from_json(data, speed, lane):
@@ -104,7 +112,7 @@ def run_one(world_path, speed, out_dir, time_scale, baud, timeout_s, launch, ext
     os.makedirs(os.path.dirname(rec_file), exist_ok=True)
     with open(os.path.join(log_dir, "roslaunch.log"), "w") as log:
         stack = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT,
-                                 start_new_session=True)
+                                 start_new_session=True, preexec_fn=_default_signals)
         try:
             wall_timeout = timeout_s / time_scale * 2.0 + 60.0
             rec = subprocess.run(

@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# make demo: the paper's speed trials (Barawid et al. 2007, Tables 1-2) in the
+# orchard simulator. For each of the six speeds the whole stack runs: the
+# simulator ray-casts the default world, the LMS emulator turns the ranges
+# into telegrams on a pseudo-terminal at 500000 baud, the real driver decodes
+# them, the row detector, AR filter and controller steer the simulated
+# tractor. Prints the report table and where the plots are.
+#   DEMO_OUT         output directory (default out/demo)
+#   DEMO_TIME_SCALE  sim seconds per wall second (default 3)
+set -euo pipefail
+source "$(dirname "$0")/env.sh"
+cd "$ORCHARD_WS"
+
+out=${DEMO_OUT:-$ORCHARD_WS/out/demo}
+time_scale=${DEMO_TIME_SCALE:-3}
+speeds=0.36,0.48,0.62,0.86,1.23,1.43
+
+if [[ ! -f devel/setup.bash ]]; then
+  echo "demo: no devel space; run 'make build' first" >&2
+  exit 1
+fi
+
+# Every component must be there: a partial stack would drive blind.
+missing=()
+for exe in orchard_bringup/orchard_sim orchard_bringup/run_trials \
+           sick_lms_driver/lms2xx_emulator orchard_control/ar_filter \
+           orchard_control/row_controller orchard_perception/mount_tf_publisher; do
+  catkin_find --first-only --libexec "${exe%%/*}" "${exe#*/}" > /dev/null 2>&1 || missing+=("$exe")
+done
+plugins=$(rospack plugins --attrib=plugin nodelet 2>/dev/null | awk '{print $2}' | xargs cat 2>/dev/null || true)
+for cls in sick_lms_driver/LmsDriverNodelet orchard_perception/RowDetectorNodelet; do
+  grep -q "\"$cls\"" <<< "$plugins" || missing+=("nodelet $cls")
+done
+for f in "$(rospack find orchard_bringup 2>/dev/null)/launch/sim.launch"; do
+  [[ -f $f ]] || missing+=("orchard_bringup/launch/sim.launch")
+done
+if (( ${#missing[@]} )); then
+  echo "demo: FAILED: missing components (build them first): ${missing[*]}" >&2
+  exit 1
+fi
+
+world=$(rospack find orchard_bringup)/worlds/default.yaml
+rm -rf "$out"
+mkdir -p "$out"
+echo "demo: speed trials on $world at $speeds m/s, time scale $time_scale, 500000 baud"
+start=$(date +%s)
+set +e
+rosrun orchard_bringup run_trials --world "$world" --speeds "$speeds" --out "$out" \
+  --time-scale "$time_scale" --baud 500000 --check-floors
+rc=$?
+set -e
+wall=$(( $(date +%s) - start ))
+if [[ -f $out/report.md ]]; then
+  echo
+  cat "$out/report.md"
+  echo
+  echo "demo: report  $out/report.md, $out/report.json"
+  echo "demo: plots   $out/errors_over_distance.png (raw vs AR error over distance, Fig. 10)"
+  echo "              $out/paths.png (driven paths over the orchard map)"
+fi
+echo "demo: wall time ${wall} s"
+if (( rc != 0 )); then
+  echo "demo: FAILED (run_trials exit $rc: a run did not complete or missed its accuracy floor;" \
+       "logs in $out/logs)" >&2
+fi
+exit $rc
