@@ -72,7 +72,7 @@ target_link_libraries(row_detector_node ${catkin_LIBRARIES})
 add_executable(bench_row_detector bench/bench_row_detector.cpp)
 target_link_libraries(bench_row_detector orchard_row_detector)
 
-install(TARGETS orchard_row_detector row_detector_nodelet row_detector_node
+install(TARGETS bench_row_detector orchard_row_detector row_detector_node row_detector_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -85,6 +85,9 @@ install(DIRECTORY config launch
 )
 install(FILES nodelets.xml
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}
+)
+install(PROGRAMS bench/run_bench
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 
 # ---- Tests ----
@@ -99,8 +102,10 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_row_detector orchard_row_detector)
 
+  # Test helper node: synthetic orchard scans for the rostests (also handy for demos).
   add_executable(synthetic_scan_publisher test/synthetic_scan_publisher.cpp)
   target_link_libraries(synthetic_scan_publisher ${catkin_LIBRARIES})
+  install(TARGETS synthetic_scan_publisher RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
   add_rostest_gtest(test_row_detector_nodelet test/row_detector_nodelet.test test/test_row_detector_ros.cpp)
   add_dependencies(test_row_detector_nodelet

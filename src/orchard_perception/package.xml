@@ -36,6 +36,7 @@
   <exec_depend>python3-rospkg</exec_depend>
   <depend>rosbag</depend>
 
+  <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>gtest</test_depend>
   <test_depend>python3-pytest</test_depend>

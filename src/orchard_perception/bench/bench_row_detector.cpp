@@ -2,10 +2,14 @@
  * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
  */
 // Times the whole RowDetector::detect() call (rasterise, Hough, selection,
-// refinement, end of row, obstacle) on synthetic two-row scans.
+// refinement, end of row, obstacle) on synthetic two-row scans, pinned to one
+// core. The figures are the calling thread's CPU time per call, so time the
+// scheduler gives to other processes on a shared machine is not counted; the
+// wall-clock percentiles go to stderr.
 // stdout: "name value us" lines; everything else on stderr.
 // --dump DIR writes one scan's points, grid cells and lines as CSV (for doc/make_figure.py).
 #include <sched.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -64,24 +68,30 @@ void bench(const char* name, HoughMethod method, double resolution_deg, int iter
   c.finder.method = method;
   RowDetector det(c);
   std::vector<double> us(static_cast<std::size_t>(iterations));
+  std::vector<double> wall(static_cast<std::size_t>(iterations));
   int valid = 0;
   for (int i = 0; i < 500; ++i)
     det.detect(scans[static_cast<std::size_t>(i) % scans.size()].view, sp.laser);
   for (int i = 0; i < iterations; ++i)
   {
     const Scan& s = scans[static_cast<std::size_t>(i) % scans.size()];
+    timespec c0, c1;
     const auto t0 = std::chrono::steady_clock::now();
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c0);
     const auto& r = det.detect(s.view, sp.laser);
+    clock_gettime(CLOCK_THREAD_CPUTIME_ID, &c1);
     const auto t1 = std::chrono::steady_clock::now();
     valid += r.valid ? 1 : 0;
-    us[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::micro>(t1 - t0).count();
+    us[static_cast<std::size_t>(i)] = (c1.tv_sec - c0.tv_sec) * 1e6 + (c1.tv_nsec - c0.tv_nsec) * 1e-3;
+    wall[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::micro>(t1 - t0).count();
   }
   std::sort(us.begin(), us.end());
-  const double p50 = us[us.size() / 2];
-  const double p99 = us[std::min(us.size() - 1, us.size() * 99 / 100)];
-  std::printf("row_detector_us_p50_%s %.1f us\n", name, p50);
-  std::printf("row_detector_us_p99_%s %.1f us\n", name, p99);
-  std::fprintf(stderr, "%s: %d iterations, %d valid, max %.1f us\n", name, iterations, valid, us.back());
+  std::sort(wall.begin(), wall.end());
+  const auto pct = [](const std::vector<double>& v, int p) { return v[std::min(v.size() - 1, v.size() * p / 100)]; };
+  std::printf("row_detector_us_p50_%s %.1f us\n", name, pct(us, 50));
+  std::printf("row_detector_us_p99_%s %.1f us\n", name, pct(us, 99));
+  std::fprintf(stderr, "%s: %d iterations, %d valid; thread CPU time max %.1f us; wall clock p50 %.1f p99 %.1f us\n",
+               name, iterations, valid, us.back(), pct(wall, 50), pct(wall, 99));
 }
 
 int dump(const std::string& dir)

@@ -98,6 +98,11 @@ struct Moments
   }
 };
 
+inline double rangeWeight(float range, double exponent)
+{
+  return exponent == 0.0 ? 1.0 : std::pow(static_cast<double>(range), exponent);
+}
+
 // Principal-axis (total least squares) line through the points' centroid.
 Line fitMoments(const Moments& m)
 {
@@ -134,7 +139,7 @@ Line refineLine(const std::vector<ScanPoint>& points, const Line& coarse, const 
       const double py = p.y + k * p.uy;
       if (std::fabs(signedDistance(cur, px, py)) > gate)
         continue;
-      const double wt = std::pow(static_cast<double>(p.range), config.range_weight_exponent);
+      const double wt = rangeWeight(p.range, config.range_weight_exponent);
       if (!config.object_weighting)
       {
         m.add(px, py, wt);
@@ -199,7 +204,7 @@ Line refineLine(const std::vector<ScanPoint>& points, const Line& coarse, const 
     const double px = p.x + k * p.ux;
     const double py = p.y + k * p.uy;
     if (std::fabs(signedDistance(cur, px, py)) <= gate)
-      fin.add(px, py, std::pow(static_cast<double>(p.range), config.range_weight_exponent));
+      fin.add(px, py, rangeWeight(p.range, config.range_weight_exponent));
   }
   if (fin.n >= config.min_inliers)
   {

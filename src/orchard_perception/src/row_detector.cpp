@@ -158,11 +158,15 @@ void RowDetector::computeSupport()
   for (std::size_t i = 0; i < c.size(); ++i)
   {
     std::uint64_t bits[4] = { 0, 0, 0, 0 };
+    const float ca = static_cast<float>(std::cos(c[i].angle));
+    const float sa = static_cast<float>(std::sin(c[i].angle));
+    const float off = static_cast<float>(c[i].offset);
+    const float g = static_cast<float>(gate);
     for (const ScanPoint& p : pts)
     {
-      if (!p.in_grid || std::fabs(signedDistance(c[i], p.x, p.y)) > gate)
+      if (!p.in_grid || std::fabs(-sa * p.x + ca * p.y - off) > g)
         continue;
-      const double t = alongLine(c[i], p.x, p.y);
+      const double t = ca * p.x + sa * p.y;
       const int b = static_cast<int>(std::floor(t * inv_bin)) + 64;
       if (b < 0 || b >= 256)
         continue;
