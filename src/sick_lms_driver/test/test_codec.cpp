@@ -2,7 +2,9 @@
 // verified vectors of the LMS 2xx telegram listing.
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
+#include <new>
 #include <cstdio>
 #include <cstdlib>
 #include <random>
@@ -16,6 +18,18 @@
 #include "sick_lms_driver/telegram.h"
 
 using namespace sick_lms_driver;
+
+// Counts heap allocations so the hot path can be checked to make none.
+static std::atomic<uint64_t> g_allocations{ 0 };
+void* operator new(std::size_t n)
+{
+  ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n))
+    return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace
 {
@@ -251,6 +265,49 @@ TEST(Replies, EncodeReplyMatchesVectors)
   EXPECT_EQ(bytes(encodeReply(0, bb, sizeof(bb), 0x10)), hex("02 80 07 00 BB 01 B4 00 32 00 10 03 9D"));
   std::vector<uint8_t> ba = hex("BA \"LMS200;301063;V02.10 \"");
   EXPECT_EQ(bytes(encodeReply(0, ba.data(), ba.size(), 0x10)), hex("02 80 17 00 BA \"LMS200;301063;V02.10 \" 10 22 61"));
+}
+
+TEST(HotPath, StreamDecodeAllocatesNothing)
+{
+  // 180 deg / 0.5 deg and interlaced telegrams, fed in odd chunks with garbage between.
+  std::vector<uint8_t> stream;
+  std::vector<uint16_t> w(361);
+  for (int k = 0; k < 40; ++k)
+  {
+    for (std::size_t i = 0; i < w.size(); ++i)
+      w[i] = static_cast<uint16_t>((i * 37 + k) % 8200);
+    const bool partial = k % 2 == 1;
+    const uint8_t raster = static_cast<uint8_t>((k / 2) % 4);
+    const Frame f = partial ? encodeScan(0, w.data(), raster == 0 ? 181 : 180, Units::kCm, true, raster, nullptr, 0x10) :
+                              encodeScan(0, w.data(), 361, Units::kMm, false, 0, nullptr, 0x10);
+    stream.insert(stream.end(), f.bytes.begin(), f.bytes.begin() + f.size);
+    stream.insert(stream.end(), { 0x02, 0x80, 0x15, 0x06, 0x33 });
+  }
+  TelegramDecoder dec(DecoderRole::kHost);
+  ScanAssembler assembler(0.25);
+  ScanData scan;
+  AssembledScan out;
+  std::size_t scans = 0, decoded = 0;
+  const uint64_t before = g_allocations.load();
+  for (std::size_t off = 0; off < stream.size(); off += 97)
+  {
+    dec.feedAll(stream.data() + off, std::min<std::size_t>(97, stream.size() - off),
+                [&](DecodeEvent ev, const TelegramView& t) {
+                  if (ev != DecodeEvent::kTelegram || !decodeScan(t, 0x00, &scan))
+                    return;
+                  ++decoded;
+                  scans += assembler.add(scan, &out) ? 1 : 0;
+                });
+  }
+  const uint64_t allocations = g_allocations.load() - before;
+  EXPECT_EQ(allocations, 0u);
+  // The counter does see allocations.
+  static std::vector<int>* volatile sink = nullptr;
+  sink = new std::vector<int>(10);
+  EXPECT_GE(g_allocations.load() - before, 2u);
+  delete sink;
+  EXPECT_EQ(decoded, 40u);
+  EXPECT_GE(scans, 20u);
 }
 
 int main(int argc, char** argv)
