@@ -95,6 +95,7 @@ class RowControllerNode(object):
         self.estop_sub = rospy.Subscriber("e_stop", Bool, self.e_stop_cb, queue_size=10)
         self.srv = rospy.Service("~resume", Trigger, self.resume_cb)
         self.timer = rospy.Timer(rospy.Duration(1.0 / self.rate), self.step)
+        self.watchdog_timer = rospy.Timer(rospy.Duration(0.01), self.watchdog)
         rospy.on_shutdown(self.stop)
 
     def estimate_cb(self, msg):
@@ -108,6 +109,19 @@ class RowControllerNode(object):
     def e_stop_cb(self, msg):
         with self.lock:
             self.sup.set_e_stop(msg.data)
+        if msg.data:
+            self.step(None)   # zero now, not at the next cycle
+
+    def watchdog(self, _event):
+        """Between cycles: publish the stop as soon as the estimate turns stale."""
+        now = rospy.Time.now().to_sec()
+        with self.lock:
+            cmd = self.last_cmd
+            est = self.sup.estimate
+            due = (cmd is not None and cmd.speed > 0.0 and est is not None
+                   and now - est.stamp > self.sup.p.max_age)
+        if due:
+            self.step(None)
 
     def resume_cb(self, _req):
         with self.lock:
@@ -116,19 +130,22 @@ class RowControllerNode(object):
         return TriggerResponse(success=ok, message=text)
 
     def step(self, _event):
-        now = rospy.Time.now().to_sec()
+        """One control cycle (timer, or an immediate stop); publishes the command."""
         with self.lock:
+            # under the lock: cycles from the timer, the watchdog and e_stop
+            # are computed and published in order
+            now = rospy.Time.now().to_sec()
             prev = self.last_cmd
             cmd = self.sup.step(now)
             self.last_cmd = cmd
+            twist = Twist()
+            twist.linear.x = cmd.speed
+            twist.angular.z = cmd.angular_z
+            self.cmd_pub.publish(twist)
+            self.steer_pub.publish(Float64(cmd.steering_angle))
         if prev is None or (prev.state, prev.reason) != (cmd.state, cmd.reason):
             log = rospy.loginfo if cmd.state in ("running", "waiting") else rospy.logwarn
             log("row_controller: %s%s", cmd.state, (" (%s)" % cmd.reason) if cmd.reason else "")
-        twist = Twist()
-        twist.linear.x = cmd.speed
-        twist.angular.z = cmd.angular_z
-        self.cmd_pub.publish(twist)
-        self.steer_pub.publish(Float64(cmd.steering_angle))
         self.updater.update()
 
     def stop(self):
@@ -170,7 +187,8 @@ def main():
     Subscribed topics:
         ``row_estimate_filtered`` (orchard_perception/RowEstimate),
         ``e_stop`` (std_msgs/Bool): true stops at once, latched.
-    Published topics (at ~rate):
+    Published topics (at ~rate; a stale-estimate or e-stop stop is also
+    published at once, between cycles):
         ``cmd_vel`` (geometry_msgs/Twist): linear.x = v (m/s),
         angular.z = v tan(steer) / wheelbase (rad/s).
         ``steering_angle`` (std_msgs/Float64): front-wheel angle, rad, + left.
