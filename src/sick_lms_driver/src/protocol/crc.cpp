@@ -11,10 +11,9 @@ uint16_t crc16(const uint8_t* data, std::size_t size)
   for (std::size_t i = 0; i < size; ++i)
   {
     const uint8_t b = data[i];
-    const bool carry = (crc & 0x8000) != 0;
-    crc = static_cast<uint16_t>(crc << 1);
-    if (carry)
-      crc ^= kPolynomial;
+    // Shift; XOR the polynomial if bit 15 fell out (branch-free mask).
+    const uint16_t mask = static_cast<uint16_t>(-static_cast<int>(crc >> 15));
+    crc = static_cast<uint16_t>((crc << 1) ^ (mask & kPolynomial));
     // SICK pairs the previous byte (high) with the current one (low).
     crc ^= static_cast<uint16_t>((prev << 8) | b);
     prev = b;
