@@ -16,7 +16,7 @@ rows:
     canopy_radius: 0.15
     position_jitter: 0.03
     missing: [[23.5, 26.5]]
-clutter: {density_per_m2: 0.01, radius: 0.02}
+clutter: {density_per_m2: 0.05, radius: 0.02, clear_width: 2.4}  # weeds along the tree lines
 start_pose: [-3.0, 0.3, 4.0]
 goal_along_lane: 40.0
 specified_segment: [4.0, 14.0]   # no gaps in either row

@@ -77,6 +77,7 @@ class WorldSpec:
     goal_along_lane: float
     clutter_density_per_m2: float = 0.0
     clutter_radius: float = 0.02
+    clutter_clear_width: float = 0.0
     obstacles: List[ObstacleSpec] = field(default_factory=list)
     specified_segment: Optional[Tuple[float, float]] = None
     scanner: ScannerSpec = field(default_factory=ScannerSpec)
@@ -194,10 +195,12 @@ def parse_world(raw, name=""):
                       goal_along_lane=_number(raw["goal_along_lane"], "goal_along_lane"),
                       name=name)
     if "clutter" in raw and raw["clutter"] is not None:
-        c = _mapping(raw["clutter"], "clutter", ("density_per_m2", "radius"))
+        c = _mapping(raw["clutter"], "clutter", ("density_per_m2", "radius", "clear_width"))
         world.clutter_density_per_m2 = _number(c.get("density_per_m2", 0.0),
                                                "clutter.density_per_m2", 0.0)
         world.clutter_radius = _number(c.get("radius", 0.02), "clutter.radius", 0.0)
+        world.clutter_clear_width = _number(c.get("clear_width", 0.0), "clutter.clear_width",
+                                            0.0)
     obstacles = raw.get("obstacles", []) or []
     if not isinstance(obstacles, list):
         _fail("obstacles", "must be a list")
@@ -391,10 +394,15 @@ def build_scene(world):
         # Keep weeds clear of the trunks themselves: inside the lane only.
         margin = max(r0.trunk_radius, r1.trunk_radius) + world.clutter_radius
         n_lo, n_hi = n_lo + margin, n_hi - margin
-        area = max(0.0, (s1 - s0) * (n_hi - n_lo))
+        # Two strips along the rows, clear_width kept free around the midline
+        # (the driven track); sampled as one interval with the middle cut out.
+        mid, half_clear = 0.5 * (n_lo + n_hi), 0.5 * world.clutter_clear_width
+        strip = max(0.0, mid - half_clear - n_lo)
+        area = max(0.0, (s1 - s0) * 2.0 * strip)
         k = rng.poisson(world.clutter_density_per_m2 * area)
         s = rng.uniform(s0, s1, k)
-        n = rng.uniform(n_lo, n_hi, k)
+        w = rng.uniform(0.0, 2.0 * strip, k)
+        n = np.where(w < strip, n_lo + w, mid + half_clear + (w - strip))
         xy = lane.origin[None, :] + s[:, None] * lane.u[None, :] + n[:, None] * lane.nrm[None, :]
         clutter = np.column_stack([xy, np.full(k, world.clutter_radius)])
     obstacles = np.array([[o.x, o.y, o.radius] for o in world.obstacles]).reshape(-1, 3)

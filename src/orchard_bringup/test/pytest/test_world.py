@@ -156,6 +156,15 @@ def test_clutter_density_and_obstacles(raw_world):
     assert len(scene.visible_circles(4.9)) == 42 + k
     assert len(scene.visible_circles(5.0)) == 42 + k + 1
     assert len(scene.solid_circles(5.0)) == 43
+    # A clear track along the midline: weeds only along the rows.
+    raw_world["clutter"]["clear_width"] = 2.0
+    scene = build_scene(parse_world(raw_world))
+    k2 = scene.clutter.shape[0]
+    area2 = 20.0 * 2 * (1.5 - 0.1 - 1.0)
+    assert abs(k2 - 2.0 * area2) < 4 * math.sqrt(2.0 * area2)
+    y = np.abs(scene.clutter[:, 1])
+    assert np.all((y >= 1.0) & (y <= 1.5 - 0.1))
+    assert (scene.clutter[:, 1] > 0).sum() > 0.3 * k2 and (scene.clutter[:, 1] < 0).sum() > 0.3 * k2
 
 
 def test_lane_truth_signs(raw_world):
