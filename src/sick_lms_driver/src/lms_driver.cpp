@@ -149,7 +149,6 @@ LmsDriver::LmsDriver(const LmsDriverConfig& config, ScanCallback on_scan)
   , marks_(kMarks)
 {
   out_scan_.ranges.reserve(kMaxScanValues);
-  status_.angle = 0;
 }
 
 LmsDriver::~LmsDriver()
@@ -183,7 +182,7 @@ LmsDriverStatus LmsDriver::status() const
   std::lock_guard<std::mutex> lock(status_mutex_);
   LmsDriverStatus s = status_;
   if (s.scans > 0)
-    s.seconds_since_scan = secondsBetween(last_scan_time_, Clock::now());
+    s.seconds_since_scan = secondsBetween(last_delivery_, Clock::now());
   return s;
 }
 
@@ -230,14 +229,14 @@ void LmsDriver::run()
   double backoff = config_.backoff_min;
   while (!stop_)
   {
-    bool streamed = connectOnce();
+    const bool streamed = connectOnce();
+    if (stop_)
+      break;
     if (streamed)
     {
       std::lock_guard<std::mutex> lock(status_mutex_);
       ++status_.connection_losses;
     }
-    if (stop_)
-      break;
     port_.close();
     streaming_ = false;
     setState(DriverState::kDisconnected);
@@ -438,6 +437,7 @@ void LmsDriver::deliverScan(const AssembledScan& scan, Clock::time_point first_b
     ++status_.scans;
     status_.units = scan.units;
     last_scan_time_ = Clock::now();
+    last_delivery_ = last_scan_time_;
   }
   if (on_scan_)
     on_scan_(out_scan_);

@@ -309,8 +309,10 @@ TEST_F(DriverEmulatorTest, ReconnectsWithinTwoSecondsOfReplug)
   EXPECT_LT(back, 2.0);
   LmsDriverStatus st = driver_->status();
   EXPECT_EQ(st.reconnects, 1u);
-  EXPECT_GE(st.connection_losses, 1u);
+  EXPECT_EQ(st.connection_losses, 1u);
   EXPECT_EQ(st.state, DriverState::kStreaming);
+  EXPECT_GE(st.seconds_since_scan, 0.0);
+  EXPECT_LT(st.seconds_since_scan, 0.5);
   std::printf("[ reconnect] loss noticed after %.3f s; scans again %.3f s after replug\n", noticed, back);
 }
 
@@ -336,6 +338,7 @@ TEST_F(DriverEmulatorTest, StopIsPromptInEveryState)
   driver_->stop();
   EXPECT_LT(since(t0), 0.5);
   EXPECT_EQ(driver_->status().state, DriverState::kStopped);
+  EXPECT_EQ(driver_->status().connection_losses, 0u) << "a clean stop is not a loss";
 
   // During baud detection (device at a rate the driver tries last).
   emu_->stop();

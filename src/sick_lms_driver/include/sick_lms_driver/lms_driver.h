@@ -247,7 +247,8 @@ private:
   bool got_incorrect_ = false;
   Reply* reply_out_ = nullptr;
   bool streaming_ = false;
-  SerialPort::Clock::time_point last_scan_time_;
+  SerialPort::Clock::time_point last_scan_time_;  // newest scan, or the last stall check
+  SerialPort::Clock::time_point last_delivery_;   // newest scan
   bool ever_connected_ = false;
   bool detecting_ = false;  // probing baud rates: timeouts are expected
 
