@@ -25,5 +25,6 @@
 
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
+  <test_depend>rosgraph_msgs</test_depend>
   <test_depend>python3-pytest</test_depend>
 </package>

@@ -27,8 +27,9 @@ class TestArFilter(unittest.TestCase):
         diag = {}
 
         def out_cb(msg):
+            # matched by stamp: publishers renumber header.seq
             with lock:
-                out[msg.header.seq] = msg
+                out[msg.header.stamp.to_nsec()] = msg
 
         def diag_cb(msg):
             for st in msg.status:
@@ -50,7 +51,6 @@ class TestArFilter(unittest.TestCase):
         rate = rospy.Rate(200)
         for i in range(n):
             m = RowEstimate()
-            m.header.seq = i + 1
             m.header.stamp = t0 + rospy.Duration(0.1 * i)   # 10 Hz sample times
             lat, head = truth(0.1 * i)
             invalid = (i % 50 == 49)
@@ -64,7 +64,7 @@ class TestArFilter(unittest.TestCase):
             m.row_width = 3.0
             m.end_of_row_distance = float("inf")
             m.obstacle_distance = 7.5
-            sent[i + 1] = m
+            sent[m.header.stamp.to_nsec()] = (i, m)
             pub.publish(m)
             rate.sleep()
         deadline = rospy.Time.now() + rospy.Duration(5.0)
@@ -78,17 +78,17 @@ class TestArFilter(unittest.TestCase):
             d = dict(diag)
         self.assertGreaterEqual(len(got), 0.95 * n, "lost filtered messages")
         raw_err, filt_err, hraw, hfilt = [], [], [], []
-        for seq, msg in got.items():
-            src = sent[seq]
+        for key, msg in got.items():
+            i, src = sent[key]
             self.assertEqual(msg.valid, src.valid)
             self.assertEqual(msg.obstacle_distance, 7.5)    # passed through
             self.assertEqual(msg.confidence, src.confidence)
             if not src.valid:
                 self.assertTrue(math.isnan(msg.lateral_error))
                 continue
-            if seq <= 300:
+            if i < 300:
                 continue
-            lat, head = truth(0.1 * (seq - 1))
+            lat, head = truth(0.1 * i)
             raw_err.append(src.lateral_error - lat)
             filt_err.append(msg.lateral_error - lat)
             hraw.append(src.heading_error - head)

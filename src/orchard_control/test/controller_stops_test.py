@@ -2,15 +2,19 @@
 """rostest client for row_controller: each stop measured on cmd_vel.
 
 Run with one scenario name as argument: stale, gap, e_stop, obstacle.
+With the private parameter ~clock_scale (> 0) the test publishes /clock itself
+at that many simulated seconds per wall second (run it with use_sim_time).
 """
 
 import sys
 import threading
+import time
 import unittest
 
 import rospy
 import rostest
 from geometry_msgs.msg import Twist
+from rosgraph_msgs.msg import Clock
 from orchard_perception.msg import RowEstimate
 from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
@@ -182,10 +186,30 @@ class TestObstacle(unittest.TestCase):
                         "restarted without resume")
 
 
+def start_clock(scale):
+    """Publish /clock from the wall clock, scale sim s per wall s, at 500 Hz wall."""
+    pub = rospy.Publisher("/clock", Clock, queue_size=10)
+    t0 = time.time()
+
+    def run():
+        while not rospy.is_shutdown():
+            pub.publish(Clock(clock=rospy.Time.from_sec(1000.0 + scale * (time.time() - t0))))
+            time.sleep(0.002)
+
+    th = threading.Thread(target=run)
+    th.daemon = True
+    th.start()
+
+
 SCENARIOS = {"stale": TestStale, "gap": TestGap, "e_stop": TestEStop, "obstacle": TestObstacle}
 
 if __name__ == "__main__":
     rospy.init_node("controller_stops_test")
+    scale = rospy.get_param("~clock_scale", 0.0)
+    if scale > 0.0:
+        start_clock(scale)
+        while rospy.Time.now().to_sec() < 1000.0 and not rospy.is_shutdown():
+            time.sleep(0.01)
     names = [a for a in sys.argv[1:] if a in SCENARIOS]
     if len(names) != 1:
         sys.exit("usage: controller_stops_test.py {%s}" % "|".join(SCENARIOS))

@@ -38,11 +38,11 @@ class ArFilterNode(object):
         self.corrupt = 0
         self.resets = 0
         self.last_valid_stamp = None
-        self.pub = rospy.Publisher("row_estimate_filtered", RowEstimate, queue_size=10)
+        self.pub = rospy.Publisher("row_estimate_filtered", RowEstimate, queue_size=50)
         self.updater = diagnostic_updater.Updater()
         self.updater.setHardwareID("none")
         self.updater.add("AR filter", self.diagnose)
-        self.sub = rospy.Subscriber("row_estimate", RowEstimate, self.callback, queue_size=10)
+        self.sub = rospy.Subscriber("row_estimate", RowEstimate, self.callback, queue_size=50)
         self.timer = rospy.Timer(rospy.Duration(0.25), lambda _: self.updater.update())
 
     def callback(self, msg):

@@ -165,6 +165,11 @@ class DistanceWindow(object):
     def __len__(self):
         return len(self._items)
 
+    @property
+    def newest_stamp(self):
+        """Stamp (s) of the newest stored distance, -Inf if none."""
+        return self._items[-1][0] if self._items else float("-inf")
+
     def median(self, odometer):
         """Median distance (m) now, +Inf if nothing stored."""
         items = self._items
@@ -254,7 +259,7 @@ class Supervisor(object):
         """
         if self.latched == "row_end" or not len(self._row_ends):
             return
-        newest = self._row_ends._items[-1][0]
+        newest = self._row_ends.newest_stamp
         if self.estimate is not None and self.estimate.stamp - newest > self.p.distance_window:
             return
         d = self._row_ends.median(self.odometer)
