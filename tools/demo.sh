@@ -20,6 +20,7 @@ if [[ ! -f devel/setup.bash ]]; then
   exit 1
 fi
 
+mkdir -p "$ROS_HOME"
 # Every component must be there: a partial stack would drive blind.
 missing=()
 for exe in orchard_bringup/orchard_sim orchard_bringup/run_trials \
@@ -31,9 +32,8 @@ plugins=$(rospack plugins --attrib=plugin nodelet 2>/dev/null | awk '{print $2}'
 for cls in sick_lms_driver/LmsDriverNodelet orchard_perception/RowDetectorNodelet; do
   grep -q "\"$cls\"" <<< "$plugins" || missing+=("nodelet $cls")
 done
-for f in "$(rospack find orchard_bringup 2>/dev/null)/launch/sim.launch"; do
-  [[ -f $f ]] || missing+=("orchard_bringup/launch/sim.launch")
-done
+[[ -f "$(rospack find orchard_bringup 2>/dev/null)/launch/sim.launch" ]] ||
+  missing+=("orchard_bringup/launch/sim.launch")
 if (( ${#missing[@]} )); then
   echo "demo: FAILED: missing components (build them first): ${missing[*]}" >&2
   exit 1

@@ -16,8 +16,8 @@ rows:
     canopy_radius: 0.15
     position_jitter: 0.03
     missing: [[23.5, 26.5]]
-clutter: {density_per_m2: 0.05, radius: 0.02, clear_width: 2.4}  # weeds along the tree lines
-start_pose: [-3.0, 0.3, 4.0]
+clutter: {density_per_m2: 0.05, radius: 0.02, clear_width: 2.6}  # weeds along the tree lines
+start_pose: [-6.0, 0.3, 4.0]   # 6 m of approach before the first trees
 goal_along_lane: 40.0
 specified_segment: [4.0, 14.0]   # no gaps in either row
 scanner: {noise_std: 0.025, resolution_deg: 1.0, range_mode: 80m}

@@ -57,6 +57,9 @@ class SimNode:
         self.truth_rate = float(rospy.get_param("~truth_rate", 50.0))
         if not self.truth_rate > 0.0:
             raise ValueError("~truth_rate: must be > 0 Hz, got %g" % self.truth_rate)
+        self.max_clock_rate = float(rospy.get_param("~max_clock_rate", 200.0))
+        if not self.max_clock_rate > 0.0:
+            raise ValueError("~max_clock_rate: must be > 0 Hz, got %g" % self.max_clock_rate)
         self.max_wall_scan_rate = float(rospy.get_param("~max_wall_scan_rate", 150.0))
         if not self.max_wall_scan_rate > 0.0:
             raise ValueError("~max_wall_scan_rate: must be > 0 Hz, got %g"
@@ -173,6 +176,12 @@ class SimNode:
         # (one per 13.3 ms wall rotation) are not ray-cast at all.
         min_scan_wall = 1.0 / self.max_wall_scan_rate
         last_scan_wall = -1.0
+        # Every node on sim time wakes up for each /clock message: faster
+        # than real time, publish it every few steps (at most max_clock_rate
+        # per wall second); at real time every step.
+        clock_every = max(1, int(math.ceil(self.time_scale / (self.max_clock_rate * self.dt)
+                                           - 1e-9)))
+        steps = 0
         while not rospy.is_shutdown():
             with self.lock:
                 cmd, self.pending_cmd = self.pending_cmd, None
@@ -181,7 +190,8 @@ class SimNode:
             self.sim.step(self.dt)
             t = self.sim.t
             stamp = self._stamp()
-            if self.clock_pub is not None:
+            steps += 1
+            if self.clock_pub is not None and steps % clock_every == 0:
                 self.clock_pub.publish(Clock(clock=stamp))
             if t >= next_truth:
                 self._publish_truth(stamp)
@@ -202,7 +212,8 @@ class SimNode:
             # Pace the loop: sim time runs time_scale times faster than wall.
             lag = wall0 + t / self.time_scale - time.monotonic()
             if lag > 0.0:
-                time.sleep(lag)
+                if steps % clock_every == 0:
+                    time.sleep(lag)
                 self.wall_late_s = 0.0
             else:
                 self.wall_late_s = -lag
@@ -232,7 +243,10 @@ def main():
         ~scan_rate (double, 75.0 Hz, sim time): rate of sim/scan.
         ~max_wall_scan_rate (double, 150.0 Hz, wall time): scans due sooner
             than this after the last one are skipped (faster than real time).
-        ~step (double, 0.005 s): integration step, also the /clock period.
+        ~step (double, 0.005 s): integration step, also the /clock period
+            at real time.
+        ~max_clock_rate (double, 200 Hz, wall time): faster than real time,
+            /clock is published every ceil(time_scale / (rate * step)) steps.
         ~truth_rate (double, 50.0 Hz): rate of sim/ground_truth and the tf.
         ~frame_id (string, laser): frame of sim/scan.
         ~publish_clock (bool, /use_sim_time): publish /clock (be the clock master).

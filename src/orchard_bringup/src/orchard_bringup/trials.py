@@ -218,6 +218,7 @@ def main(argv=None):
     lane = Lane(world)
     start_along = lane.truth(world.start_pose[0], world.start_pose[1], 0.0)[2]
     records = []
+    pace = []
     for speed in args.speeds:
         timeout = args.timeout or 2.0 * (world.goal_along_lane - start_along) / speed + 30.0
         t0 = time.monotonic()
@@ -233,12 +234,16 @@ def main(argv=None):
                 return 1
         rec = record_from_json(data, speed, lane)
         records.append(rec)
+        if data.get("wall_s"):
+            pace.append("%.2f m/s %.1fx" % (speed, rec.duration_s / data["wall_s"]))
         print("run_trials: %.2f m/s: %s after %.1f s sim (%.1f s wall), %d estimates, "
               "%d filtered" % (speed, rec.outcome, rec.duration_s, time.monotonic() - t0,
                                len(rec.raw.t), len(rec.ar.t)), flush=True)
     notes = ["", "Run: time scale %g, %d baud, world seed %d, resolution %g deg, "
              "noise %g m." % (args.time_scale, args.baud, world.seed,
-                              world.scanner.resolution_deg, world.scanner.noise_std)]
+                              world.scanner.resolution_deg, world.scanner.noise_std),
+             "Achieved sim/wall time ratio per run (the stack shares the CPU with the "
+             "simulator): %s." % (", ".join(pace) or "-")]
     report = write_report(world_path, world, records, args.out, notes)
     ok = all(r["completed"] and not r["collision"] for r in report["runs"])
     if args.check_floors:
