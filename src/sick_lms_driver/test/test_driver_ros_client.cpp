@@ -102,6 +102,7 @@ std::string g_check;
 double g_expected_rate = 0.0;
 std::string g_units = "cm";
 std::string g_frame = "laser";
+double g_time_offset = 0.0;
 
 TEST(DriverAgainstEmulator, Check)
 {
@@ -140,9 +141,12 @@ TEST(DriverAgainstEmulator, Check)
       EXPECT_NEAR(s.range_max, g_units == "mm" ? 8.182 : 81.82, 1e-3);
       EXPECT_GT(s.range_min, 0.0f);
       // Stamped at the first byte: before reception, by at most a frame time plus latency.
-      const double lag = (g_obs.scan_wall[k].toSec() - s.header.stamp.toSec());
+      // ~time_offset moves the stamp earlier by exactly that much.
+      const double lag = (g_obs.scan_wall[k].toSec() - s.header.stamp.toSec()) - g_time_offset;
+      // The first byte came at most about one scan period (a frame time when the link
+      // is the limit) before the whole telegram was in, plus transport and scheduling.
       EXPECT_GT(lag, 0.0);
-      EXPECT_LT(lag, 0.3);
+      EXPECT_LT(lag, 2.0 / g_expected_rate + 0.1);
       std::size_t finite = 0;
       for (std::size_t i = 0; i < s.ranges.size(); ++i)
       {
@@ -249,6 +253,7 @@ int main(int argc, char** argv)
   pnh.param("expected_rate", g_expected_rate, 0.0);
   pnh.param<std::string>("units", g_units, "cm");
   pnh.param<std::string>("frame_id", g_frame, "laser");
+  pnh.param("time_offset", g_time_offset, 0.0);
   ros::Subscriber s1 = nh.subscribe("scan", 100, scanCb);
   ros::Subscriber s2 = nh.subscribe("/diagnostics", 100, diagCb);
   ros::Publisher sim = nh.advertise<sensor_msgs::LaserScan>("sim/scan", 1, true);
