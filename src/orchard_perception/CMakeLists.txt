@@ -118,3 +118,10 @@ endif()
 # Scanner mounting calibration tool and the static mount tf publisher.
 catkin_install_python(PROGRAMS scripts/calibrate_lms scripts/mount_tf_publisher
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+# Wall line of each scan of a bag, for calibrate_lms --bag.
+find_package(rosbag REQUIRED)
+add_executable(fit_wall_lines tools/fit_wall_lines.cpp)
+target_include_directories(fit_wall_lines SYSTEM PRIVATE ${rosbag_INCLUDE_DIRS})
+target_link_libraries(fit_wall_lines orchard_row_detector ${rosbag_LIBRARIES} ${catkin_LIBRARIES})
+install(TARGETS fit_wall_lines RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
