@@ -3,7 +3,8 @@
 The bag is written here with the rosbag Python API: LaserScans ray-cast
 against the surveyed wall segment from the scanner at the known mount, and the
 antenna's PoseStamped in UTM at 10 Hz, the vehicle stopping at 30 places and
-headings in front of the wall. The wall lines come from the C++ fit_wall_lines
+headings in front of the wall (a flat face, and a fence of 3 cm posts 5 cm
+apart like the simulator's wall world). The wall lines come from the C++ fit_wall_lines
 (the row detector's Hough line finder), so the workspace must be built.
 """
 import math
@@ -17,7 +18,7 @@ import yaml
 
 from calib_synth import PAPER_MOUNT, WALL, poses_facing_wall
 from orchard_perception import bag_observations
-from orchard_perception.calibration import read_observations_csv
+from orchard_perception.calibration import main, read_observations_csv
 
 SCRIPT = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "calibrate_lms")
 rosbag = pytest.importorskip("rosbag")  # Debian's python3-rosbag; always present in the workspace
@@ -29,6 +30,17 @@ import rospy  # noqa: E402  (rospy.Time only; no master is used)
 STOPS = 30
 SCAN_OFFSETS = (0.037, 0.113)   # s after each stop's reference time, between pose stamps
 STALE_SCAN_OFFSET = 0.55        # s: a scan with no pose within the tolerance
+
+
+def run_main(capsys, args):
+    """calibrate_lms main() in this process: (status, stdout, stderr)."""
+    capsys.readouterr()
+    try:
+        status = main([str(a) for a in args])
+    except SystemExit as done:
+        status = done.code
+    out, err = capsys.readouterr()
+    return status, out, err
 
 
 def ray_cast(laser_e, laser_n, laser_yaw, wall, angles, rng, noise=0.01):
@@ -55,6 +67,34 @@ def ray_cast(laser_e, laser_n, laser_yaw, wall, angles, rng, noise=0.01):
     return ranges
 
 
+def post_fence(wall, radius=0.03, spacing=0.05, side=1.0):
+    """Centres of round posts whose faces touch the wall line from behind.
+
+    Like the simulator's wall world (3 cm posts, 5 cm apart): the surveyed line
+    is the fence's face on the vehicle's side (side +1: left of W0 -> W1).
+    """
+    e0, n0, e1, n1 = wall
+    length = math.hypot(e1 - e0, n1 - n0)
+    u = np.array([(e1 - e0) / length, (n1 - n0) / length])
+    n = np.array([-u[1], u[0]]) * side
+    along = np.arange(0.0, length + 1e-9, spacing)
+    return np.array([e0, n0]) + along[:, None] * u - radius * n, radius
+
+
+def ray_cast_posts(laser_e, laser_n, laser_yaw, posts, angles, rng, noise=0.01):
+    """Ranges (m) from the laser to the nearest post; +Inf where a beam hits none."""
+    centres, radius = posts
+    rel = centres - np.array([laser_e, laser_n])          # laser -> centre
+    d = np.stack([np.cos(laser_yaw + angles), np.sin(laser_yaw + angles)], axis=1)
+    b = d @ rel.T                                           # beams x posts
+    disc = b ** 2 - (np.sum(rel ** 2, axis=1)[None, :] - radius ** 2)
+    t = np.where(disc >= 0.0, b - np.sqrt(np.maximum(disc, 0.0)), np.inf)
+    t = np.where(t > 0.0, t, np.inf).min(axis=1)
+    hit = np.isfinite(t)
+    t[hit] = np.round(t[hit] + rng.normal(0.0, noise, hit.sum()), 2)
+    return t
+
+
 def pose_msg(stamp, e, n, yaw):
     msg = PoseStamped()
     msg.header.stamp = rospy.Time.from_sec(stamp)
@@ -79,7 +119,8 @@ def scan_msg(stamp, ranges, angle_min, increment):
     return msg
 
 
-def write_wall_bag(path, mount=PAPER_MOUNT, seed=21):
+def write_wall_bag(path, mount=PAPER_MOUNT, seed=21, posts=None):
+    """Stops in front of WALL (a flat face, or the post fence given by posts)."""
     rng = np.random.default_rng(seed)
     x, y, yaw_deg = mount
     increment = math.radians(0.5)
@@ -94,7 +135,11 @@ def write_wall_bag(path, mount=PAPER_MOUNT, seed=21):
             le = e + x * math.cos(eta) - y * math.sin(eta)
             ln = n + x * math.sin(eta) + y * math.cos(eta)
             for dt in SCAN_OFFSETS + (STALE_SCAN_OFFSET,):
-                ranges = ray_cast(le, ln, eta + math.radians(yaw_deg), WALL, angles, rng)
+                if posts is None:
+                    ranges = ray_cast(le, ln, eta + math.radians(yaw_deg), WALL, angles, rng)
+                else:
+                    ranges = ray_cast_posts(le, ln, eta + math.radians(yaw_deg), posts, angles,
+                                            rng)
                 stamp = t0 + dt
                 bag.write("scan", scan_msg(stamp, ranges, angles[0], increment),
                           rospy.Time.from_sec(stamp))
@@ -141,6 +186,21 @@ def test_bag_recovers_the_mount(tmp_path, wall_bag):
     assert data["residual_rms_m"] < 0.01
 
 
+def test_bag_of_a_post_fence_recovers_the_mount(tmp_path, capsys, wall_bag):
+    # wall_bag only checks that fit_wall_lines is built.
+    path = str(tmp_path / "fence.bag")
+    write_wall_bag(path, seed=8, posts=post_fence(WALL))
+    out = tmp_path / "calibration.yaml"
+    wall = ",".join("%.3f" % v for v in WALL)
+    status, stdout, stderr = run_main(capsys, ["--bag", path, "--wall", wall, "--out", out])
+    assert status == 0, stderr
+    mount = yaml.safe_load(out.read_text())["laser_in_antenna"]
+    x, y, yaw = PAPER_MOUNT
+    assert abs(mount["x"] - x) < 0.01, mount
+    assert abs(mount["y"] - y) < 0.01, mount
+    assert abs(mount["yaw_deg"] - yaw) < 0.1, mount
+
+
 def test_fit_wall_lines_distance_and_angle(wall_bag):
     lines = bag_observations.run_fit_wall_lines(wall_bag, "scan")
     assert len(lines) == 3 * STOPS
@@ -154,7 +214,7 @@ def test_fit_wall_lines_distance_and_angle(wall_bag):
         assert abs(dk) < 0.3
 
 
-def test_bag_errors_are_one_line(tmp_path, wall_bag):
+def test_bag_errors_are_one_line(tmp_path, capsys, wall_bag):
     wall = ",".join("%.3f" % v for v in WALL)
     cases = [
         (["--bag", str(tmp_path / "none.bag"), "--wall", wall], "no such file"),
@@ -165,9 +225,8 @@ def test_bag_errors_are_one_line(tmp_path, wall_bag):
     not_a_bag.write_text("not a bag\n")
     cases.append((["--bag", str(not_a_bag), "--wall", wall], "cannot read bag"))
     for args, message in cases:
-        p = subprocess.run([sys.executable, SCRIPT] + args + ["--out", str(tmp_path / "c.yaml")],
-                           capture_output=True, text=True, timeout=60)
-        assert p.returncode == 2, (args, p.stderr)
-        lines = p.stderr.splitlines()
-        assert len(lines) == 1, (args, p.stderr)
-        assert message in lines[0], (args, p.stderr)
+        status, _, stderr = run_main(capsys, args + ["--out", str(tmp_path / "c.yaml")])
+        assert status == 2, (args, stderr)
+        lines = stderr.splitlines()
+        assert len(lines) == 1, (args, stderr)
+        assert message in lines[0], (args, stderr)
