@@ -1,16 +1,18 @@
 #!/usr/bin/env bash
 # Regenerates the recorded-scan regression on purpose:
-#   1. drives the default world in the simulator (emulator + driver, 500k
-#      baud, 1.0 m/s, time_scale 2) and records ~20 s (sim) of scan and
-#      tf_static into tests/data/regression.bag;
+#   1. drives tests/worlds/gap.yaml in the simulator (emulator + driver, 500k
+#      baud, 1.0 m/s, real time) and records the first ~30 s (sim) of scan
+#      and tf_static into tests/data/regression.bag (bz2; scans at least
+#      66 ms apart, bag time = stamp);
 #   2. replays that bag through the row detector and the AR filter and writes
 #      the estimates they produce to tests/data/regression_estimates.csv.
 # Run from the workspace root after `source devel/setup.bash`:
-#   tests/record_regression.sh [duration_s]
+#   tests/record_regression.sh [duration_s [world]]
 set -euo pipefail
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH
 here=$(cd "$(dirname "$0")" && pwd)
-duration=${1:-20}
+duration=${1:-30}
+world=${2:-$here/worlds/gap.yaml}
 export ROS_HOME=${ROS_HOME:-$(mktemp -d)}
 port=$(( 20000 + RANDOM % 20000 ))
 export ROS_MASTER_URI=http://localhost:$port
@@ -19,30 +21,42 @@ core=$!
 trap 'kill $launch $core 2>/dev/null; wait 2>/dev/null' EXIT
 launch=
 sleep 3
-roslaunch orchard_bringup sim.launch speed:=1.0 time_scale:=2.0 baud:=500000 \
+roslaunch orchard_bringup sim.launch world:="$world" speed:=1.0 time_scale:=1.0 baud:=500000 \
   > "$ROS_HOME/sim.log" 2>&1 &
 launch=$!
 # start recording once the driver publishes
 timeout 30 rostopic echo -n 1 /scan > /dev/null
-# a fresh bag: rosbag record on sim time, stopped after $duration sim seconds
+# a fresh bag; rosbag record runs on sim time, so --duration is sim seconds
 tmp=$(mktemp -d)
-rosbag record -q -O "$tmp/regression.bag" /scan /tf_static __name:=regression_record &
-rec=$!
-start=$(rostopic echo -n 1 /clock/clock/secs)
-while :; do
-  now=$(rostopic echo -n 1 /clock/clock/secs)
-  (( now - start >= duration )) && break
-  sleep 1
-done
-rosnode kill /regression_record > /dev/null
-wait $rec || true
-kill $launch; wait $launch 2>/dev/null || true
+rosbag record -q --bz2 --duration="$duration" -O "$tmp/regression.bag" /scan /tf_static \
+  __name:=regression_record
+kill -INT $launch; wait $launch 2>/dev/null || true
 launch=
 kill $core; wait $core 2>/dev/null || true
 core=
 unset ROS_MASTER_URI
-mv "$tmp/regression.bag" "$here/data/regression.bag"
+# Scans in order of their stamps, the bag time of each its stamp, at most one
+# per 66 ms (~450 scans: the replay steps one scan at a time); the
+# static transforms at the start.
+/usr/bin/python3 - "$tmp/regression.bag" "$here/data/regression.bag" <<'PY'
+import sys
+import rosbag
+src, dst = sys.argv[1:]
+with rosbag.Bag(src) as bag:
+    msgs = list(bag.read_messages(topics=["/scan", "/tf_static"]))
+scans = sorted((m for topic, m, _ in msgs if topic == "/scan"), key=lambda m: m.header.stamp)
+kept = [scans[0]]
+for m in scans[1:]:
+    if (m.header.stamp - kept[-1].header.stamp).to_sec() >= 0.066:
+        kept.append(m)
+with rosbag.Bag(dst, "w", compression=rosbag.Compression.BZ2) as out:
+    for topic, m, _ in msgs:
+        if topic == "/tf_static":
+            out.write(topic, m, kept[0].header.stamp)
+    for m in kept:
+        out.write("/scan", m, m.header.stamp)
+PY
 rosbag info "$here/data/regression.bag" >&2
 # 2. the reference estimates from a replay of that bag
-rostest "$here/regression.test" record:=true
+rostest --package orchard_bringup --pkgdir "$(rospack find orchard_bringup)" "$here/regression.test" record:=true
 echo "wrote $here/data/regression.bag and $here/data/regression_estimates.csv" >&2

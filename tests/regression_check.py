@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
-"""Recorded-scan regression: replays ~bag (scan + tf_static) with
-`rosbag play --clock` through the row detector and the AR filter that the
-.test file starts, and compares every row_estimate and row_estimate_filtered
+"""Recorded-scan regression: publishes the static transforms of ~bag, replays
+its scan with `rosbag play --clock --pause`, stepped scan by scan, through the
+row detector and the AR filter that the .test file starts, and compares every row_estimate and row_estimate_filtered
 with the reference CSV ~reference (matched by header stamp).
 
 Tolerance: |lateral_error|, |left/right_distance|, |row_width| within
@@ -17,10 +17,12 @@ import threading
 import time
 import unittest
 
+import rosbag
 import rosgraph
 import rospy
 import rostest
 from orchard_perception.msg import RowEstimate
+from tf2_msgs.msg import TFMessage
 
 PKG = "orchard_bringup"
 TOPICS = ("row_estimate", "row_estimate_filtered")
@@ -42,6 +44,7 @@ class Replay(unittest.TestCase):
         cls.bag = rospy.get_param("~bag")
         cls.reference = rospy.get_param("~reference")
         cls.record = bool(rospy.get_param("~record", False))
+        cls.step_timeout = float(rospy.get_param("~step_timeout", 2.0))
         cls.tol_m = float(rospy.get_param("~tolerance_m", 1e-4))
         cls.tol_rad = float(rospy.get_param("~tolerance_rad", 1e-4))
         cls.lock = threading.Lock()
@@ -67,14 +70,51 @@ class Replay(unittest.TestCase):
             time.sleep(0.2)
         self.fail("row detector / AR filter not subscribed after %.0f s" % timeout)
 
+    def publish_static_tf(self):
+        """The bag's static transforms, latched, before any scan: the detector
+        must know base_link <- laser from the first scan on."""
+        merged = TFMessage()
+        with rosbag.Bag(self.bag) as bag:
+            for _, msg, _ in bag.read_messages(topics=["/tf_static"]):
+                merged.transforms.extend(msg.transforms)
+        self.assertTrue(merged.transforms, "no /tf_static in %s" % self.bag)
+        self.tf_pub = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
+        self.tf_pub.publish(merged)
+
     def replay(self):
+        """rosbag play --clock --pause, stepped one scan at a time: the next
+        scan goes out once the filtered estimate of the previous one is back,
+        so no scan is dropped however slow the machine (the filter's output
+        depends on every estimate)."""
         self.wait_for_subscribers()
-        time.sleep(1.0)
-        subprocess.run(["rosbag", "play", "--clock", "-q", "-d", "1", "--topics",
-                        "/scan", "/tf_static", "--bags", self.bag], check=True,
-                       stdout=subprocess.DEVNULL)
-        # let the last estimates through the filter
+        self.publish_static_tf()
+        with rosbag.Bag(self.bag) as bag:
+            stamps = [m.header.stamp.to_nsec() for _, m, _ in bag.read_messages(topics=["/scan"])]
         time.sleep(2.0)
+        player = subprocess.Popen(["rosbag", "play", "--clock", "--pause", "-q", "-d", "1",
+                                   "--topics", "/scan", "--bags", self.bag],
+                                  stdin=subprocess.PIPE, stdout=subprocess.DEVNULL)
+        try:
+            time.sleep(1.0)
+            late = 0
+            for i, stamp in enumerate(stamps):
+                player.stdin.write(b"s")
+                player.stdin.flush()
+                # the first step advertises the topic and waits 1 s (-d 1)
+                deadline = time.monotonic() + (10.0 if i == 0 else self.step_timeout)
+                while time.monotonic() < deadline:
+                    with self.lock:
+                        if stamp in self.got["row_estimate_filtered"]:
+                            break
+                    time.sleep(0.001)
+                else:
+                    late += 1
+            print("stepped %d scans, %d without a filtered estimate within %.1f s"
+                  % (len(stamps), late, self.step_timeout))
+        finally:
+            player.stdin.close()
+            player.terminate()
+            player.wait(10.0)
 
     def write_reference(self):
         with open(self.reference, "w", newline="") as f:
@@ -94,30 +134,30 @@ class Replay(unittest.TestCase):
         if self.record:
             self.write_reference()
             return
-        missing, worst = 0, {k: 0.0 for k in FIELDS}
-        n = 0
         with open(self.reference, newline="") as f:
-            for row in csv.DictReader(f):
-                n += 1
-                m = self.got[row["topic"]].get(int(row["stamp_ns"]))
-                if m is None:
-                    missing += 1
-                    continue
-                where = "%s at %s" % (row["topic"], row["stamp_ns"])
-                self.assertEqual(bool(int(row["valid"])), m.valid, "valid differs: " + where)
-                for k in FIELDS:
-                    ref, val = float(row[k]), getattr(m, k)
-                    tol = self.tol_rad if k in ANGLES else self.tol_m
-                    self.assertTrue(same(ref, val, tol), "%s: %r != %r (tol %g), %s"
-                                    % (k, val, ref, tol, where))
-                    if not (math.isnan(ref) or math.isinf(ref)):
-                        worst[k] = max(worst[k], abs(ref - val))
-        print("reference estimates %d, missing %d, worst differences %s" % (n, missing, worst))
-        self.assertGreater(n, 200, "reference too short")
-        self.assertEqual(missing, 0, "%d reference estimates not reproduced" % missing)
-        extra = sum(counts.values()) - n
-        self.assertEqual(extra, 0, "%d estimates more than the reference" % extra)
-
+            rows = list(csv.DictReader(f))
+        self.assertGreater(len(rows), 200, "reference too short")
+        for t in TOPICS:
+            ref = set(int(r["stamp_ns"]) for r in rows if r["topic"] == t)
+            got = set(self.got[t])
+            print("%s: reference %d, replay %d" % (t, len(ref), len(got)))
+            self.assertEqual(len(ref - got), 0, "%s: %d reference estimates not reproduced"
+                             % (t, len(ref - got)))
+            self.assertEqual(len(got - ref), 0, "%s: %d estimates more than the reference"
+                             % (t, len(got - ref)))
+        worst = {k: 0.0 for k in FIELDS}
+        for row in rows:
+            m = self.got[row["topic"]][int(row["stamp_ns"])]
+            where = "%s at %s" % (row["topic"], row["stamp_ns"])
+            self.assertEqual(bool(int(row["valid"])), m.valid, "valid differs: " + where)
+            for k in FIELDS:
+                ref, val = float(row[k]), getattr(m, k)
+                tol = self.tol_rad if k in ANGLES else self.tol_m
+                self.assertTrue(same(ref, val, tol), "%s: %r != %r (tol %g), %s"
+                                % (k, val, ref, tol, where))
+                if not (math.isnan(ref) or math.isinf(ref)):
+                    worst[k] = max(worst[k], abs(ref - val))
+        print("%d estimates match; largest differences %s" % (len(rows), worst))
 
 if __name__ == "__main__":
     rostest.rosrun(PKG, "regression_check", Replay, sys.argv)
