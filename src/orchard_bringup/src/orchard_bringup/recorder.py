@@ -11,6 +11,7 @@ passes, then writes everything as JSON and exits.
 import argparse
 import json
 import math
+import struct
 import sys
 import threading
 import time
@@ -20,7 +21,6 @@ import rospy
 from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
 from orchard_perception.msg import RowEstimate
-from sensor_msgs.msg import LaserScan
 from std_msgs.msg import String
 
 #: After the end condition, keep recording this long (sim s) for the tail.
@@ -44,7 +44,9 @@ class Recorder:
             rospy.Subscriber("row_estimate", RowEstimate, self._est, self.raw, queue_size=100),
             rospy.Subscriber("row_estimate_filtered", RowEstimate, self._est, self.ar,
                              queue_size=100),
-            rospy.Subscriber("scan", LaserScan, self._scan, queue_size=100),
+            # Only the stamps of the scans matter: read them from the raw
+            # bytes instead of deserialising every range.
+            rospy.Subscriber("scan", rospy.AnyMsg, self._scan, queue_size=100),
             rospy.Subscriber("/diagnostics", DiagnosticArray, self._diag, queue_size=20),
         ]
 
@@ -65,8 +67,10 @@ class Recorder:
                           m.heading_error])
 
     def _scan(self, m):
+        # std_msgs/Header starts the message: uint32 seq, uint32 secs, uint32 nsecs.
+        _seq, secs, nsecs = struct.unpack_from("<III", m._buff, 0)
         with self.lock:
-            self.scan.append(m.header.stamp.to_sec())
+            self.scan.append(secs + 1e-9 * nsecs)
 
     def _diag(self, m):
         for st in m.status:
