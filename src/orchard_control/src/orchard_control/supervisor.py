@@ -16,8 +16,13 @@ gap            invalid estimates for > gap_distance        0 at once    a fresh 
                travelled (course held until then)
 e_stop         e_stop true                                 0 at once    e_stop false, then resume()
 obstacle       obstacle clearance <= v^2 / (2 max_decel)   max_decel    resume()
+               + v distance_window / 2
 row_end        row end + row_end_offset reached            max_decel    resume()
 =============  ==========================================  ===========  =========
+
+Obstacle and row-end distances are medians over the estimates of the last
+``distance_window`` seconds (:class:`DistanceWindow`), advanced by the
+commanded travel since each estimate.
 """
 
 import math
@@ -25,7 +30,7 @@ import math
 from orchard_control.steering import (PurePursuit, RateLimiter, SteeringParams,
                                       speed_for_confidence, twist_from_steering)
 
-__all__ = ["Estimate", "Command", "ControllerParams", "Supervisor",
+__all__ = ["Estimate", "Command", "ControllerParams", "DistanceWindow", "Supervisor",
            "STATES", "REASONS"]
 
 STATES = ("waiting", "running", "gap", "stopping", "stopped")
@@ -247,9 +252,10 @@ class Supervisor(object):
         return True, ("resumed after %s" % was) if was else "nothing to resume"
 
     def _latch(self, reason):
-        if self.latched != "e_stop":
+        # an e-stop latch is only replaced by resume()
+        if self.latched != "e_stop" or reason == "e_stop":
             self.latched = reason
-        self.last_stop_reason = reason
+            self.last_stop_reason = reason
 
     def _update_row_end(self):
         """Row-end stop point from the median of recent valid estimates.
