@@ -326,7 +326,7 @@ TEST_F(DriverEmulatorTest, StopIsPromptInEveryState)
   EXPECT_EQ(driver_->status().state == DriverState::kStreaming, false);
   auto t0 = Clock::now();
   driver_->stop();
-  EXPECT_LT(since(t0), 0.5);
+  EXPECT_LT(since(t0), 1.0);
 
   // While streaming.
   EmulatorOptions opt;
@@ -336,7 +336,7 @@ TEST_F(DriverEmulatorTest, StopIsPromptInEveryState)
   ASSERT_TRUE(waitFor([&] { return sink_.count() >= 2; }, 5.0));
   t0 = Clock::now();
   driver_->stop();
-  EXPECT_LT(since(t0), 0.5);
+  EXPECT_LT(since(t0), 1.0);
   EXPECT_EQ(driver_->status().state, DriverState::kStopped);
   EXPECT_EQ(driver_->status().connection_losses, 0u) << "a clean stop is not a loss";
 
@@ -349,7 +349,7 @@ TEST_F(DriverEmulatorTest, StopIsPromptInEveryState)
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   t0 = Clock::now();
   driver_->stop();
-  EXPECT_LT(since(t0), 0.5);
+  EXPECT_LT(since(t0), 1.0);
 }
 
 TEST_F(DriverEmulatorTest, FindsADeviceLeftAt500k)

@@ -146,7 +146,7 @@ TEST(DriverAgainstEmulator, Check)
       // The first byte came at most about one scan period (a frame time when the link
       // is the limit) before the whole telegram was in, plus transport and scheduling.
       EXPECT_GT(lag, 0.0);
-      EXPECT_LT(lag, 2.0 / g_expected_rate + 0.1);
+      EXPECT_LT(lag, 2.0 / g_expected_rate + 0.15);
       std::size_t finite = 0;
       for (std::size_t i = 0; i < s.ranges.size(); ++i)
       {

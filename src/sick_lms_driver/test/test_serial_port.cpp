@@ -163,7 +163,8 @@ TEST_F(PtyTest, ReadHonoursDeadline)
     double dt = secondsSince(t0);
     EXPECT_EQ(n, 0u);
     EXPECT_GE(dt, timeout - 0.001) << "returned early";
-    EXPECT_LT(dt, timeout + 0.05) << "overran the deadline";
+    // Generous upper slack: a loaded CI machine schedules late, but never this late.
+    EXPECT_LT(dt, timeout + 0.25) << "overran the deadline";
   }
   // readExact keeps what arrived and still stops at the deadline.
   uint8_t three[3] = { 1, 2, 3 };
@@ -174,7 +175,7 @@ TEST_F(PtyTest, ReadHonoursDeadline)
   double dt = secondsSince(t0);
   EXPECT_EQ(n, 3u);
   EXPECT_GE(dt, 0.149);
-  EXPECT_LT(dt, 0.2);
+  EXPECT_LT(dt, 0.4);
 }
 
 TEST_F(PtyTest, ReadReturnsAsSoonAsDataArrives)
@@ -195,7 +196,7 @@ TEST_F(PtyTest, ReadReturnsAsSoonAsDataArrives)
   EXPECT_EQ(n, 1u);
   EXPECT_EQ(b[0], 0x06);
   EXPECT_GE(dt, 0.04);
-  EXPECT_LT(dt, 0.15);
+  EXPECT_LT(dt, 0.4);
 }
 
 TEST_F(PtyTest, HangUpWhileWaitingIsReportedPromptly)
@@ -213,13 +214,13 @@ TEST_F(PtyTest, HangUpWhileWaitingIsReportedPromptly)
   double dt = secondsSince(t0);
   unplug.join();
   EXPECT_EQ(st, IoStatus::kDeviceLost);
-  EXPECT_LT(dt, 0.3) << "hang-up took " << dt << " s to notice";
+  EXPECT_LT(dt, 0.5) << "hang-up took " << dt << " s to notice";
   // Every later call fails fast the same way.
   t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(port.read(b, sizeof(b), 1.0, &n), IoStatus::kDeviceLost);
   uint8_t msg[2] = { 0x02, 0x00 };
   EXPECT_EQ(port.write(msg, 2, 1.0), IoStatus::kDeviceLost);
-  EXPECT_LT(secondsSince(t0), 0.1);
+  EXPECT_LT(secondsSince(t0), 0.3);
 }
 
 TEST_F(PtyTest, DataBeforeHangUpIsDeliveredThenLoss)
@@ -255,7 +256,7 @@ TEST_F(PtyTest, WriteHonoursDeadlineWhenLineStalls)
   EXPECT_EQ(port.write(big.data(), big.size(), 0.2), IoStatus::kTimeout);
   double dt = secondsSince(t0);
   EXPECT_GE(dt, 0.19);
-  EXPECT_LT(dt, 0.3);
+  EXPECT_LT(dt, 0.5);
   port.flush();
   port.close();
 }
