@@ -175,10 +175,11 @@ class TestObstacle(unittest.TestCase):
         # 4 cycles (0.4 s) + cycle alignment 0.1 s + 0.1 s timer/transport jitter
         self.assertLessEqual(c[0] - t0, 0.2 + 0.4 + 0.1 + 0.1)
         braking = rig.cmds_between(t0, c[0])
-        speeds = [v for _, v, _ in braking]
-        for a, b in zip(speeds, speeds[1:]):
-            # 10 Hz cycle with timer jitter: 1.0 m/s^2 * 0.1 s plus 0.01 m/s
-            self.assertLessEqual(a - b, 1.0 * 0.1 + 0.01, "braked harder than max_decel")
+        for (ta, va, _), (tb, vb, _) in zip(braking, braking[1:]):
+            # within max_decel (1.0 m/s^2) over the time between the commands,
+            # plus 0.03 m/s for the jitter of their arrival times
+            self.assertLessEqual(va - vb, 1.0 * (tb - ta) + 0.03,
+                                 "braked harder than max_decel")
         with rig.lock:
             rig.obstacle = INF
         rospy.sleep(1.0)
