@@ -12,7 +12,7 @@ grid_half_width: 5.0          # m, the grid spans y in [-half_width, +half_width
 # Hough
 max_heading_error: 0.35       # rad, lines searched within +-this of the travel direction
 theta_resolution: 0.008727    # rad (0.5 deg)
-hough_threshold: 5            # votes
+hough_threshold: 4            # votes
 nms_offset: 0.4               # m, weaker peaks this close in offset ...
 nms_angle: 0.15               # rad, ... and angle to a stronger one are suppressed
 max_lines: 8
@@ -20,7 +20,7 @@ max_lines: 8
 # Least-squares refinement over the inliers of each row
 refine_initial_gate: 0.3      # m
 refine_min_gate: 0.03         # m
-refine_gate_sigmas: 3.0       # robust sigmas (1.4826 MAD)
+refine_gate_sigmas: 4.0       # robust sigmas (1.4826 MAD)
 refine_iterations: 4
 surface_offset: 0.0           # m, move returns this far along the beam before fitting (0: off)
 

@@ -7,7 +7,7 @@ then plots the returns, the occupied grid cells, the Hough candidates, the
 refined row lines and the lane centreline in base_link.
 
 Usage (after building and sourcing devel/setup.bash):
-    doc/make_figure.py [--bench PATH] [--out doc/row_detection.png]
+    /usr/bin/python3 doc/make_figure.py [--bench PATH] [--out doc/row_detection.png]
 """
 import argparse
 import csv

@@ -14,9 +14,12 @@ bool valid
 bool left_valid
 bool right_valid
 
-# m. The y coordinate of the lane centreline at the reference point,
-# (r_L - r_R) / 2 with r_L, r_R the perpendicular distances to the left and
-# right row lines. Positive: the centreline lies to the left, steer left.
+# m. Where the lane centreline lies relative to the reference point (the
+# origin of header.frame_id): (r_L - r_R) / 2 with r_L, r_R the perpendicular
+# distances from that point to the left and right row lines, i.e. the signed
+# perpendicular distance to the centreline; it equals the centreline's y at
+# x = 0 times cos(heading_error). Positive: the centreline lies to the left,
+# steer left.
 float64 lateral_error
 # rad. Angle of the row direction relative to the vehicle's x axis, in
 # (-pi/2, pi/2]. Positive: the rows turn left relative to the vehicle.

@@ -98,11 +98,12 @@ bool RowDetector::choosePair(int* left, int* right)
   *left = *right = -1;
   for (std::size_t i = 0; i < c.size(); ++i)
   {
-    if (c[i].offset < config_.min_row_distance)
+    // Each row of a pair must be a row on its own: spread along the lane.
+    if (c[i].offset < config_.min_row_distance || support_[i] < config_.single_row_min_support)
       continue;
     for (std::size_t j = 0; j < c.size(); ++j)
     {
-      if (c[j].offset > -config_.min_row_distance)
+      if (c[j].offset > -config_.min_row_distance || support_[j] < config_.single_row_min_support)
         continue;
       if (std::fabs(wrapLineAngle(c[i].angle - c[j].angle)) > config_.max_parallel_error)
         continue;

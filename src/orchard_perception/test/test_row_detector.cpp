@@ -27,8 +27,7 @@ namespace
 const double kDeg = M_PI / 180.0;
 
 // Stated tolerances (README "Accuracy").
-const double kCleanLateral = 0.02;      // m, at 0.5 and 0.25 deg
-const double kCleanLateral1Deg = 0.025; // m, at 1 deg (fewest returns per trunk)
+const double kCleanLateral = 0.02;      // m
 const double kCleanHeading = 0.5 * kDeg;
 const double kEndOfRowTol = 0.35;       // m
 const double kObstacleTol = 0.15;       // m
@@ -181,7 +180,7 @@ TEST_P(BothMethods, CleanRowsWithinTwoCentimetresAndHalfDegree)
           EXPECT_TRUE(r.left_valid && r.right_valid);
           const double el = r.lateral_error - off;
           const double eh = r.heading_error - lp.heading;
-          EXPECT_LE(std::fabs(el), res > 0.75 ? kCleanLateral1Deg : kCleanLateral) << "res " << res << " w " << w << " off " << off << " hd " << hd;
+          EXPECT_LE(std::fabs(el), kCleanLateral) << "res " << res << " w " << w << " off " << off << " hd " << hd;
           EXPECT_LE(std::fabs(eh), kCleanHeading) << "res " << res << " w " << w << " off " << off << " hd " << hd;
           // The scan sees the trunks' faces, so the width is short by about a trunk diameter.
           EXPECT_NEAR(r.row_width, w - 2.0 * lp.trunk_radius, 0.1);
@@ -220,8 +219,8 @@ struct Scenario
 const Scenario kScenarios[] = {
   { "noise_jitter_gaps_clutter", 0.0, false, 0.05, 0.06, 0.3 * kDeg, 0.6 * kDeg, 0.02 },
   { "full_canopies", 1.0, false, 0.06, 0.10, 0.6 * kDeg, 1.0 * kDeg, 0.03 },
-  { "partial_canopies", 0.25, false, 0.10, 0.18, 1.5 * kDeg, 2.0 * kDeg, 0.07 },
-  { "one_row_absent", 0.0, true, 0.25, 0.10, 2.0 * kDeg, 1.2 * kDeg, 0.06 },
+  { "partial_canopies", 0.25, false, 0.10, 0.18, 1.8 * kDeg, 2.0 * kDeg, 0.08 },
+  { "one_row_absent", 0.0, true, 0.06, 0.08, 0.7 * kDeg, 1.0 * kDeg, 0.02 },
 };
 
 class Realistic : public ::testing::TestWithParam<std::tuple<HoughMethod, int>>

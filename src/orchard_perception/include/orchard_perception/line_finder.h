@@ -40,7 +40,7 @@ struct LineFinderConfig
   double direction_range = 0.35;      ///< rad, lines within +-this of direction are searched (<= pi/2: all)
   double theta_resolution = 0.5 * M_PI / 180.0;  ///< rad, Hough angle step
   double rho_resolution = 0.0;        ///< m, Hough distance step; 0: one cell (grid.cell_size)
-  int threshold = 5;                  ///< minimum votes of a line
+  int threshold = 4;                  ///< minimum votes of a line
   double nms_offset = 0.4;            ///< m, weaker peaks closer than this in offset ...
   double nms_angle = 0.15;            ///< rad, ... and in angle to a stronger one are suppressed
   int max_lines = 16;                 ///< lines kept after suppression, strongest first
@@ -56,7 +56,7 @@ struct RefineConfig
 {
   double initial_gate = 0.3;  ///< m, points this close to the Hough line seed the fit
   double min_gate = 0.03;     ///< m, the robust gate never shrinks below this
-  double gate_sigmas = 3.0;   ///< the gate is this many robust sigmas (1.4826 MAD) of the residuals
+  double gate_sigmas = 4.0;   ///< the gate is this many robust sigmas (1.4826 MAD) of the residuals
   int iterations = 4;         ///< re-gating passes
   int min_inliers = 3;        ///< fewer inliers: the Hough line is kept unrefined
   double max_angle_change = 0.1;  ///< rad, a fit turning further than this is rejected
