@@ -9,5 +9,5 @@ rows:
     trunk_radius: 0.03
 start_pose: [0.0, 0.0, 0.0]
 goal_along_lane: 1000.0
-scanner: {noise_std: 0.01, resolution_deg: 0.5, range_mode: 80m}
+scanner: {noise_std: 0.01, resolution_deg: 1.0, range_mode: 80m}
 seed: 3

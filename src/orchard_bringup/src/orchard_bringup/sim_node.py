@@ -262,6 +262,5 @@ def main():
         node = SimNode()
     except ValueError as e:
         rospy.logfatal(str(e))
-        sys.stderr.write("orchard_sim: %s\n" % e)
         sys.exit(2)
     node.spin()
