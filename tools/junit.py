@@ -5,8 +5,6 @@
       one test case; a failing case carries MESSAGE.
   junit.py count OUT.xml
       prints the number of test cases in a JUnit file (0 if unreadable).
-  junit.py summary DIR
-      prints 'N passed, N failed' over every XML file below DIR.
 """
 import os
 import sys
@@ -37,30 +35,6 @@ def cases(path):
     return list(root.iter("testcase"))
 
 
-def summary(top):
-    passed = failed = skipped = 0
-    for d, _, files in os.walk(top):
-        for name in files:
-            if not name.endswith(".xml"):
-                continue
-            tcs = cases(os.path.join(d, name))
-            if tcs is None:
-                failed += 1
-                continue
-            for tc in tcs:
-                if tc.find("failure") is not None or tc.find("error") is not None:
-                    failed += 1
-                elif tc.find("skipped") is not None:
-                    skipped += 1
-                else:
-                    passed += 1
-    line = "%d passed, %d failed" % (passed, failed)
-    if skipped:
-        line += ", %d skipped" % skipped
-    print(line)
-    return failed
-
-
 def main(argv):
     if len(argv) >= 5 and argv[1] == "write":
         write(argv[2], argv[3], argv[4], argv[5] if len(argv) > 5 else "fail",
@@ -69,9 +43,6 @@ def main(argv):
     if len(argv) == 3 and argv[1] == "count":
         tcs = cases(argv[2])
         print(0 if tcs is None else len(tcs))
-        return 0
-    if len(argv) == 3 and argv[1] == "summary":
-        summary(argv[2])
         return 0
     sys.stderr.write(__doc__)
     return 2

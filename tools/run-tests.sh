@@ -24,7 +24,7 @@ fi
 
 echo "== catkin_make run_tests (gtest, rostest)"
 catkin_make -j2 -DPYTHON_EXECUTABLE=/usr/bin/python3 run_tests > logs/run_tests.log 2>&1
-grep -E '^\[ +(PASSED|FAILED) +\]|^SUMMARY|^ \* RESULT|^\[ROSTEST\]|^\[ROSUNIT\]|FAILURE|Error' logs/run_tests.log | grep -v '^-- ' | tail -n 60 || true
+grep -E '^\[ +(PASSED|FAILED) +\]|SUMMARY|RESULT:|FAILURE' logs/run_tests.log | grep -v '^-- ' | tail -n 60 || true
 
 echo "== pytest"
 for dir in src/*/test/pytest; do
@@ -48,9 +48,12 @@ for t in tests/*.test; do
   [[ -f "$t" ]] || continue
   name=$(basename "$t" .test)
   out=$results/tests/$name
-  rostest --results-base-dir "$out" "$ORCHARD_WS/$t" > "logs/rostest-$name.log" 2>&1
+  # tests/ is reached as orchard_bringup/test/system, so the test nodes next
+  # to each .test file resolve as orchard_bringup executables.
+  rostest --results-base-dir "$out" --package=orchard_bringup \
+    --pkgdir="$ORCHARD_WS/src/orchard_bringup" "$ORCHARD_WS/$t" > "logs/rostest-$name.log" 2>&1
   rc=$?
-  grep -E '^ \* RESULT|^SUMMARY|FAILURE' "logs/rostest-$name.log" | sed "s|^|[$name] |" || true
+  grep -E 'RESULT:|SUMMARY|FAILURE' "logs/rostest-$name.log" | sed "s|^|[$name] |" || true
   if [[ $rc -ne 0 ]] && [[ -z $(find "$out" -name '*.xml' 2>/dev/null) ]]; then
     junit write "$checks/rostest-$name.xml" rostest "$name" fail "rostest exited $rc, see logs/rostest-$name.log"
   fi
@@ -68,7 +71,18 @@ if [[ -x src/sick_lms_driver/fuzz/run.sh ]]; then
 fi
 
 echo "== verdict"
-catkin_test_results "$results"
-verdict=$?
-junit summary "$results"
+catkin_test_results "$results" | tee logs/test_results.txt
+verdict=${PIPESTATUS[0]}
+# One closing line in the plain form, from the same counts as the verdict.
+/usr/bin/python3 - logs/test_results.txt <<'PY'
+import re, sys
+m = re.search(r"Summary: (\d+) tests, (\d+) errors, (\d+) failures, (\d+) skipped",
+              open(sys.argv[1]).read())
+if not m:
+    print("0 passed, 1 failed")
+else:
+    tests, errors, failures, skipped = map(int, m.groups())
+    line = "%d passed, %d failed" % (tests - errors - failures - skipped, errors + failures)
+    print(line + (", %d skipped" % skipped if skipped else ""))
+PY
 exit $verdict
