@@ -111,6 +111,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_row_detector_nodelet
     ${${PROJECT_NAME}_EXPORTED_TARGETS} row_detector_nodelet row_detector_node synthetic_scan_publisher)
   target_link_libraries(test_row_detector_nodelet ${catkin_LIBRARIES})
+  add_rostest(test/row_detector_no_tf.test DEPENDENCIES test_row_detector_nodelet)
   add_rostest(test/row_detector_node.test DEPENDENCIES test_row_detector_nodelet)
   add_rostest(test/test_mount_tf.test)
 endif()

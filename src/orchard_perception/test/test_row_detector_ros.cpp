@@ -30,6 +30,8 @@ int g_images = 0;
 std::string g_image_encoding;
 bool g_diag_seen = false;
 std::string g_diag_method;
+int g_diag_level = -1;
+std::string g_diag_message;
 
 void scanCb(const sensor_msgs::LaserScan::ConstPtr& m)
 {
@@ -65,6 +67,8 @@ void diagCb(const diagnostic_msgs::DiagnosticArray::ConstPtr& m)
     if (s.name.find("Row detector") != std::string::npos)
     {
       g_diag_seen = true;
+      g_diag_level = s.level;
+      g_diag_message = s.message;
       for (const auto& kv : s.values)
         if (kv.key == "Method")
           g_diag_method = kv.value;
@@ -93,6 +97,32 @@ TEST(RowDetectorRos, PublishesEstimatesOfSyntheticScans)
 
   ros::AsyncSpinner spinner(2);
   spinner.start();
+  bool expect_no_tf = false;
+  pnh.param("expect_no_tf", expect_no_tf, false);
+  if (expect_no_tf)
+  {
+    // Without the laser mount nothing may be published but diagnostics saying why.
+    // At least 3 s of scans, then until the diagnostics have said why (or the timeout).
+    const ros::WallTime start = ros::WallTime::now();
+    while (ros::WallTime::now() < start + ros::WallDuration(timeout))
+    {
+      {
+        std::lock_guard<std::mutex> l(g_mutex);
+        if (ros::WallTime::now() > start + ros::WallDuration(3.0) && g_scan_stamps.size() > 20 &&
+            g_diag_level == diagnostic_msgs::DiagnosticStatus::ERROR)
+          break;
+      }
+      ros::WallDuration(0.05).sleep();
+    }
+    spinner.stop();
+    std::lock_guard<std::mutex> l(g_mutex);
+    EXPECT_FALSE(g_scan_stamps.empty());
+    EXPECT_TRUE(g_estimates.empty());
+    EXPECT_TRUE(g_diag_seen);
+    EXPECT_EQ(g_diag_level, diagnostic_msgs::DiagnosticStatus::ERROR);
+    EXPECT_NE(g_diag_message.find("tf"), std::string::npos) << g_diag_message;
+    return;
+  }
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
   while (ros::WallTime::now() < deadline)
   {
