@@ -62,7 +62,7 @@ class RvizScreenshot(unittest.TestCase):
         self.assertTrue(self.seen.wait(60.0), "no row markers (ns 'rows') within 60 s")
         colour = np.array(self.colour)
         # the marker colour must not be one the rest of the scene uses
-        for other in ((255, 255, 0), (0, 170, 255), (40, 40, 40), (130, 130, 130)):
+        for other in ((255, 255, 0), (255, 120, 0), (40, 40, 40), (130, 130, 130)):
             self.assertGreater(np.abs(colour - other).max(), self.tol,
                                "row marker colour %s too close to %s" % (self.colour, other))
         if os.path.exists(self.output):
