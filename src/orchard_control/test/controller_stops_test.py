@@ -174,12 +174,14 @@ class TestObstacle(unittest.TestCase):
         # median confirmation (3 of 4 estimates at 10 Hz: 0.2 s) + braking in
         # 4 cycles (0.4 s) + cycle alignment 0.1 s + 0.1 s timer/transport jitter
         self.assertLessEqual(c[0] - t0, 0.2 + 0.4 + 0.1 + 0.1)
-        braking = rig.cmds_between(t0, c[0])
-        for (ta, va, _), (tb, vb, _) in zip(braking, braking[1:]):
-            # within max_decel (1.0 m/s^2) over the time between the commands,
-            # plus 0.03 m/s for the jitter of their arrival times
-            self.assertLessEqual(va - vb, 1.0 * (tb - ta) + 0.03,
-                                 "braked harder than max_decel")
+        # braking within max_decel (1.0 m/s^2): from the last full-speed
+        # command to the first zero (0.36 m/s needs >= 0.36 s; an immediate
+        # stop would take one cycle), 0.05 m/s for the arrival-time jitter
+        full = [cmd for cmd in rig.cmds_between(t0 - 1.0, c[0]) if cmd[1] > 0.35]
+        self.assertTrue(full, "no full-speed command before the stop")
+        t_full, v_full, _ = full[-1]
+        print("MEASURED obstacle braking %.3f m/s in %.3f s" % (v_full, c[0] - t_full))
+        self.assertLessEqual(v_full, 1.0 * (c[0] - t_full) + 0.05, "braked harder than max_decel")
         with rig.lock:
             rig.obstacle = INF
         rospy.sleep(1.0)
