@@ -33,25 +33,62 @@ def free_port():
         return s.getsockname()[1]
 
 
-def _stop(proc, grace_s=10.0):
-    """Stop the process group of a child we started: SIGINT, SIGTERM, SIGKILL."""
-    for sig, wait_s in ((signal.SIGINT, grace_s), (signal.SIGTERM, 5.0),
-                        (signal.SIGKILL, 5.0)):
-        if proc.poll() is not None:
-            break
-        try:
-            os.killpg(proc.pid, sig)
-        except ProcessLookupError:
-            break
-        try:
-            proc.wait(wait_s)
-        except subprocess.TimeoutExpired:
+def _descendants(pid):
+    """PIDs of all live descendants of pid (roslaunch puts each node in its
+    own session, so a process-group kill does not reach them)."""
+    children = {}
+    for entry in os.listdir("/proc"):
+        if not entry.isdigit():
             continue
-    # Nodes left behind by roslaunch share its process group.
-    try:
-        os.killpg(proc.pid, signal.SIGKILL)
-    except ProcessLookupError:
-        pass
+        try:
+            with open("/proc/%s/stat" % entry) as f:
+                ppid = int(f.read().rsplit(")", 1)[1].split()[1])
+        except (OSError, ValueError, IndexError):
+            continue
+        children.setdefault(ppid, []).append(int(entry))
+    out, todo = [], [pid]
+    while todo:
+        for c in children.get(todo.pop(), []):
+            out.append(c)
+            todo.append(c)
+    return out
+
+
+def _alive(pids):
+    return [p for p in pids if os.path.exists("/proc/%d" % p)]
+
+
+def _signal(pids, sig):
+    for p in pids:
+        try:
+            os.kill(p, sig)
+        except (ProcessLookupError, PermissionError):
+            pass
+
+
+def _stop(proc, grace_s=20.0):
+    """Stop a roslaunch we started and every process it started.
+
+    SIGINT lets roslaunch shut its nodes down (it allows each one 15 s);
+    whatever is left after grace_s gets SIGTERM, then SIGKILL.
+    """
+    nodes = _descendants(proc.pid)
+    if proc.poll() is None:
+        _signal([proc.pid], signal.SIGINT)
+        try:
+            proc.wait(grace_s)
+        except subprocess.TimeoutExpired:
+            pass
+    for sig in (signal.SIGTERM, signal.SIGKILL):
+        left = _alive(nodes + ([proc.pid] if proc.poll() is None else []))
+        if not left:
+            break
+        _signal(left, sig)
+        deadline = time.monotonic() + 5.0
+        while _alive(left) and time.monotonic() < deadline:
+            time.sleep(0.1)
+    if proc.poll() is None:
+        proc.wait()
 
 
 def _default_signals():

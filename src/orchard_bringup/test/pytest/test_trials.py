@@ -62,3 +62,31 @@ def test_record_and_report(tmp_path, raw_world):
     assert "| 1.00 | yes | no |" in md
     for png in ("errors_over_distance.png", "paths.png"):
         assert (tmp_path / png).stat().st_size > 10000
+
+
+def test_stop_reaches_children_in_their_own_sessions():
+    import os
+    import subprocess
+    import time
+    # Like roslaunch's nodes: children that left the parent's session.
+    proc = subprocess.Popen(["bash", "-c", "setsid sleep 60 & setsid sleep 60 & wait"],
+                            start_new_session=True)
+    deadline = time.monotonic() + 5.0
+    while len(trials._descendants(proc.pid)) < 2 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    kids = trials._descendants(proc.pid)
+    assert len(kids) >= 2
+    trials._stop(proc, grace_s=1.0)
+    assert proc.poll() is not None
+
+    def gone(pid):
+        try:
+            with open("/proc/%d/stat" % pid) as f:
+                return f.read().rsplit(")", 1)[1].split()[0] == "Z"
+        except OSError:
+            return True
+    deadline = time.monotonic() + 5.0
+    while not all(gone(k) for k in kids) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert all(gone(k) for k in kids)
+    assert os.getpid() not in kids
