@@ -4,7 +4,7 @@ import os
 import pytest
 import yaml
 
-PKG = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", ".."))
+PKG = os.path.realpath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", ".."))
 
 
 def world_dict():
