@@ -39,4 +39,9 @@
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>rosbag</test_depend>
+  <test_depend>tf2_msgs</test_depend>
+  <test_depend>visualization_msgs</test_depend>
+  <test_depend>xvfb</test_depend>
+  <test_depend>imagemagick</test_depend>
 </package>
