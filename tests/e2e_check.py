@@ -29,6 +29,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import Twist
 from orchard_perception.msg import RowEstimate
+from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import Float64, String
 
@@ -48,10 +49,12 @@ class Recorder:
         self.scans = []           # (receive sim time, stamp)
         self.estimates = []       # (receive sim time, stamp, valid)
         self.cmds = []            # (receive sim time, linear.x, angular.z)
+        self.diagnostics = {}     # name -> latest "message (key=value, ...)"
         rospy.Subscriber("sim/status", String, self.on_status, queue_size=100)
         rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=100)
         rospy.Subscriber("row_estimate_filtered", RowEstimate, self.on_estimate, queue_size=100)
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd, queue_size=100)
+        rospy.Subscriber("/diagnostics", DiagnosticArray, self.on_diagnostics, queue_size=50)
 
     def on_status(self, msg):
         s = json.loads(msg.data)
@@ -69,6 +72,18 @@ class Recorder:
     def on_cmd(self, msg):
         with self.lock:
             self.cmds.append((rospy.get_time(), msg.linear.x, msg.angular.z))
+
+    def on_diagnostics(self, msg):
+        with self.lock:
+            for st in msg.status:
+                self.diagnostics[st.name] = "%s (%s)" % (st.message, ", ".join(
+                    "%s=%s" % (v.key, v.value) for v in st.values))
+
+    def describe(self):
+        """The latest diagnostics of the detector and the controller, for failures."""
+        with self.lock:
+            return "; ".join("%s: %s" % (k, v) for k, v in sorted(self.diagnostics.items())
+                             if "controller" in k.lower() or "detector" in k.lower())
 
     def last_status(self):
         with self.lock:
@@ -100,8 +115,8 @@ class EndToEnd(unittest.TestCase):
             if s is not None and done(s):
                 return s
             time.sleep(0.05)
-        self.fail("timed out after %.0f s (wall) waiting for %s; last status %s"
-                  % (self.timeout_s, what, self.rec.last_status()))
+        self.fail("timed out after %.0f s (wall) waiting for %s; last status %s; %s"
+                  % (self.timeout_s, what, self.rec.last_status(), self.rec.describe()))
 
     def test_scenario(self):
         getattr(self, "check_" + self.mode)()
