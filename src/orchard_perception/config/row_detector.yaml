@@ -39,8 +39,18 @@ confidence_votes: 25.0        # votes of a fully supported row
 # End of row and obstacles
 end_of_row_margin: 1.5        # m
 corridor_margin: 0.3          # m
-obstacle_min_points: 2
-obstacle_cluster_radius: 0.3  # m
+obstacle_min_points: 2        # returns an obstacle cluster needs at least
+obstacle_cluster_radius: 0.15 # m, a larger range jump between consecutive corridor returns splits clusters
+obstacle_min_width: 0.12      # m, a corridor cluster this wide across the beams is an obstacle (weeds are not)
+
+# Temporal consistency with the previous accepted estimate (scan stamps)
+consistency_offset: 0.25      # m, allowed centreline offset change ...
+consistency_angle: 0.07       # rad, ... and heading change between scans
+consistency_offset_rate: 0.5  # m/s, allowed changes grow with the reference's age
+consistency_angle_rate: 0.5   # rad/s
+consistency_max_age: 0.5      # s, an older reference is not used
+consistency_min_confidence: 0.25  # a less confident reference is not used
+consistency_reject_limit: 3   # inconsistent scans in a row (invalid) before the new geometry is accepted; 0: off
 
 # Wrapper
 tf_recheck_period: 5.0        # s

@@ -54,6 +54,23 @@ std::string RowDetectorConfig::validate() const
     return "obstacle_min_points must be >= 1";
   if (!std::isfinite(obstacle_cluster_radius) || obstacle_cluster_radius <= 0.0)
     return "obstacle_cluster_radius must be > 0";
+  if (!std::isfinite(obstacle_min_width) || obstacle_min_width < 0.0)
+    return "obstacle_min_width must be >= 0";
+  if (!std::isfinite(consistency_offset) || consistency_offset <= 0.0)
+    return "consistency_offset must be > 0";
+  if (!std::isfinite(consistency_angle) || consistency_angle <= 0.0)
+    return "consistency_angle must be > 0";
+  if (!std::isfinite(consistency_offset_rate) || consistency_offset_rate < 0.0)
+    return "consistency_offset_rate must be >= 0";
+  if (!std::isfinite(consistency_angle_rate) || consistency_angle_rate < 0.0)
+    return "consistency_angle_rate must be >= 0";
+  if (!std::isfinite(consistency_max_age) || consistency_max_age <= 0.0)
+    return "consistency_max_age must be > 0";
+  if (!std::isfinite(consistency_min_confidence) || consistency_min_confidence < 0.0 ||
+      consistency_min_confidence > 1.0)
+    return "consistency_min_confidence must be in [0, 1]";
+  if (consistency_reject_limit < 0)
+    return "consistency_reject_limit must be >= 0";
   return std::string();
 }
 
@@ -88,9 +105,32 @@ void RowDetector::reset()
   width_known_ = config_.expected_row_width > 0.0;
   width_measured_ = false;
   rejected_pairs_ = 0;
+  ref_valid_ = false;
+  inconsistent_ = 0;
 }
 
-bool RowDetector::choosePair(int* left, int* right)
+void RowDetector::accept(const RowEstimateResult& r, double stamp)
+{
+  inconsistent_ = 0;
+  if (!std::isfinite(stamp))
+  {
+    ref_valid_ = false;
+    return;
+  }
+  ref_valid_ = true;
+  ref_lateral_ = r.lateral_error;
+  ref_heading_ = r.heading_error;
+  ref_stamp_ = stamp;
+  ref_confidence_ = r.confidence;
+}
+
+bool RowDetector::consistent(double lateral, double heading) const
+{
+  return std::fabs(lateral - ref_lateral_) <= gate_offset_ &&
+         std::fabs(wrapLineAngle(heading - ref_heading_)) <= gate_angle_;
+}
+
+bool RowDetector::choosePair(int* left, int* right, bool gated)
 {
   pair_rejected_ = false;
   const std::vector<Line>& c = *candidates_;
@@ -121,6 +161,12 @@ bool RowDetector::choosePair(int* left, int* right)
         }
         score *= std::exp(-0.5 * dw * dw);
       }
+      if (gated)
+      {
+        const double heading = wrapLineAngle(c[i].angle + 0.5 * wrapLineAngle(c[j].angle - c[i].angle));
+        if (!consistent(0.5 * (c[i].offset + c[j].offset), heading))
+          continue;
+      }
       if (score > best)
       {
         best = score;
@@ -132,7 +178,7 @@ bool RowDetector::choosePair(int* left, int* right)
   return *left >= 0;
 }
 
-int RowDetector::chooseSingle() const
+int RowDetector::chooseSingle(bool gated) const
 {
   const std::vector<Line>& c = *candidates_;
   // The best-supported line far enough from the vehicle.
@@ -141,7 +187,13 @@ int RowDetector::chooseSingle() const
   {
     if (std::fabs(c[i].offset) >= config_.min_row_distance && c[i].votes >= config_.single_row_min_votes &&
         support_[i] >= config_.single_row_min_support && (best < 0 || support_[i] > support_[static_cast<std::size_t>(best)]))
+    {
+      if (gated && !(width_known_ && consistent(c[i].offset > 0.0 ? c[i].offset - 0.5 * learned_width_
+                                                                  : c[i].offset + 0.5 * learned_width_,
+                                                c[i].angle)))
+        continue;
       best = static_cast<int>(i);
+    }
   }
   return best;
 }
@@ -207,44 +259,55 @@ double RowDetector::viewEnd(const Line& l, const ScanView& scan, const Pose2D& l
   return t;
 }
 
-double RowDetector::obstacleDistance(const RowEstimateResult& r)
+double RowDetector::obstacleDistance(const RowEstimateResult& r, const ScanView& scan)
 {
   const double half = 0.5 * r.row_width - config_.corridor_margin;
   if (!(half > 0.0))
     return RowEstimateResult::kInf;
-  corridor_.clear();
-  corridor_u_.clear();
-  order_.clear();
+  // Clusters are runs of corridor returns in consecutive beams (one beam
+  // without a return may lie inside); a return outside the corridor or a range
+  // jump larger than obstacle_cluster_radius ends a run. A cluster is an
+  // obstacle by its chord across the beams (its width, not its depth, which
+  // range noise inflates), so a weed a few cm wide never is however close it
+  // is, while a post or a person is wherever two beams hit it far enough apart.
+  const double inc = std::fabs(scan.angle_increment);
+  double nearest = RowEstimateResult::kInf;
+  const ScanPoint* first = nullptr;
+  const ScanPoint* prev = nullptr;
+  int n = 0;
+  double near_t = RowEstimateResult::kInf;
+  auto close = [&]() {
+    if (first != nullptr && n >= config_.obstacle_min_points)
+    {
+      const double span = inc * static_cast<double>(prev->beam - first->beam);
+      const double chord = (first->range + prev->range) * std::sin(0.5 * span);
+      if (chord >= config_.obstacle_min_width)
+        nearest = std::min(nearest, near_t);
+    }
+    first = prev = nullptr;
+    n = 0;
+    near_t = RowEstimateResult::kInf;
+  };
   for (const ScanPoint& p : finder_.rasterizer().points())
   {
     const double u = signedDistance(r.centre_line, p.x, p.y);
     const double t = alongLine(r.centre_line, p.x, p.y);
-    if (t > 0.0 && std::fabs(u) < half)
+    if (!(t > 0.0 && std::fabs(u) < half))
     {
-      order_.push_back(static_cast<int>(corridor_.size()));
-      corridor_.push_back(static_cast<float>(t));
-      corridor_u_.push_back(static_cast<float>(u));
+      close();
+      continue;
     }
+    if (prev != nullptr &&
+        (p.beam > prev->beam + 2 || std::fabs(p.range - prev->range) > config_.obstacle_cluster_radius))
+      close();
+    if (first == nullptr)
+      first = &p;
+    prev = &p;
+    ++n;
+    near_t = std::min(near_t, t);
   }
-  std::sort(order_.begin(), order_.end(), [this](int a, int b) { return corridor_[a] < corridor_[b]; });
-  const float r2 = static_cast<float>(config_.obstacle_cluster_radius * config_.obstacle_cluster_radius);
-  for (int i : order_)
-  {
-    // A single stray return (a weed, a raindrop) is not an obstacle.
-    int support = 1;
-    for (std::size_t j = 0; j < corridor_.size() && support < config_.obstacle_min_points; ++j)
-    {
-      if (static_cast<int>(j) == i)
-        continue;
-      const float dt = corridor_[j] - corridor_[i];
-      const float du = corridor_u_[j] - corridor_u_[i];
-      if (dt * dt + du * du <= r2)
-        ++support;
-    }
-    if (support >= config_.obstacle_min_points)
-      return corridor_[i];
-  }
-  return RowEstimateResult::kInf;
+  close();
+  return nearest;
 }
 
 void RowDetector::finish(RowEstimateResult* r, const ScanView& scan, const Pose2D& laser_in_ref)
@@ -301,12 +364,17 @@ void RowDetector::finish(RowEstimateResult* r, const ScanView& scan, const Pose2
       ended = false;
   }
   r->end_of_row_distance = ended && std::isfinite(last) ? std::max(0.0, last) : RowEstimateResult::kInf;
-  r->obstacle_distance = obstacleDistance(*r);
+  r->obstacle_distance = obstacleDistance(*r, scan);
   r->valid = true;
   r->failure.clear();
 }
 
 const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D& laser_in_ref)
+{
+  return detect(scan, laser_in_ref, RowEstimateResult::kNaN);
+}
+
+const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D& laser_in_ref, double stamp)
 {
   RowEstimateResult& r = result_;
   r.valid = r.left_valid = r.right_valid = false;
@@ -356,9 +424,57 @@ const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D&
 
   const std::vector<ScanPoint>& pts = ras.points();
   computeSupport();
+
+  // Temporal consistency: the allowed change grows with the reference's age;
+  // an old, unconfident or future reference (clock jump) is not used.
+  gate_active_ = false;
+  if (config_.consistency_reject_limit > 0 && ref_valid_ && std::isfinite(stamp))
+  {
+    const double dt = stamp - ref_stamp_;
+    if (dt >= 0.0 && dt <= config_.consistency_max_age && ref_confidence_ >= config_.consistency_min_confidence)
+    {
+      gate_active_ = true;
+      gate_offset_ = config_.consistency_offset + config_.consistency_offset_rate * dt;
+      gate_angle_ = config_.consistency_angle + config_.consistency_angle_rate * dt;
+    }
+    else
+    {
+      ref_valid_ = false;
+      inconsistent_ = 0;
+    }
+  }
   int li = -1;
   int ri = -1;
-  if (choosePair(&li, &ri))
+  int si = -1;
+  bool found_pair = choosePair(&li, &ri, gate_active_);
+  if (gate_active_ && !found_pair)
+  {
+    si = chooseSingle(true);
+    if (si < 0)
+    {
+      // Only lines inconsistent with the recent estimate: a lone outlier (a
+      // line through canopy or a gap) is dropped; a change that persists for
+      // consistency_reject_limit scans is real and accepted.
+      int l2 = -1;
+      int r2 = -1;
+      const bool any_pair = choosePair(&l2, &r2, false);
+      const bool any = any_pair || chooseSingle(false) >= 0;
+      if (any && ++inconsistent_ < config_.consistency_reject_limit)
+      {
+        r.failure.assign("row lines inconsistent with the previous estimate");
+        return r;
+      }
+      if (any)
+      {
+        inconsistent_ = 0;
+        gate_active_ = false;
+        found_pair = any_pair;
+        li = l2;
+        ri = r2;
+      }
+    }
+  }
+  if (found_pair)
   {
     const Line& cl = (*candidates_)[static_cast<std::size_t>(li)];
     const Line& cr = (*candidates_)[static_cast<std::size_t>(ri)];
@@ -391,6 +507,7 @@ const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D&
     width_known_ = width_measured_ = true;
     rejected_pairs_ = 0;
     finish(&r, scan, laser_in_ref);
+    accept(r, stamp);
     return r;
   }
 
@@ -403,7 +520,8 @@ const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D&
       rejected_pairs_ = 0;
     }
   }
-  const int si = chooseSingle();
+  if (si < 0)
+    si = chooseSingle(gate_active_);
   if (si < 0)
   {
     r.failure.assign("no row line with enough votes");
@@ -427,6 +545,7 @@ const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D&
   }
   r.row_width = learned_width_;
   finish(&r, scan, laser_in_ref);
+  accept(r, stamp);
   return r;
 }
 

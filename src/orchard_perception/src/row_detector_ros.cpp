@@ -100,6 +100,14 @@ RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
   readDouble(pnh, "corridor_margin", &c.corridor_margin, 0.0, 10.0);
   readInt(pnh, "obstacle_min_points", &c.obstacle_min_points, 1, 1000);
   readDouble(pnh, "obstacle_cluster_radius", &c.obstacle_cluster_radius, 0.0, 10.0, true);
+  readDouble(pnh, "obstacle_min_width", &c.obstacle_min_width, 0.0, 10.0);
+  readDouble(pnh, "consistency_offset", &c.consistency_offset, 0.0, 10.0, true);
+  readDouble(pnh, "consistency_angle", &c.consistency_angle, 0.0, M_PI_2, true);
+  readDouble(pnh, "consistency_offset_rate", &c.consistency_offset_rate, 0.0, 100.0);
+  readDouble(pnh, "consistency_angle_rate", &c.consistency_angle_rate, 0.0, 100.0);
+  readDouble(pnh, "consistency_max_age", &c.consistency_max_age, 0.0, 3600.0, true);
+  readDouble(pnh, "consistency_min_confidence", &c.consistency_min_confidence, 0.0, 1.0);
+  readInt(pnh, "consistency_reject_limit", &c.consistency_reject_limit, 0, 1000);
 
   const std::string e = c.validate();
   if (!e.empty())
@@ -239,7 +247,7 @@ void RowDetectorRos::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
   view.angle_increment = msg->angle_increment;
   view.range_min = msg->range_min;
   view.range_max = msg->range_max > 0.0f ? msg->range_max : std::numeric_limits<double>::infinity();
-  const RowEstimateResult& r = detector_->detect(view, mount->pose);
+  const RowEstimateResult& r = detector_->detect(view, mount->pose, msg->header.stamp.toSec());
 
   RowEstimate& e = estimate_msg_;
   e.header.stamp = msg->header.stamp;

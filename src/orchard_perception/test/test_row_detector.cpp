@@ -595,6 +595,246 @@ TEST(LineFinder, PolarAndGridHoughPeaksAgreeWithTruth)
   EXPECT_FALSE(parseHoughMethod("hough", &parsed));
 }
 
+// Weeds (radius 2-4 cm) anywhere in the corridor 0.5-10 m ahead of the scanner
+// are never obstacles, at any resolution, however many beams hit them.
+TEST_P(BothMethods, WeedsAreNotObstacles)
+{
+  std::mt19937 rng(31);
+  std::uniform_real_distribution<double> rad_d(0.02, 0.04);
+  std::uniform_real_distribution<double> ahead_d(0.5, 10.0);
+  std::uniform_real_distribution<double> across_d(-0.9, 0.9);
+  int scans = 0;
+  for (double res : { 1.0, 0.5, 0.25 })
+  {
+    for (int k = 0; k < 20; ++k)
+    {
+      RowDetector det(configFor(GetParam()));
+      syn::LaneParams lp;
+      lp.lateral = 0.1;
+      lp.heading = 2.0 * kDeg;
+      syn::ScanParams sp;
+      sp.resolution = res * kDeg;
+      sp.noise = 0.025;
+      std::vector<syn::Circle> circles = syn::makeLane(lp, &rng);
+      double dx, dy, nx, ny;
+      syn::laneAxes(lp.heading, &dx, &dy, &nx, &ny);
+      // The first scans put one weed close (0.5-1.5 m), where many beams hit it.
+      const int weeds = 1 + k % 4;
+      for (int i = 0; i < weeds; ++i)
+      {
+        const double t = sp.laser.x + (k < 5 && i == 0 ? 0.5 + 0.2 * k : ahead_d(rng));
+        const double o = lp.lateral + across_d(rng);
+        circles.push_back({ t * dx + o * nx, t * dy + o * ny, rad_d(rng) });
+      }
+      Scan s;
+      syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+      const RowEstimateResult& r = det.detect(s.view, sp.laser);
+      ASSERT_TRUE(r.valid) << r.failure;
+      ++scans;
+      EXPECT_TRUE(std::isinf(r.obstacle_distance) && r.obstacle_distance > 0.0)
+          << "res " << res << " scan " << k << ": obstacle at " << r.obstacle_distance;
+    }
+  }
+  EXPECT_EQ(scans, 60);
+}
+
+// A post or person (0.15 m radius) on the centreline 1.5, 5 and 10 m ahead of
+// the scanner is found at its near face.
+TEST_P(BothMethods, SmallObstacleAtTheRightDistanceAtEveryResolution)
+{
+  std::mt19937 rng(37);
+  for (double res : { 1.0, 0.5, 0.25 })
+  {
+    for (double ahead : { 1.5, 5.0, 10.0 })
+    {
+      RowDetector det(configFor(GetParam()));
+      syn::LaneParams lp;
+      lp.lateral = -0.2;
+      lp.heading = -3.0 * kDeg;
+      syn::ScanParams sp;
+      sp.resolution = res * kDeg;
+      sp.noise = 0.025;
+      std::vector<syn::Circle> circles = syn::makeLane(lp, &rng);
+      double dx, dy, nx, ny;
+      syn::laneAxes(lp.heading, &dx, &dy, &nx, &ny);
+      const double along = sp.laser.x + ahead;
+      circles.push_back({ along * dx + lp.lateral * nx, along * dy + lp.lateral * ny, 0.15 });
+      Scan s;
+      syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+      const RowEstimateResult& r = det.detect(s.view, sp.laser);
+      ASSERT_TRUE(r.valid) << r.failure;
+      EXPECT_NEAR(r.obstacle_distance, along - 0.15, kObstacleTol) << "res " << res << " ahead " << ahead;
+    }
+  }
+}
+
+// The clutter of the realistic scenarios (12 weeds per lane, radius 2-4 cm)
+// never raises an obstacle.
+TEST_P(BothMethods, DenseClutterIsNotAnObstacle)
+{
+  std::mt19937 rng(41);
+  std::uniform_real_distribution<double> rad_d(0.02, 0.04);
+  int raised = 0;
+  int n = 0;
+  for (double res : { 1.0, 0.5, 0.25 })
+  {
+    RowDetector det(configFor(GetParam()));
+    for (int k = 0; k < 30; ++k)
+    {
+      syn::LaneParams lp;
+      lp.lateral = 0.3 * std::sin(0.7 * k);
+      lp.heading = 5.0 * kDeg * std::cos(0.5 * k);
+      lp.jitter = 0.03;
+      lp.missing_prob = 0.15;
+      lp.clutter = 12;
+      lp.clutter_radius = rad_d(rng);
+      syn::ScanParams sp;
+      sp.resolution = res * kDeg;
+      sp.noise = 0.025;
+      Scan s;
+      syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+      const RowEstimateResult& r = det.detect(s.view, sp.laser);
+      if (!r.valid)
+        continue;
+      ++n;
+      if (std::isfinite(r.obstacle_distance))
+        ++raised;
+    }
+  }
+  EXPECT_GE(n, 85);
+  EXPECT_EQ(raised, 0);
+}
+
+namespace
+{
+// One scan of a lane, stamped; optionally with a hedge-like spurious line.
+struct SequenceScan
+{
+  double lateral;
+  double heading;
+  bool spurious;
+};
+
+Scan sequenceScan(const SequenceScan& q, std::mt19937* rng, const syn::ScanParams& sp)
+{
+  syn::LaneParams lp;
+  lp.lateral = q.lateral;
+  lp.heading = q.heading;
+  lp.jitter = 0.02;
+  std::vector<syn::Circle> circles = syn::makeLane(lp, rng);
+  if (q.spurious)
+  {
+    // The right row in a gap of the view, and a dense line (a canopy edge)
+    // 0.45 m inside the left row, turned 5 deg: it has more support than the
+    // trunks, so a lone-row estimate from it is 0.45 m and 5 deg off.
+    lp.right_row = false;
+    circles = syn::makeLane(lp, rng);
+    const double a = q.heading - 5.0 * kDeg;
+    const double o = q.lateral + 0.5 * lp.row_width - 0.45;
+    for (double t = 3.0; t <= 8.0; t += 0.12)
+      circles.push_back({ t * std::cos(a) - o * std::sin(a), t * std::sin(a) + o * std::cos(a), 0.04 });
+  }
+  Scan s;
+  syn::castScan(circles, sp, rng, &s.ranges, &s.view);
+  return s;
+}
+}  // namespace
+
+// A lone scan with a strong spurious line does not make the estimate jump:
+// with the consistency check the estimate of that scan stays on the true lane
+// (or is invalid); without it, the same scan jumps.
+TEST_P(BothMethods, LoneSpuriousLineGivesNoJump)
+{
+  const double dt = 1.0 / 75.0;
+  syn::ScanParams sp;
+  sp.noise = 0.025;
+  for (int gated = 0; gated < 2; ++gated)
+  {
+    RowDetectorConfig c = configFor(GetParam());
+    if (!gated)
+      c.consistency_reject_limit = 0;
+    RowDetector det(c);
+    std::mt19937 rng(43);
+    double worst_lat = 0.0;
+    double worst_head = 0.0;
+    int valid = 0;
+    for (int k = 0; k < 20; ++k)
+    {
+      const SequenceScan q{ 0.1 + 0.002 * k, 2.0 * kDeg, k == 8 };
+      Scan s = sequenceScan(q, &rng, sp);
+      const RowEstimateResult& r = det.detect(s.view, sp.laser, k * dt);
+      if (!r.valid)
+      {
+        EXPECT_EQ(k, 8) << r.failure;
+        continue;
+      }
+      ++valid;
+      worst_lat = std::max(worst_lat, std::fabs(r.lateral_error - q.lateral));
+      worst_head = std::max(worst_head, std::fabs(r.heading_error - q.heading));
+    }
+    std::printf("  consistency %s: %d valid, worst lateral %.3f m, heading %.2f deg\n", gated ? "on" : "off",
+                valid, worst_lat, worst_head / kDeg);
+    if (gated)
+    {
+      EXPECT_GE(valid, 19);
+      EXPECT_LT(worst_lat, 0.1);
+      EXPECT_LT(worst_head, 2.5 * kDeg);
+    }
+    else
+    {
+      // The scene does produce the jump when nothing holds it back.
+      EXPECT_GT(worst_lat, 0.3);
+      EXPECT_GT(worst_head, 4.0 * kDeg);
+    }
+  }
+}
+
+// A real, lasting change of the lane geometry is followed within
+// consistency_reject_limit scans (invalid meanwhile), and at once after a gap
+// longer than consistency_max_age.
+TEST_P(BothMethods, TrueStepChangeIsFollowedWithinLimit)
+{
+  const double dt = 1.0 / 75.0;
+  syn::ScanParams sp;
+  sp.noise = 0.025;
+  RowDetectorConfig c = configFor(GetParam());
+  RowDetector det(c);
+  std::mt19937 rng(47);
+  const int step = 10;
+  int followed_at = -1;
+  for (int k = 0; k < 25; ++k)
+  {
+    const SequenceScan q = k < step ? SequenceScan{ 0.0, 0.0, false } : SequenceScan{ 0.5, 6.0 * kDeg, false };
+    Scan s = sequenceScan(q, &rng, sp);
+    const RowEstimateResult& r = det.detect(s.view, sp.laser, k * dt);
+    if (k < step)
+    {
+      ASSERT_TRUE(r.valid) << r.failure;
+      continue;
+    }
+    if (!r.valid)
+    {
+      EXPECT_LT(followed_at, 0) << "invalid again at scan " << k << ": " << r.failure;
+      continue;
+    }
+    EXPECT_NEAR(r.lateral_error, q.lateral, 0.05) << "scan " << k;
+    EXPECT_NEAR(r.heading_error, q.heading, 1.0 * kDeg) << "scan " << k;
+    if (followed_at < 0)
+      followed_at = k;
+  }
+  ASSERT_GE(followed_at, step);
+  EXPECT_LE(followed_at - step, c.consistency_reject_limit - 1);
+  // Scans invalid before the change is accepted: a lone outlier is one of them.
+  EXPECT_GE(followed_at - step, 1);
+
+  // After a gap longer than the reference's age limit, a new geometry is taken at once.
+  const SequenceScan q{ -0.4, -5.0 * kDeg, false };
+  Scan s = sequenceScan(q, &rng, sp);
+  const RowEstimateResult& r = det.detect(s.view, sp.laser, 25 * dt + c.consistency_max_age + 0.1);
+  ASSERT_TRUE(r.valid) << r.failure;
+  EXPECT_NEAR(r.lateral_error, q.lateral, 0.05);
+}
+
 TEST(RowDetector, RejectsBadConfig)
 {
   RowDetectorConfig c;
@@ -605,6 +845,15 @@ TEST(RowDetector, RejectsBadConfig)
   EXPECT_THROW(RowDetector d(c), std::invalid_argument);
   c = RowDetectorConfig();
   c.finder.threshold = 1;
+  EXPECT_THROW(RowDetector d(c), std::invalid_argument);
+  c = RowDetectorConfig();
+  c.obstacle_min_width = -0.1;
+  EXPECT_THROW(RowDetector d(c), std::invalid_argument);
+  c = RowDetectorConfig();
+  c.consistency_offset = 0.0;
+  EXPECT_THROW(RowDetector d(c), std::invalid_argument);
+  c = RowDetectorConfig();
+  c.consistency_reject_limit = -1;
   EXPECT_THROW(RowDetector d(c), std::invalid_argument);
 }
 

@@ -39,8 +39,29 @@ struct RowDetectorConfig
   double confidence_votes = 25.0;   ///< votes at which one row counts as fully supported
   double end_of_row_margin = 1.5;   ///< m, rows whose last inlier is this far short of the view end have ended
   double corridor_margin = 0.3;     ///< m, the obstacle corridor stays this far inside each row line
-  int obstacle_min_points = 2;      ///< returns within obstacle_cluster_radius that make an obstacle
-  double obstacle_cluster_radius = 0.3;  ///< m
+  int obstacle_min_points = 2;      ///< returns an obstacle cluster needs at least
+  /// m, a larger range jump between consecutive corridor returns splits clusters.
+  double obstacle_cluster_radius = 0.15;
+  /// m, a corridor cluster is an obstacle when its width (chord across the
+  /// beams from its first to its last return) is at least this: weeds (a few
+  /// cm) never are, a post or a person is.
+  double obstacle_min_width = 0.12;
+
+  /// Temporal consistency (used when detect() is given stamps): a centreline
+  /// further than consistency_offset + consistency_offset_rate * dt (m) or
+  /// consistency_angle + consistency_angle_rate * dt (rad) from the previous
+  /// accepted estimate (dt s old, at most consistency_max_age, confidence at
+  /// least consistency_min_confidence) is inconsistent. Consistent candidate
+  /// pairs/rows are preferred; when only inconsistent ones exist the scan is
+  /// invalid, until consistency_reject_limit scans in a row were (then the new
+  /// geometry is accepted). consistency_reject_limit 0 turns the check off.
+  double consistency_offset = 0.25;       ///< m
+  double consistency_angle = 0.07;        ///< rad (4 deg)
+  double consistency_offset_rate = 0.5;   ///< m/s
+  double consistency_angle_rate = 0.5;    ///< rad/s
+  double consistency_max_age = 0.5;       ///< s
+  double consistency_min_confidence = 0.25;
+  int consistency_reject_limit = 3;       ///< scans
 
   /// @brief Empty string when usable, else the name of the first bad field and why.
   std::string validate() const;
@@ -101,7 +122,14 @@ public:
    */
   const RowEstimateResult& detect(const ScanView& scan, const Pose2D& laser_in_ref);
 
-  /// @brief Forgets the learned row width (back to expected_row_width).
+  /**
+   * @brief As detect(scan, laser_in_ref), with the scan's time for the temporal
+   * consistency check against the previous accepted estimate.
+   * @param stamp s, any monotonic clock; NaN: no temporal check for this scan.
+   */
+  const RowEstimateResult& detect(const ScanView& scan, const Pose2D& laser_in_ref, double stamp);
+
+  /// @brief Forgets the learned row width (back to expected_row_width) and the previous estimate.
   void reset();
 
   /// @return the learned row width (m), NaN when none is known.
@@ -113,12 +141,14 @@ public:
   const RowDetectorConfig& config() const { return config_; }
 
 private:
-  bool choosePair(int* left, int* right);
-  int chooseSingle() const;
+  bool choosePair(int* left, int* right, bool gated);
+  int chooseSingle(bool gated) const;
+  bool consistent(double lateral, double heading) const;
+  void accept(const RowEstimateResult& r, double stamp);
   void computeSupport();
   void finish(RowEstimateResult* r, const ScanView& scan, const Pose2D& laser_in_ref);
   double viewEnd(const Line& l, const ScanView& scan, const Pose2D& laser_in_ref) const;
-  double obstacleDistance(const RowEstimateResult& r);
+  double obstacleDistance(const RowEstimateResult& r, const ScanView& scan);
 
   RowDetectorConfig config_;
   LineFinder finder_;
@@ -134,6 +164,16 @@ private:
   bool width_measured_ = false;  // the width comes from seen pairs (gates new pairs)
   int rejected_pairs_ = 0;
   bool pair_rejected_ = false;  // the last choosePair() turned down a pair for its width
+  // Previous accepted estimate, the reference of the consistency check.
+  bool ref_valid_ = false;
+  double ref_lateral_ = 0.0;
+  double ref_heading_ = 0.0;
+  double ref_stamp_ = 0.0;
+  double ref_confidence_ = 0.0;
+  bool gate_active_ = false;  // this scan is checked against the reference
+  double gate_offset_ = 0.0;  // m, this scan's allowed change
+  double gate_angle_ = 0.0;   // rad
+  int inconsistent_ = 0;      // inconsistent scans in a row
 };
 
 }  // namespace orchard_perception
