@@ -114,6 +114,10 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/row_detector_no_tf.test DEPENDENCIES test_row_detector_nodelet)
   add_rostest(test/row_detector_node.test DEPENDENCIES test_row_detector_nodelet)
   add_rostest(test/test_mount_tf.test)
+
+  add_rostest_gtest(test_row_detector_bad_param test/row_detector_bad_param.test test/test_row_detector_bad_param.cpp)
+  target_compile_definitions(test_row_detector_bad_param PRIVATE ROW_DETECTOR_NODE="$<TARGET_FILE:row_detector_node>")
+  add_dependencies(test_row_detector_bad_param row_detector_node row_detector_nodelet)
 endif()
 
 # Scanner mounting calibration tool and the static mount tf publisher.

@@ -9,6 +9,9 @@
 int main(int argc, char** argv)
 {
   ros::init(argc, argv, "row_detector");
+  // The loader's start-up chatter would make a bad parameter's one fatal line two.
+  if (ros::console::set_logger_level(ROSCONSOLE_ROOT_LOGGER_NAME ".nodelet", ros::console::levels::Warn))
+    ros::console::notifyLoggerLevelsChanged();
   nodelet::Loader loader;
   const nodelet::M_string remappings(ros::names::getRemappings());
   const nodelet::V_string my_argv;
