@@ -8,10 +8,13 @@
 
   <node pkg="nodelet" type="nodelet" name="row_detector" output="screen"
         args="load orchard_perception/RowDetectorNodelet $(arg manager)">
+    <!-- the package's full defaults, then this tractor's values -->
+    <rosparam command="load" file="$(find orchard_perception)/config/row_detector.yaml"/>
     <rosparam command="load" file="$(arg config_dir)/detector.yaml"/>
   </node>
 
   <node pkg="orchard_control" type="ar_filter" name="ar_filter" output="screen">
+    <rosparam command="load" file="$(find orchard_control)/config/ar_filter.yaml"/>
     <rosparam command="load" file="$(arg config_dir)/ar_filter.yaml"/>
   </node>
 </launch>

@@ -36,6 +36,7 @@
   </include>
 
   <node pkg="orchard_control" type="row_controller" name="row_controller" output="screen">
+    <rosparam command="load" file="$(find orchard_control)/config/row_controller.yaml"/>
     <rosparam command="load" file="$(arg config_dir)/controller.yaml"/>
     <param name="speed" value="$(arg speed)"/>
     <param name="tractor_config" value="$(arg tractor_config)"/>
