@@ -117,11 +117,27 @@ void RowDetector::accept(const RowEstimateResult& r, double stamp)
     ref_valid_ = false;
     return;
   }
+  // A weak estimate (a lone row with few votes, a pair off the learned width)
+  // is reported but does not become the reference: it would let the next
+  // outlier through.
+  if (r.confidence < config_.consistency_min_confidence)
+    return;
   ref_valid_ = true;
   ref_lateral_ = r.lateral_error;
   ref_heading_ = r.heading_error;
   ref_stamp_ = stamp;
-  ref_confidence_ = r.confidence;
+}
+
+bool RowDetector::holdOutlier(RowEstimateResult* r)
+{
+  if (++inconsistent_ < config_.consistency_reject_limit)
+  {
+    r->failure.assign("row lines inconsistent with the previous estimate");
+    return true;
+  }
+  // Inconsistent for consistency_reject_limit scans in a row: a real change.
+  inconsistent_ = 0;
+  return false;
 }
 
 bool RowDetector::consistent(double lateral, double heading) const
@@ -426,12 +442,12 @@ const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D&
   computeSupport();
 
   // Temporal consistency: the allowed change grows with the reference's age;
-  // an old, unconfident or future reference (clock jump) is not used.
+  // an old or future reference (clock jump) is not used.
   gate_active_ = false;
   if (config_.consistency_reject_limit > 0 && ref_valid_ && std::isfinite(stamp))
   {
     const double dt = stamp - ref_stamp_;
-    if (dt >= 0.0 && dt <= config_.consistency_max_age && ref_confidence_ >= config_.consistency_min_confidence)
+    if (dt >= 0.0 && dt <= config_.consistency_max_age)
     {
       gate_active_ = true;
       gate_offset_ = config_.consistency_offset + config_.consistency_offset_rate * dt;
@@ -459,14 +475,10 @@ const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D&
       int r2 = -1;
       const bool any_pair = choosePair(&l2, &r2, false);
       const bool any = any_pair || chooseSingle(false) >= 0;
-      if (any && ++inconsistent_ < config_.consistency_reject_limit)
-      {
-        r.failure.assign("row lines inconsistent with the previous estimate");
+      if (any && holdOutlier(&r))
         return r;
-      }
       if (any)
       {
-        inconsistent_ = 0;
         gate_active_ = false;
         found_pair = any_pair;
         li = l2;
@@ -489,6 +501,12 @@ const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D&
       fr = cr;
       w = fl.offset - fr.offset;
     }
+    // The refinement may still carry a consistent candidate off to other
+    // returns (weeds or canopy beside a row): the refined centreline is checked too.
+    if (gate_active_ &&
+        !consistent(0.5 * (fl.offset + fr.offset), wrapLineAngle(fl.angle + 0.5 * wrapLineAngle(fr.angle - fl.angle))) &&
+        holdOutlier(&r))
+      return r;
     r.left_valid = r.right_valid = true;
     r.left_line = fl;
     r.right_line = fr;
@@ -533,6 +551,10 @@ const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D&
     return r;
   }
   const Line fl = refineLine(pts, (*candidates_)[static_cast<std::size_t>(si)], config_.refine, &scratch_);
+  if (gate_active_ &&
+      !consistent(fl.offset > 0.0 ? fl.offset - 0.5 * learned_width_ : fl.offset + 0.5 * learned_width_, fl.angle) &&
+      holdOutlier(&r))
+    return r;
   if (fl.offset > 0.0)
   {
     r.left_valid = true;

@@ -49,9 +49,9 @@ struct RowDetectorConfig
 
   /// Temporal consistency (used when detect() is given stamps): a centreline
   /// further than consistency_offset + consistency_offset_rate * dt (m) or
-  /// consistency_angle + consistency_angle_rate * dt (rad) from the previous
-  /// accepted estimate (dt s old, at most consistency_max_age, confidence at
-  /// least consistency_min_confidence) is inconsistent. Consistent candidate
+  /// consistency_angle + consistency_angle_rate * dt (rad) from the reference
+  /// (the last accepted estimate with confidence at least
+  /// consistency_min_confidence, dt s old, at most consistency_max_age) is inconsistent. Consistent candidate
   /// pairs/rows are preferred; when only inconsistent ones exist the scan is
   /// invalid, until consistency_reject_limit scans in a row were (then the new
   /// geometry is accepted). consistency_reject_limit 0 turns the check off.
@@ -145,6 +145,7 @@ private:
   int chooseSingle(bool gated) const;
   bool consistent(double lateral, double heading) const;
   void accept(const RowEstimateResult& r, double stamp);
+  bool holdOutlier(RowEstimateResult* r);
   void computeSupport();
   void finish(RowEstimateResult* r, const ScanView& scan, const Pose2D& laser_in_ref);
   double viewEnd(const Line& l, const ScanView& scan, const Pose2D& laser_in_ref) const;
@@ -169,7 +170,6 @@ private:
   double ref_lateral_ = 0.0;
   double ref_heading_ = 0.0;
   double ref_stamp_ = 0.0;
-  double ref_confidence_ = 0.0;
   bool gate_active_ = false;  // this scan is checked against the reference
   double gate_offset_ = 0.0;  // m, this scan's allowed change
   double gate_angle_ = 0.0;   // rad
