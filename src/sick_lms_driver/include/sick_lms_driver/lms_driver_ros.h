@@ -5,6 +5,7 @@
 #ifndef SICK_LMS_DRIVER_LMS_DRIVER_ROS_H
 #define SICK_LMS_DRIVER_LMS_DRIVER_ROS_H
 
+#include <atomic>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -68,7 +69,10 @@ private:
   diagnostic_updater::Updater updater_;
   std::unique_ptr<diagnostic_updater::DiagnosedPublisher<sensor_msgs::LaserScan>> scan_pub_;
   ros::Timer diag_timer_;
-  sensor_msgs::LaserScan msg_;
+  /// Fields common to every published scan (frame, range limits).
+  sensor_msgs::LaserScan scan_template_;
+  /// Scans dropped because the ROS clock could not stamp them (sim time before /clock).
+  std::atomic<uint64_t> unstamped_scans_{0};
   std::string hardware_id_;
   std::unique_ptr<LmsDriver> driver_;
 };

@@ -4,6 +4,7 @@
  */
 #include "sick_lms_driver/lms_driver_ros.h"
 
+#include <boost/make_shared.hpp>
 #include <cmath>
 #include <cstdio>
 #include <sstream>
@@ -97,9 +98,9 @@ LmsDriverRos::LmsDriverRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), p
       // A scan is stamped at its first byte; a 0.25 deg scan at 9600 Bd completes ~2 s later.
       diagnostic_updater::TimeStampStatusParam(-1.0, 2.5)));
 
-  msg_.header.frame_id = frame_id_;
-  msg_.range_min = config_.units == Units::kMm ? 0.001f : 0.01f;
-  msg_.range_max = static_cast<float>(LmsDriver::rangeMax(config_.units));
+  scan_template_.header.frame_id = frame_id_;
+  scan_template_.range_min = config_.units == Units::kMm ? 0.001f : 0.01f;
+  scan_template_.range_max = static_cast<float>(LmsDriver::rangeMax(config_.units));
 
   diag_timer_ = nh_.createTimer(ros::Duration(0.1), &LmsDriverRos::diagnosticsTimer, this);
 
@@ -152,17 +153,28 @@ void LmsDriverRos::scanCallback(const LmsScan& scan)
 {
   // Stamp = arrival of the telegram's first byte on this clock, minus the configured offset.
   const double age = std::chrono::duration<double>(SerialPort::Clock::now() - scan.first_byte_time).count();
-  ros::Time stamp = ros::Time::now() - ros::Duration(age + time_offset_);
-  msg_.header.stamp = stamp;
-  msg_.angle_min = static_cast<float>(scan.angle_min);
-  msg_.angle_increment = static_cast<float>(scan.angle_increment);
-  msg_.angle_max = static_cast<float>(scan.angle_min + scan.angle_increment * (scan.ranges.size() - 1));
-  msg_.scan_time = static_cast<float>(scan.scan_time);
-  msg_.time_increment = static_cast<float>(scan.time_increment);
-  msg_.range_max = static_cast<float>(scan.range_max);
-  msg_.ranges = scan.ranges;
-  msg_.intensities.clear();
-  scan_pub_->publish(msg_);
+  const double back = age + time_offset_;
+  const ros::Time now = ros::Time::now();
+  // On sim time the clock reads zero until /clock arrives: such a scan has no valid stamp.
+  if (now.toSec() <= back)
+  {
+    ++unstamped_scans_;
+    ROS_WARN_THROTTLE(5.0, "ROS time %.3f s cannot stamp a scan (waiting for /clock?); %lu scans dropped",
+                          now.toSec(), static_cast<unsigned long>(unstamped_scans_.load()));
+    return;
+  }
+  // A new message per scan: subscribers in the same nodelet manager receive this very object
+  // without serialisation, so it cannot be reused for the next scan.
+  auto msg = boost::make_shared<sensor_msgs::LaserScan>(scan_template_);
+  msg->header.stamp = now - ros::Duration(back);
+  msg->angle_min = static_cast<float>(scan.angle_min);
+  msg->angle_increment = static_cast<float>(scan.angle_increment);
+  msg->angle_max = static_cast<float>(scan.angle_min + scan.angle_increment * (scan.ranges.size() - 1));
+  msg->scan_time = static_cast<float>(scan.scan_time);
+  msg->time_increment = static_cast<float>(scan.time_increment);
+  msg->range_max = static_cast<float>(scan.range_max);
+  msg->ranges = scan.ranges;
+  scan_pub_->publish(msg);
 }
 
 void LmsDriverRos::diagnosticsTimer(const ros::TimerEvent&)
@@ -222,6 +234,7 @@ void LmsDriverRos::statusTask(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("Implausible values", s.status_valid && StatusByte::implausible(s.device_status));
   stat.add("Error level", s.status_valid ? static_cast<int>(StatusByte::errorLevel(s.device_status)) : -1);
   stat.add("Scans", s.scans);
+  stat.add("Scans dropped unstamped (no ROS clock)", unstamped_scans_.load());
   stat.add("CRC errors", s.crc_errors);
   stat.add("NAKs", s.naks);
   stat.add("Resyncs", s.resyncs);
