@@ -789,6 +789,54 @@ TEST_P(BothMethods, LoneSpuriousLineGivesNoJump)
   }
 }
 
+// A weak estimate (a lone row of a few trees, low confidence) between the
+// confident ones does not become the reference, so the outlier right after it
+// is still held back.
+TEST_P(BothMethods, WeakEstimateDoesNotOpenTheGate)
+{
+  const double dt = 1.0 / 75.0;
+  syn::ScanParams sp;
+  sp.noise = 0.025;
+  RowDetectorConfig c = configFor(GetParam());
+  RowDetector det(c);
+  std::mt19937 rng(53);
+  double weak_conf = -1.0;
+  for (int k = 0; k < 12; ++k)
+  {
+    const SequenceScan q{ 0.1, 2.0 * kDeg, k == 9 };
+    Scan s;
+    if (k == 8)
+    {
+      syn::LaneParams lp;
+      lp.lateral = q.lateral;
+      lp.heading = q.heading;
+      lp.right_row = false;
+      lp.along_start = 2.5;
+      lp.along_end = 6.5;
+      syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+    }
+    else
+    {
+      s = sequenceScan(q, &rng, sp);
+    }
+    const RowEstimateResult& r = det.detect(s.view, sp.laser, k * dt);
+    if (k == 8)
+    {
+      ASSERT_TRUE(r.valid) << r.failure;
+      weak_conf = r.confidence;
+    }
+    if (!r.valid)
+    {
+      EXPECT_EQ(k, 9) << r.failure;
+      continue;
+    }
+    EXPECT_NEAR(r.lateral_error, q.lateral, 0.1) << "scan " << k;
+    EXPECT_NEAR(r.heading_error, q.heading, 2.5 * kDeg) << "scan " << k;
+  }
+  // The scene really is a weak one.
+  EXPECT_LT(weak_conf, c.consistency_min_confidence);
+}
+
 // A real, lasting change of the lane geometry is followed within
 // consistency_reject_limit scans (invalid meanwhile), and at once after a gap
 // longer than consistency_max_age.
