@@ -49,5 +49,5 @@ float64 end_of_row_distance
 
 # m, >= 0. Distance ahead of the reference point to the nearest return inside
 # the lane corridor (between the rows, in front of the vehicle). +Inf when
-# the lane is clear.
+# the lane is clear; NaN when invalid (no corridor known: not "clear").
 float64 obstacle_distance

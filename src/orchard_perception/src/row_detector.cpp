@@ -399,7 +399,9 @@ const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D&
   r.row_width = RowEstimateResult::kNaN;
   r.confidence = 0.0;
   r.end_of_row_distance = RowEstimateResult::kNaN;
-  r.obstacle_distance = RowEstimateResult::kInf;
+  // Without the rows the corridor is unknown: NaN (not +Inf, "clear"), so a
+  // consumer keeps the obstacle it saw last instead of forgetting it.
+  r.obstacle_distance = RowEstimateResult::kNaN;
   r.left_line = r.right_line = r.centre_line = Line();
   r.failure.clear();
   static const std::vector<Line> kNone;

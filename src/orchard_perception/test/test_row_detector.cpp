@@ -456,6 +456,8 @@ TEST_P(BothMethods, BadScansGiveInvalidAndNeverThrow)
   EXPECT_FALSE(no.valid);
   EXPECT_TRUE(std::isnan(no.lateral_error) && std::isnan(no.heading_error));
   EXPECT_EQ(no.confidence, 0.0);
+  // No corridor without rows: the obstacle distance is unknown, never "clear" (+Inf).
+  EXPECT_TRUE(std::isnan(no.obstacle_distance));
 }
 
 TEST_P(BothMethods, LearnsWidthAndInfersCentrelineFromOneRow)

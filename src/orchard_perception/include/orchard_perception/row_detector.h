@@ -88,7 +88,7 @@ struct RowEstimateResult
   double row_width = kNaN;     ///< m, measured, or the learned value with one row
   double confidence = 0.0;     ///< 0..1
   double end_of_row_distance = kNaN;  ///< m along the lane; +Inf when the rows go on past the view
-  double obstacle_distance = kInf;    ///< m along the lane; +Inf when clear
+  double obstacle_distance = kNaN;    ///< m along the lane; +Inf when clear, NaN when invalid
   std::string failure;         ///< empty when valid, else why not
 
   Line left_line;    ///< the left row line (when left_valid)
