@@ -119,7 +119,7 @@ class RowControllerNode(object):
             cmd = self.last_cmd
             est = self.sup.estimate
             due = (cmd is not None and cmd.speed > 0.0 and est is not None
-                   and now - est.stamp > self.sup.p.max_age)
+                   and abs(now - est.stamp) > self.sup.p.max_age)
         if due:
             self.step(None)
 

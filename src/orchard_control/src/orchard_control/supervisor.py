@@ -311,7 +311,9 @@ class Supervisor(object):
             immediate = "e_stop"
         elif est is None:
             immediate = "no_estimate"
-        elif now - est.stamp > p.max_age:
+        elif abs(now - est.stamp) > p.max_age:
+            # a stamp further in the future than max_age is a clock fault
+            # (e.g. a wrong time_offset): its age cannot be trusted either
             immediate = "stale"
         elif est.valid:
             self.gap_travel = 0.0

@@ -239,6 +239,32 @@ def test_single_scan_outliers_do_not_stop():
         assert cmd.state == "running" and cmd.speed == pytest.approx(0.36), (i, cmd)
 
 
+def test_estimate_stamped_in_the_future_is_stale():
+    r = Rig(max_age=0.3)
+    r.drive(1.0)
+    cmd = r.step(feed=lambda: r.est(stamp=r.t + 5.0))
+    assert cmd.speed == 0.0 and cmd.reason == "stale"
+
+
+def test_obstacle_kept_while_the_rows_are_lost():
+    # An obstacle 6 m ahead hides the rows: the detector reports invalid
+    # estimates with an unknown (NaN) obstacle distance. The tractor must not
+    # forget the obstacle and drive blind into it for gap_distance.
+    r = Rig(max_decel=1.0, stop_margin=1.0, front_overhang=3.2, gap_distance=5.0)
+    r.drive(3.0)
+    odo0 = r.sup.odometer
+    for _ in range(4):
+        moved = r.sup.odometer - odo0
+        r.step(feed=lambda: r.est(obs=6.0 - moved))
+    cmd = None
+    for _ in range(100):
+        cmd = r.step(feed=lambda: r.est(valid=False, obs=float("nan")))
+        if cmd.speed == 0.0:
+            break
+    assert cmd.speed == 0.0 and cmd.reason == "obstacle"
+    assert 6.0 - (r.sup.odometer - odo0) - 3.2 >= 1.0 - 0.05   # margin kept
+
+
 def test_obstacle_seen_in_most_scans_stops():
     r = Rig()
     r.drive(3.0)
