@@ -95,6 +95,7 @@ TEST(BadParameter, Address)
 TEST(BadParameter, TimeOffsetNotANumber)
 {
   expectOneLineNaming("_time_offset:=soon", "time_offset");
+  expectOneLineNaming("_time_offset:=-2.5", "time_offset");
 }
 
 }  // namespace

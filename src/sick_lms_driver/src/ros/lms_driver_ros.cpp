@@ -124,6 +124,10 @@ void LmsDriverRos::readParameters(ros::NodeHandle& pnh)
   readInt(pnh, "baud", &config_.baud);
   readString(pnh, "frame_id", &frame_id_);
   readDouble(pnh, "time_offset", &time_offset_);
+  // A device latency is milliseconds; a second or more is a unit or sign mistake
+  // that would stamp every scan far from its acquisition time.
+  if (std::fabs(time_offset_) >= 1.0)
+    throw BadParameter("~time_offset: must be within (-1, 1) s, got " + std::to_string(time_offset_));
   readInt(pnh, "angle", &config_.angle);
   readDouble(pnh, "resolution", &config_.resolution);
   std::string units = "cm";
