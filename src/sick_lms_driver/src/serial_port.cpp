@@ -33,23 +33,6 @@ speed_t speedCode(int baud)
   }
 }
 
-int speedValue(speed_t code)
-{
-  switch (code)
-  {
-    case B9600:
-      return 9600;
-    case B19200:
-      return 19200;
-    case B38400:
-      return 38400;
-    case B500000:
-      return 500000;
-    default:
-      return 0;
-  }
-}
-
 int remainingMs(SerialPort::Clock::time_point deadline)
 {
   auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - SerialPort::Clock::now()).count();
@@ -65,6 +48,23 @@ SerialPort::Clock::time_point deadlineAfter(double timeout_s)
          std::chrono::duration_cast<SerialPort::Clock::duration>(std::chrono::duration<double>(timeout_s));
 }
 }  // namespace
+
+int baudOfSpeedCode(speed_t code)
+{
+  switch (code)
+  {
+    case B9600:
+      return 9600;
+    case B19200:
+      return 19200;
+    case B38400:
+      return 38400;
+    case B500000:
+      return 500000;
+    default:
+      return 0;
+  }
+}
 
 const char* toString(IoStatus status)
 {
@@ -184,7 +184,7 @@ int SerialPort::baud() const
   termios tio{};
   if (tcgetattr(fd_, &tio) != 0)
     return 0;
-  return speedValue(cfgetospeed(&tio));
+  return baudOfSpeedCode(cfgetospeed(&tio));
 }
 
 IoStatus SerialPort::read(uint8_t* buf, std::size_t max, double timeout_s, std::size_t* n)

@@ -51,23 +51,6 @@ struct Rule
   bool swallow = false;  // forward nothing, answer nothing
 };
 
-int baudOf(speed_t s)
-{
-  switch (s)
-  {
-    case B9600:
-      return 9600;
-    case B19200:
-      return 19200;
-    case B38400:
-      return 38400;
-    case B500000:
-      return 500000;
-    default:
-      return 0;
-  }
-}
-
 class Tap
 {
 public:
@@ -175,7 +158,7 @@ private:
     termios tio{};
     if (tcgetattr(master_, &tio) == 0)
     {
-      int b = baudOf(cfgetospeed(&tio));
+      int b = baudOfSpeedCode(cfgetospeed(&tio));
       if (b != 0 && b != device_.baud())
         device_.setBaud(b);
     }
