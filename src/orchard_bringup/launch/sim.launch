@@ -34,7 +34,6 @@
     <arg name="baud" value="$(arg baud)"/>
     <arg name="speed" value="$(arg speed)"/>
     <arg name="time_offset" value="$(arg time_offset)"/>
-    <arg name="wait_for_clock" value="$(arg use_sim_time)"/>
   </include>
 
   <node if="$(arg path)" pkg="orchard_bringup" type="path_recorder" name="path_recorder"/>

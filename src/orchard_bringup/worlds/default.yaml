@@ -16,7 +16,7 @@ rows:
     canopy_radius: 0.15
     position_jitter: 0.03
     missing: [[23.5, 26.5]]
-clutter: {density_per_m2: 0.05, radius: 0.02, clear_width: 2.6}  # weeds along the tree lines
+clutter: {density_per_m2: 0.05, radius: 0.02}  # weeds across the lane
 start_pose: [-6.0, 0.3, 4.0]   # 6 m of approach before the first trees
 goal_along_lane: 40.0
 specified_segment: [4.0, 14.0]   # no gaps in either row

@@ -12,7 +12,6 @@
   <arg name="tractor_config" default="$(arg config_dir)/tractor.yaml"/>
   <arg name="calibration" default="$(arg config_dir)/calibration.yaml"/>
   <arg name="manager" default="lms_manager"/>
-  <arg name="wait_for_clock" default="false" doc="load the driver only once /clock runs (sim time)"/>
 
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
 
@@ -22,13 +21,9 @@
     <param name="baud" value="$(arg baud)"/>
     <param name="time_offset" value="$(arg time_offset)"/>
   </group>
-  <node unless="$(arg wait_for_clock)" pkg="nodelet" type="nodelet" name="lms_driver" output="screen"
+  <!-- on sim time the driver drops (and counts) scans until /clock runs -->
+  <node pkg="nodelet" type="nodelet" name="lms_driver" output="screen"
         args="load sick_lms_driver/LmsDriverNodelet $(arg manager)"/>
-  <!-- on sim time the driver stamps scans with the simulator's clock: load it
-       once /clock runs -->
-  <node if="$(arg wait_for_clock)" pkg="nodelet" type="nodelet" name="lms_driver" output="screen"
-        args="load sick_lms_driver/LmsDriverNodelet $(arg manager)"
-        launch-prefix="bash -c 'rostopic echo -n 1 /clock &gt; /dev/null &amp;&amp; exec &quot;$0&quot; &quot;$@&quot;'"/>
 
   <include file="$(find orchard_bringup)/launch/include/rows.launch">
     <arg name="manager" value="$(arg manager)"/>
