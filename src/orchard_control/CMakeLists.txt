@@ -5,7 +5,8 @@ find_package(catkin REQUIRED)
 catkin_python_setup()
 catkin_package()
 
-catkin_install_python(PROGRAMS scripts/ar_filter scripts/row_controller bench/run_bench
+catkin_install_python(PROGRAMS scripts/ar_filter scripts/row_controller scripts/e_stop_source
+  bench/run_bench
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 install(DIRECTORY config launch
@@ -21,5 +22,8 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/controller_stale_sim_time.test)
   add_rostest(test/controller_gap.test)
   add_rostest(test/controller_e_stop.test)
+  add_rostest(test/controller_heartbeat.test)
+  add_rostest(test/controller_restart.test)
+  add_rostest(test/controller_clock_jump.test)
   add_rostest(test/controller_obstacle.test)
 endif()

@@ -20,6 +20,11 @@ CASES = [
     ("row_controller", ["_max_age:=abc"], "~max_age"),
     ("row_controller", ["_tractor_config:=/nonexistent/tractor.yaml"], "~tractor_config"),
     ("row_controller", ["_max_steering_angle_deg:=95.0"], "~max_steering_angle_deg"),
+    ("row_controller", ["_rate:=1.0"], "~rate"),
+    ("row_controller", ["_e_stop_timeout:=-1.0"], "~e_stop_timeout"),
+    ("row_controller", ["_future_tolerance:=0.5"], "~future_tolerance"),
+    ("row_controller", ["_latched:=gap"], "~latched"),
+    ("e_stop_source", ["_rate:=1.0"], "~rate"),
 ]
 
 

@@ -1,9 +1,11 @@
 #!/usr/bin/env python3
 """rostest client for row_controller: each stop measured on cmd_vel.
 
-Run with one scenario name as argument: stale, gap, e_stop, obstacle.
-With the private parameter ~clock_scale (> 0) the test publishes /clock itself
-at that many simulated seconds per wall second (run it with use_sim_time).
+Run with one scenario name as argument: stale, gap, e_stop, heartbeat,
+restart, obstacle, clock_jump. The rig is the operator's e-stop source too: it
+publishes the e_stop heartbeat at 20 Hz unless told otherwise. With the
+private parameter ~clock_scale (> 0) the test publishes /clock itself at that
+many simulated seconds per wall second (run it with use_sim_time).
 """
 
 import sys
@@ -11,6 +13,7 @@ import threading
 import time
 import unittest
 
+import rosnode
 import rospy
 import rostest
 from geometry_msgs.msg import Twist
@@ -28,20 +31,32 @@ class ControllerRig(object):
 
     def __init__(self):
         self.lock = threading.Lock()
-        self.cmds = []           # (receive time s, linear.x, angular.z)
+        self.cmds = []           # (receive time s, linear.x, angular.z, wall time s)
         self.publishing = True
         self.valid = True
         self.lateral = 0.1
         self.obstacle = INF
         self.last_stamp = None
+        self.beating = True      # publish the e-stop heartbeat
+        self.e_stop = False      # what the heartbeat says
         self.est_pub = rospy.Publisher("row_estimate_filtered", RowEstimate, queue_size=10)
-        self.estop_pub = rospy.Publisher("e_stop", Bool, queue_size=10, latch=True)
+        self.estop_pub = rospy.Publisher("e_stop", Bool, queue_size=10)
         rospy.Subscriber("cmd_vel", Twist, self.cmd_cb, queue_size=50)
-        self.timer = rospy.Timer(rospy.Duration(0.1), self.publish)
+        # reset=True: the clock_jump scenario steps /clock back
+        self.timer = rospy.Timer(rospy.Duration(0.1), self.publish, reset=True)
+        self.beat_timer = rospy.Timer(rospy.Duration(0.05), self.beat, reset=True)
 
     def cmd_cb(self, msg):
         with self.lock:
-            self.cmds.append((rospy.Time.now().to_sec(), msg.linear.x, msg.angular.z))
+            self.cmds.append((rospy.Time.now().to_sec(), msg.linear.x, msg.angular.z,
+                              time.monotonic()))
+
+    def beat(self, _event):
+        with self.lock:
+            if not self.beating:
+                return
+            state = self.e_stop
+        self.estop_pub.publish(Bool(state))
 
     def publish(self, _event):
         with self.lock:
@@ -104,7 +119,7 @@ class TestStale(unittest.TestCase):
         later = rig.cmds_between(c[0], c[0] + 1.0)
         rospy.sleep(1.0)
         later = rig.cmds_between(c[0], c[0] + 1.0)
-        self.assertTrue(later and all(v == 0.0 for _, v, _ in later))
+        self.assertTrue(later and all(v == 0.0 for _, v, _, _ in later))
 
 
 class TestGap(unittest.TestCase):
@@ -124,10 +139,15 @@ class TestGap(unittest.TestCase):
         print("MEASURED gap stop after %.3f s, expected %.3f s" % (elapsed, gap / speed))
         during = rig.cmds_between(t0 + 0.2, c[0] - 0.05)
         self.assertTrue(during)
-        self.assertTrue(all(v > 0.35 for _, v, _ in during), "kept driving in the gap")
+        self.assertTrue(all(v > 0.35 for _, v, _, _ in during), "kept driving in the gap")
         self.assertAlmostEqual(elapsed, gap / speed, delta=0.25)
         rospy.sleep(0.5)
-        self.assertTrue(all(v == 0.0 for _, v, _ in rig.cmds_between(c[0], c[0] + 0.5)))
+        self.assertTrue(all(v == 0.0 for _, v, _, _ in rig.cmds_between(c[0], c[0] + 0.5)))
+
+
+def resume_service():
+    rospy.wait_for_service("row_controller/resume", 5.0)
+    return rospy.ServiceProxy("row_controller/resume", Trigger)
 
 
 class TestEStop(unittest.TestCase):
@@ -135,21 +155,23 @@ class TestEStop(unittest.TestCase):
         rig = ControllerRig()
         rig.drive_up(self)
         t0 = rospy.Time.now().to_sec()
+        with rig.lock:
+            rig.e_stop = True
         rig.estop_pub.publish(Bool(True))
         c = rig.wait_for(lambda c: c[1] == 0.0, 1.0, since=t0)
         self.assertIsNotNone(c, "e_stop did not stop")
         print("MEASURED e_stop stop latency %.3f s" % (c[0] - t0))
         self.assertLessEqual(c[0] - t0, 0.15)
-        rospy.wait_for_service("row_controller/resume", 5.0)
-        resume = rospy.ServiceProxy("row_controller/resume", Trigger)
+        resume = resume_service()
         r = resume()
         self.assertFalse(r.success, "resume must be refused while e_stop is true")
         t1 = rospy.Time.now().to_sec()
-        rig.estop_pub.publish(Bool(False))
+        with rig.lock:
+            rig.e_stop = False
         rospy.sleep(1.5)
         after_release = rig.cmds_between(c[0], rospy.Time.now().to_sec())
         self.assertTrue(len(after_release) >= 10)
-        self.assertTrue(all(v == 0.0 for _, v, _ in after_release),
+        self.assertTrue(all(v == 0.0 for _, v, _, _ in after_release),
                         "moved after release without resume")
         self.assertGreater(rospy.Time.now().to_sec() - t1, 1.4)
         t2 = rospy.Time.now().to_sec()
@@ -157,6 +179,95 @@ class TestEStop(unittest.TestCase):
         self.assertTrue(r.success, r.message)
         c = rig.wait_for(lambda c: c[1] > 0.0, 1.0, since=t2)
         self.assertIsNotNone(c, "did not drive again after resume")
+
+
+class TestHeartbeat(unittest.TestCase):
+    def test_silent_e_stop_source_stops_and_latches(self):
+        timeout = rospy.get_param("~e_stop_timeout")
+        rig = ControllerRig()
+        rig.drive_up(self)
+        with rig.lock:
+            rig.beating = False          # the operator's machine crashed
+        t0 = rospy.Time.now().to_sec()
+        c = rig.wait_for(lambda c: c[1] == 0.0, timeout + 2.0, since=t0)
+        self.assertIsNotNone(c, "cmd_vel never went to zero with the e-stop source silent")
+        latency = c[0] - t0
+        print("MEASURED heartbeat silence -> zero cmd_vel %.3f s (e_stop_timeout %.2f s)"
+              % (latency, timeout))
+        self.assertLessEqual(latency, timeout + 0.05 + 0.02)
+        self.assertGreater(latency, timeout - 0.06)
+        resume = resume_service()
+        self.assertFalse(resume().success, "resume must be refused without a heartbeat")
+        with rig.lock:
+            rig.beating = True           # link back: stays latched
+        rospy.sleep(1.0)
+        back = rig.cmds_between(c[0], rospy.Time.now().to_sec())
+        self.assertTrue(back and all(v == 0.0 for _, v, _, _ in back),
+                        "drove off when the heartbeat came back")
+        t2 = rospy.Time.now().to_sec()
+        r = resume()
+        self.assertTrue(r.success, r.message)
+        self.assertIsNotNone(rig.wait_for(lambda c: c[1] > 0.0, 1.0, since=t2),
+                             "did not drive again after resume")
+
+
+class TestRestart(unittest.TestCase):
+    def test_restarted_controller_keeps_the_latch(self):
+        rig = ControllerRig()
+        rig.drive_up(self)
+        with rig.lock:
+            rig.e_stop = True
+        rig.estop_pub.publish(Bool(True))
+        self.assertIsNotNone(rig.wait_for(lambda c: c[1] == 0.0, 1.0))
+        with rig.lock:
+            rig.e_stop = False           # released, not resumed
+        rospy.sleep(0.5)
+        # the controller dies; roslaunch respawns it
+        self.assertTrue(rosnode.kill_nodes(["/row_controller"])[0])
+        t_kill = rospy.Time.now().to_sec()
+        deadline = time.monotonic() + 20.0
+        restarted = False
+        while time.monotonic() < deadline and not restarted:
+            time.sleep(0.2)
+            try:
+                restarted = rosnode.rosnode_ping("/row_controller", max_count=1)
+            except rosnode.ROSNodeIOException:
+                restarted = False
+        self.assertTrue(restarted, "row_controller was not respawned")
+        rospy.sleep(2.0)
+        after = rig.cmds_between(t_kill, rospy.Time.now().to_sec())
+        self.assertTrue(len(after) >= 10, "the restarted controller publishes nothing")
+        self.assertTrue(all(v == 0.0 for _, v, _, _ in after),
+                        "the restarted controller forgot the e-stop latch")
+        t2 = rospy.Time.now().to_sec()
+        r = resume_service()()
+        self.assertTrue(r.success, r.message)
+        self.assertIsNotNone(rig.wait_for(lambda c: c[1] > 0.0, 2.0, since=t2),
+                             "did not drive again after resume")
+
+
+class TestClockJump(unittest.TestCase):
+    def test_backward_clock_keeps_the_loop_alive(self):
+        rig = ControllerRig()
+        rig.drive_up(self)
+        wall_jump = time.monotonic()
+        CLOCK.jump(-5.0)                 # the simulator restarted / a bag looped
+        time.sleep(3.0)
+        with rig.lock:
+            after = [c for c in rig.cmds if c[3] >= wall_jump]
+        self.assertTrue(len(after) >= 20, "cmd_vel stopped after the clock jumped back (%d)"
+                        % len(after))
+        zero = [c for c in after if c[1] == 0.0]
+        self.assertTrue(zero, "no stop for the clock jump")
+        moving = [c for c in after if c[1] > 0.3 and c[3] > zero[0][3]]
+        self.assertTrue(moving, "did not drive on with fresh estimates after the jump")
+        again = [c for c in after if c[1] > 0.0 and c[3] > zero[0][3]]
+        gaps = [b[3] - a[3] for a, b in zip(after, after[1:])]
+        print("MEASURED clock jump: %d commands in 3 s, longest gap %.3f s, first zero %.3f s "
+              "after the jump, zero for %.3f s"
+              % (len(after), max(gaps), zero[0][3] - wall_jump, again[0][3] - zero[0][3]))
+        self.assertLess(zero[0][3] - wall_jump, 0.15)
+        self.assertLess(max(gaps), 0.5)
 
 
 class TestObstacle(unittest.TestCase):
@@ -179,38 +290,53 @@ class TestObstacle(unittest.TestCase):
         # stop would take one cycle), 0.05 m/s for the arrival-time jitter
         full = [cmd for cmd in rig.cmds_between(t0 - 1.0, c[0]) if cmd[1] > 0.35]
         self.assertTrue(full, "no full-speed command before the stop")
-        t_full, v_full, _ = full[-1]
+        t_full, v_full, _, _ = full[-1]
         print("MEASURED obstacle braking %.3f m/s in %.3f s" % (v_full, c[0] - t_full))
         self.assertLessEqual(v_full, 1.0 * (c[0] - t_full) + 0.05, "braked harder than max_decel")
         with rig.lock:
             rig.obstacle = INF
         rospy.sleep(1.0)
-        self.assertTrue(all(v == 0.0 for _, v, _ in rig.cmds_between(c[0], c[0] + 1.0)),
+        self.assertTrue(all(v == 0.0 for _, v, _, _ in rig.cmds_between(c[0], c[0] + 1.0)),
                         "restarted without resume")
 
 
-def start_clock(scale):
-    """Publish /clock from the wall clock, scale sim s per wall s, at 500 Hz wall."""
-    pub = rospy.Publisher("/clock", Clock, queue_size=10)
-    t0 = time.time()
+class SimClock(object):
+    """Publishes /clock from the wall clock, scale sim s per wall s, at 500 Hz
+    wall; jump() steps it by a number of simulated seconds."""
 
-    def run():
+    def __init__(self, scale):
+        self.scale = scale
+        self.offset = 1000.0
+        self.pub = rospy.Publisher("/clock", Clock, queue_size=10)
+        self.t0 = time.time()
+        th = threading.Thread(target=self.run)
+        th.daemon = True
+        th.start()
+
+    def jump(self, seconds):
+        self.offset += seconds
+
+    def run(self):
         while not rospy.is_shutdown():
-            pub.publish(Clock(clock=rospy.Time.from_sec(1000.0 + scale * (time.time() - t0))))
+            now = self.offset + self.scale * (time.time() - self.t0)
+            try:
+                self.pub.publish(Clock(clock=rospy.Time.from_sec(now)))
+            except rospy.ROSException:
+                return     # shutting down
             time.sleep(0.002)
 
-    th = threading.Thread(target=run)
-    th.daemon = True
-    th.start()
+
+CLOCK = None
 
 
-SCENARIOS = {"stale": TestStale, "gap": TestGap, "e_stop": TestEStop, "obstacle": TestObstacle}
+SCENARIOS = {"stale": TestStale, "gap": TestGap, "e_stop": TestEStop, "heartbeat": TestHeartbeat,
+             "restart": TestRestart, "obstacle": TestObstacle, "clock_jump": TestClockJump}
 
 if __name__ == "__main__":
     rospy.init_node("controller_stops_test")
     scale = rospy.get_param("~clock_scale", 0.0)
     if scale > 0.0:
-        start_clock(scale)
+        CLOCK = SimClock(scale)
         while rospy.Time.now().to_sec() < 1000.0 and not rospy.is_shutdown():
             time.sleep(0.01)
     names = [a for a in sys.argv[1:] if a in SCENARIOS]

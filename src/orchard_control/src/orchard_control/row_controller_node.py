@@ -8,13 +8,15 @@ import rospy
 import diagnostic_updater
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Twist
+from nav_msgs.msg import Odometry
 from orchard_perception.msg import RowEstimate
 from std_msgs.msg import Bool, Float64
 from std_srvs.srv import Trigger, TriggerResponse
 
 from orchard_control.params import ParamError, as_float, load_tractor_config
 from orchard_control.steering import SteeringParams
-from orchard_control.supervisor import ControllerParams, Estimate, Supervisor
+from orchard_control.supervisor import (LATCHING, ControllerParams, Estimate, Reason, State,
+                                        Supervisor)
 
 # Tractor defaults (orchard_bringup/config/tractor.yaml); overridden by
 # ~tractor_config, which is overridden by the individual parameters.
@@ -32,6 +34,7 @@ _LEVEL = {
 }
 _STOP_LEVEL = {
     "row_end": DiagnosticStatus.OK,
+    "lane_not_found": DiagnosticStatus.WARN,
     "obstacle": DiagnosticStatus.WARN,
     "e_stop": DiagnosticStatus.WARN,
     "gap": DiagnosticStatus.ERROR,
@@ -42,7 +45,6 @@ _STOP_LEVEL = {
 
 def _read_params():
     """All parameters, checked; raises ParamError naming the first bad one."""
-    rate = as_float("rate", rospy.get_param("~rate", 10.0), 0.0, 100.0, lo_open=True)
     tractor = dict(_TRACTOR_DEFAULTS)
     path = rospy.get_param("~tractor_config", "")
     if not isinstance(path, str):
@@ -73,18 +75,40 @@ def _read_params():
     sparams = SteeringParams(wheelbase=wheelbase, max_steering_angle=math.radians(max_angle),
                              max_steering_rate=math.radians(max_rate), lookahead_min=lmin,
                              lookahead_gain=lgain)
-    return rate, cparams, sparams
+    latched = rospy.get_param("~latched", "")
+    if latched not in ("",) + tuple(r.value for r in LATCHING):
+        raise ParamError("latched", "must be empty or one of %s, got %r"
+                         % ("|".join(r.value for r in LATCHING), latched))
+    return cparams, sparams, Reason(latched)
+
+
+def _guarded(fn):
+    """A timer callback that never dies: an exception is logged and a zero
+    command published, and the timer goes on."""
+    def run(self, event):
+        try:
+            fn(self, event)
+        except Exception as exc:   # noqa: BLE001 - the control loop must not stop
+            rospy.logerr_throttle(1.0, "row_controller: %s in %s: %s; zero command",
+                                  type(exc).__name__, fn.__name__, exc)
+            self.stop()
+    return run
 
 
 class RowControllerNode(object):
     """Moves messages, parameters and diagnostics; logic is in Supervisor."""
 
     def __init__(self):
-        self.rate, cparams, sparams = _read_params()
-        self.sup = Supervisor(cparams, sparams)
+        cparams, sparams, latched = _read_params()
+        self.rate = cparams.rate
+        self.sup = Supervisor(cparams, sparams, latched=latched)
+        if latched:
+            rospy.logwarn("row_controller: starting latched (%s) as left by the previous run; "
+                          "call ~resume to re-arm", latched)
         self.lock = threading.Lock()
         self.last_cmd = None
         self.received = 0
+        self.persisted_latch = latched
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.steer_pub = rospy.Publisher("steering_angle", Float64, queue_size=1)
         self.updater = diagnostic_updater.Updater()
@@ -93,9 +117,12 @@ class RowControllerNode(object):
         self.est_sub = rospy.Subscriber("row_estimate_filtered", RowEstimate, self.estimate_cb,
                                         queue_size=1)
         self.estop_sub = rospy.Subscriber("e_stop", Bool, self.e_stop_cb, queue_size=10)
+        self.odom_sub = rospy.Subscriber("odom", Odometry, self.odom_cb, queue_size=1)
         self.srv = rospy.Service("~resume", Trigger, self.resume_cb)
-        self.timer = rospy.Timer(rospy.Duration(1.0 / self.rate), self.step)
-        self.watchdog_timer = rospy.Timer(rospy.Duration(0.01), self.watchdog)
+        # reset=True: a backward jump of ROS time (a bag looped with --clock, a
+        # simulator restart) restarts the timers instead of killing them
+        self.timer = rospy.Timer(rospy.Duration(1.0 / self.rate), self.step, reset=True)
+        self.watchdog_timer = rospy.Timer(rospy.Duration(0.01), self.watchdog, reset=True)
         rospy.on_shutdown(self.stop)
 
     def estimate_cb(self, msg):
@@ -104,39 +131,47 @@ class RowControllerNode(object):
                        msg.obstacle_distance)
         with self.lock:
             self.received += 1
-            self.sup.set_estimate(est)
+            self.sup.set_estimate(est, rospy.get_time())
 
     def e_stop_cb(self, msg):
         with self.lock:
-            self.sup.set_e_stop(msg.data)
+            self.sup.set_e_stop(msg.data, rospy.get_time())
         if msg.data:
-            self.step(None)   # zero now, not at the next cycle
+            self._step()   # zero now, not at the next cycle
 
+    def odom_cb(self, msg):
+        with self.lock:
+            self.sup.set_odometry(msg.twist.twist.linear.x, rospy.get_time())
+
+    @_guarded
     def watchdog(self, _event):
-        """Between cycles: publish the stop as soon as the estimate turns stale."""
-        now = rospy.Time.now().to_sec()
+        """Between cycles: publish a stop as soon as one is due (stale
+        estimate, e-stop heartbeat silent)."""
         with self.lock:
             cmd = self.last_cmd
-            est = self.sup.estimate
-            due = (cmd is not None and cmd.speed > 0.0 and est is not None
-                   and abs(now - est.stamp) > self.sup.p.max_age)
+            due = cmd is not None and cmd.speed > 0.0 and self.sup.urgent(rospy.get_time())
         if due:
-            self.step(None)
+            self._step()
 
     def resume_cb(self, _req):
         with self.lock:
             ok, text = self.sup.resume()
+        self._persist_latch()
         rospy.loginfo("row_controller: resume: %s", text)
         return TriggerResponse(success=ok, message=text)
 
+    @_guarded
     def step(self, _event):
+        """One control cycle of the timer."""
+        self._step()
+
+    def _step(self):
         """One control cycle (timer, or an immediate stop); publishes the command."""
         with self.lock:
             # under the lock: cycles from the timer, the watchdog and e_stop
             # are computed and published in order
-            now = rospy.Time.now().to_sec()
             prev = self.last_cmd
-            cmd = self.sup.step(now)
+            cmd = self.sup.step(rospy.get_time())
             self.last_cmd = cmd
             twist = Twist()
             twist.linear.x = cmd.speed
@@ -144,11 +179,22 @@ class RowControllerNode(object):
             self.cmd_pub.publish(twist)
             self.steer_pub.publish(Float64(cmd.steering_angle))
         if prev is None or (prev.state, prev.reason) != (cmd.state, cmd.reason):
-            log = rospy.loginfo if cmd.state in ("running", "waiting") else rospy.logwarn
-            log("row_controller: %s%s", cmd.state, (" (%s)" % cmd.reason) if cmd.reason else "")
+            log = rospy.loginfo if cmd.state in (State.RUNNING, State.WAITING) else rospy.logwarn
+            log("row_controller: %s%s%s", cmd.state, (" (%s)" % cmd.reason) if cmd.reason else "",
+                (": " + cmd.detail) if cmd.detail else "")
+        self._persist_latch()
         self.updater.update()
 
+    def _persist_latch(self):
+        """Keep the latched stop on the parameter server, so that a restarted
+        controller starts latched."""
+        latched = self.sup.latched
+        if latched != self.persisted_latch:
+            rospy.set_param("~latched", latched.value)
+            self.persisted_latch = latched
+
     def stop(self):
+        """Publish a zero command (shutdown, or a failed cycle)."""
         try:
             self.cmd_pub.publish(Twist())
         except rospy.ROSException:
@@ -160,24 +206,33 @@ class RowControllerNode(object):
             cmd = self.last_cmd
             state = sup.state
             if state in _LEVEL:
-                stat.summary(_LEVEL[state], state)
+                stat.summary(_LEVEL[state], str(state))
             else:
                 stat.summary(_STOP_LEVEL.get(sup.reason, DiagnosticStatus.WARN),
-                             "%s: %s" % (state, sup.reason))
-            stat.add("state", state)
-            stat.add("reason", sup.reason)
-            stat.add("last stop reason", sup.last_stop_reason)
-            stat.add("latched", sup.latched)
+                             "%s: %s%s" % (state, sup.reason,
+                                           (" (%s)" % sup.detail) if sup.detail else ""))
+            now = rospy.get_time()
+            stat.add("state", str(state))
+            stat.add("reason", str(sup.reason))
+            stat.add("detail", sup.detail)
+            stat.add("last stop reason", str(sup.last_stop_reason))
+            stat.add("latched", str(sup.latched))
             stat.add("e_stop", str(sup.e_stop))
+            stat.add("e_stop heartbeat", sup._heartbeat(sup._mono_at(now)))
             stat.add("speed (m/s)", "%.3f" % sup.speed)
+            stat.add("modelled speed (m/s)", "%.3f" % sup.v_model)
+            stat.add("odometry", "fresh" if sup._odom_fresh(sup._mono_at(now)) else "none")
+            stat.add("odometer (m)", "%.2f" % sup.odometer)
             stat.add("steering angle (rad)", "%.4f" % (cmd.steering_angle if cmd else 0.0))
             est = sup.estimate
-            age = (rospy.Time.now().to_sec() - est.stamp) if est is not None else float("nan")
+            age = (now - est.stamp) if est is not None else float("nan")
             stat.add("estimate age (s)", "%.3f" % age)
             stat.add("estimates received", str(self.received))
             stat.add("gap travel (m)", "%.2f" % sup.gap_travel)
-            stat.add("obstacle clearance (m)", "%.2f" % sup.obstacle_clearance)
+            stat.add("obstacle clearance (m)", "unknown" if sup.obstacle_unknown
+                     else "%.2f" % sup.obstacle_clearance)
             stat.add("row end remaining (m)", "%.2f" % sup.row_end_remaining)
+            stat.add("clock steps back", str(sup.clock_steps))
         return stat
 
 
@@ -186,30 +241,30 @@ def main():
 
     Subscribed topics:
         ``row_estimate_filtered`` (orchard_perception/RowEstimate),
-        ``e_stop`` (std_msgs/Bool): true stops at once, latched.
-    Published topics (at ~rate; a stale-estimate or e-stop stop is also
-    published at once, between cycles):
+        ``e_stop`` (std_msgs/Bool): the e-stop heartbeat, published by the
+        operator's e-stop source at 10 Hz or more; true stops at once and
+        latches, silence for longer than ``~e_stop_timeout`` too.
+        ``odom`` (nav_msgs/Odometry, optional): measured speed
+        (twist.linear.x) for the odometer.
+    Published topics (at ~rate; a stale-estimate, heartbeat or e-stop stop
+    is also published at once, between cycles):
         ``cmd_vel`` (geometry_msgs/Twist): linear.x = v (m/s),
         angular.z = v tan(steer) / wheelbase (rad/s).
         ``steering_angle`` (std_msgs/Float64): front-wheel angle, rad, + left.
-        ``/diagnostics``: state, reason and the last stop reason.
+        ``/diagnostics``: state, reason, detail and the last stop reason.
     Services:
-        ``~resume`` (std_srvs/Trigger): re-arm after e_stop (once released),
-        obstacle or row-end stops.
-    Parameters (type, default, unit):
-        ``~rate`` (double, 10, Hz), ``~speed`` (double, 0.36, m/s),
-        ``~max_age`` (0.3, s), ``~gap_distance`` (3.0, m),
-        ``~gap_steer_decay`` (1.0, m), ``~max_accel`` (0.5, m/s^2),
-        ``~slowdown_decel`` (0.5, m/s^2), ``~stop_margin`` (1.0, m),
-        ``~row_end_offset`` (0.5, m), ``~row_end_blind_extra`` (2.5, m),
-        ``~distance_window`` (0.3, s),
-        ``~confidence_full`` (0.5),
-        ``~min_speed_ratio`` (0.5), ``~max_dt`` (0.5, s),
-        ``~lookahead_min`` (2.5, m), ``~lookahead_gain`` (1.0, s),
-        ``~tractor_config`` (string, "", path of tractor.yaml),
-        ``~wheelbase`` (2.10, m), ``~max_steering_angle_deg`` (35, deg),
-        ``~max_steering_rate_deg_s`` (30, deg/s), ``~max_decel`` (1.0, m/s^2),
-        ``~front_overhang`` (3.2, m).
+        ``~resume`` (std_srvs/Trigger): re-arm after a latching stop
+        (e_stop once released with the heartbeat back, obstacle, row end).
+    Parameters (type, default, unit): see the package README; every
+    ControllerParams field (``~rate`` 10 Hz, ``~speed`` 0.36 m/s,
+    ``~max_age`` 0.3 s, ``~future_tolerance`` 0.05 s, ``~e_stop_timeout``
+    0.5 s, ``~odom_timeout`` 0.2 s, ...), ``~lookahead_min`` (2.5 m),
+    ``~lookahead_gain`` (1.0 s), ``~tractor_config`` (string, "", path of
+    tractor.yaml) and the tractor values it supplies (``~wheelbase``,
+    ``~max_steering_angle_deg``, ``~max_steering_rate_deg_s``,
+    ``~max_decel``, ``~front_overhang``). ``~latched`` (string, ""): the
+    latched stop, written by the node itself so that a restarted controller
+    starts latched.
     Required tf: none.  Provided tf: none.
     """
     rospy.init_node("row_controller")

@@ -115,9 +115,17 @@ class RateLimiter(object):
         self.value = float(initial)
 
     def step(self, target, dt):
-        """Move towards target by at most max_rate * dt; returns the new value."""
-        target = min(max(float(target), -self.max_value), self.max_value)
-        dmax = self.max_rate * max(float(dt), 0.0)
+        """Move towards target (rad) by at most max_rate * dt (s); returns the new value.
+
+        A NaN or infinite target holds the current value, a NaN or negative
+        dt moves nothing: the output is always finite.
+        """
+        target = float(target)
+        if not math.isfinite(target):
+            target = self.value
+        target = min(max(target, -self.max_value), self.max_value)
+        dt = float(dt)
+        dmax = self.max_rate * dt if math.isfinite(dt) and dt > 0.0 else 0.0
         delta = min(max(target - self.value, -dmax), dmax)
         self.value += delta
         return self.value

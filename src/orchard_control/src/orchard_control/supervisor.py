@@ -1,57 +1,112 @@
 """Row-following supervisor: the stop logic and speed profile (no ROS).
 
 Driven by :meth:`Supervisor.step` once per control cycle with the current
-time (float seconds, any clock: wall or simulated) and by the latest
-:class:`Estimate`, e-stop state and resume requests.  It returns a
+time ``now`` (float seconds of the ROS clock: wall or simulated) and by the
+latest :class:`Estimate`, the e-stop heartbeat, measured odometry and resume
+requests, each given with the ``now`` of its arrival. It returns a
 :class:`Command` (speed, steering angle, angular rate, state, reason).
 
-Stops (see the package README for the table):
+Stops (the package README has the full table and the state diagram):
 
-=============  ==========================================  ===========  =========
-reason         condition                                   speed        clears
-=============  ==========================================  ===========  =========
-no_estimate    no estimate received yet                    0 at once    first fresh valid estimate
-stale          now - estimate stamp > max_age              0 at once    a fresh estimate
-gap            invalid estimates for > gap_distance        0 at once    a fresh valid estimate
-               travelled (course held until then)
-e_stop         e_stop true                                 0 at once    e_stop false, then resume()
-obstacle       obstacle clearance <= v^2 / (2 max_decel)   max_decel    resume()
-               + v distance_window / 2
-row_end        row end + row_end_offset reached            max_decel    resume()
-=============  ==========================================  ===========  =========
+==============  ==========================================  ==========  ===========================
+reason          condition                                   speed       clears
+==============  ==========================================  ==========  ===========================
+e_stop          e_stop true, or its heartbeat silent for    0 at once   heartbeat back and false,
+                longer than e_stop_timeout (latches)                    then resume()
+no_estimate     no estimate received yet                    0 at once   a fresh valid estimate
+stale           estimate older than max_age, or stamped     0 at once   a fresh estimate
+                more than future_tolerance in the future,
+                or the clock stepped back
+lane_not_found  invalid estimates at standstill             0 at once   a fresh valid estimate
+gap             invalid estimates for > gap_distance        0 at once   a fresh valid estimate
+                travelled (course held until then)
+obstacle        obstacle clearance <= v^2 / (2 max_decel)   max_decel   resume() once clear
+                + v distance_window / 2; also a corridor
+                the scanner cannot see (unknown distance)
+row_end         row end + row_end_offset reached            max_decel   resume()
+==============  ==========================================  ==========  ===========================
 
-Obstacle and row-end distances are medians over the estimates of the last
-``distance_window`` seconds (:class:`DistanceWindow`), advanced by the
-commanded travel since each estimate.
+Travel (the odometer) is the larger of the measured odometry, when fresh,
+and a model of the tractor's speed that follows the command within
+max_accel and brakes at max_decel (so the coasting after an immediate stop is
+counted). Each estimate's distances are marked with the odometer at the
+estimate's stamp. Obstacle and row-end distances are medians over the
+estimates of the last ``distance_window`` seconds (:class:`DistanceWindow`)
+on the supervisor's own monotonic clock, which a step of the ROS clock does
+not disturb.
 """
 
+import bisect
+import collections
+import enum
 import math
 
 from orchard_control.steering import (PurePursuit, RateLimiter, SteeringParams,
                                       speed_for_confidence, twist_from_steering)
 
-__all__ = ["Estimate", "Command", "ControllerParams", "DistanceWindow", "Supervisor",
-           "STATES", "REASONS"]
+__all__ = ["State", "Reason", "Estimate", "Command", "ControllerParams", "DistanceWindow",
+           "Supervisor", "STATES", "REASONS", "LATCHING", "UNKNOWN"]
 
-STATES = ("waiting", "running", "gap", "stopping", "stopped")
-REASONS = ("", "no_estimate", "stale", "gap", "e_stop", "obstacle", "row_end")
-_LATCHING = ("e_stop", "obstacle", "row_end")
+
+class State(str, enum.Enum):
+    """What the tractor is doing (compares equal to its string value)."""
+
+    WAITING = "waiting"      #: not started: no estimate, no lane or no e-stop heartbeat yet
+    RUNNING = "running"      #: following the lane on valid estimates
+    GAP = "gap"              #: holding the course on invalid estimates, within gap_distance
+    STOPPING = "stopping"    #: braking within max_decel for a latched stop
+    STOPPED = "stopped"      #: zero speed for a stop reason
+
+    def __str__(self):
+        return self.value
+
+
+class Reason(str, enum.Enum):
+    """Why the speed is limited to zero (compares equal to its string value)."""
+
+    NONE = ""
+    NO_ESTIMATE = "no_estimate"
+    LANE_NOT_FOUND = "lane_not_found"
+    STALE = "stale"
+    GAP = "gap"
+    E_STOP = "e_stop"
+    OBSTACLE = "obstacle"
+    ROW_END = "row_end"
+
+    def __str__(self):
+        return self.value
+
+
+STATES = tuple(s.value for s in State)
+REASONS = tuple(r.value for r in Reason)
+#: Stops that hold until resume().
+LATCHING = (Reason.E_STOP, Reason.OBSTACLE, Reason.ROW_END)
+#: Stored in a DistanceWindow for "there may be something at any distance":
+#: a valid estimate whose corridor the scanner could not see.
+UNKNOWN = float("-inf")
 # Below this remaining distance (m) the row-end target counts as reached.
 _ARRIVED = 0.005
+# Faster measured speeds (m/s) are not a tractor's: ignored.
+_MAX_ODOM_SPEED = 100.0
+# Longest cycle (s) the odometer integrates; longer ones are clock faults.
+_MAX_ODOMETER_DT = 3600.0
+# Odometer history kept for marking estimates at their stamps (cycles).
+_HISTORY = 256
 
 
 class Estimate(object):
     """One (filtered) row estimate, plain data (SI units, radians).
 
-    :param stamp: s, acquisition time of the scan.
+    :param stamp: s, acquisition time of the scan (ROS clock).
     :param valid: the lane was found; lateral/heading are usable.
     :param lateral_error: m, centreline offset at base_link (+ left).
     :param heading_error: rad, row direction relative to the vehicle (+ left).
-    :param confidence: 0..1.
+    :param confidence: 0..1 (NaN counts as 0).
     :param end_of_row_distance: m ahead of base_link along the lane to the
         last tree, +Inf: rows go on, NaN: unknown.
-    :param obstacle_distance: m ahead of base_link to the nearest return in
-        the lane corridor, +Inf: clear.
+    :param obstacle_distance: m ahead of base_link to the nearest obstacle in
+        the lane corridor, +Inf: clear, NaN: unknown (with ``valid``: the
+        corridor could not be seen, e.g. unreadable beams).
     """
 
     __slots__ = ("stamp", "valid", "lateral_error", "heading_error", "confidence",
@@ -61,29 +116,32 @@ class Estimate(object):
                  confidence=0.0, end_of_row_distance=float("inf"),
                  obstacle_distance=float("inf")):
         self.stamp = float(stamp)
-        self.valid = bool(valid) and math.isfinite(lateral_error) and math.isfinite(heading_error)
+        self.valid = (bool(valid) and math.isfinite(lateral_error)
+                      and math.isfinite(heading_error) and math.isfinite(self.stamp))
         self.lateral_error = float(lateral_error)
         self.heading_error = float(heading_error)
-        self.confidence = float(confidence)
+        c = float(confidence)
+        self.confidence = min(max(c, 0.0), 1.0) if math.isfinite(c) else 0.0
         self.end_of_row_distance = float(end_of_row_distance)
         self.obstacle_distance = float(obstacle_distance)
 
 
 class Command(object):
-    """Output of one control cycle."""
+    """Output of one control cycle; speed and angles are always finite."""
 
-    __slots__ = ("speed", "steering_angle", "angular_z", "state", "reason")
+    __slots__ = ("speed", "steering_angle", "angular_z", "state", "reason", "detail")
 
-    def __init__(self, speed, steering_angle, angular_z, state, reason):
+    def __init__(self, speed, steering_angle, angular_z, state, reason, detail=""):
         self.speed = speed                    #: m/s, Twist linear.x
         self.steering_angle = steering_angle  #: rad, front-wheel angle, + left
         self.angular_z = angular_z            #: rad/s, Twist angular.z
-        self.state = state                    #: one of STATES
-        self.reason = reason                  #: why speed is limited to 0 now ("" if not)
+        self.state = state                    #: a State
+        self.reason = reason                  #: a Reason: why speed is limited to 0 now
+        self.detail = detail                  #: one line on the reason, for diagnostics
 
     def __repr__(self):
         return "Command(v=%.3f, steer=%.4f, wz=%.4f, %s, %r)" % (
-            self.speed, self.steering_angle, self.angular_z, self.state, self.reason)
+            self.speed, self.steering_angle, self.angular_z, self.state, str(self.reason))
 
 
 class ControllerParams(object):
@@ -91,12 +149,20 @@ class ControllerParams(object):
 
     _SPEC = (
         # name, default, check, description
+        ("rate", 10.0, lambda v: 5.0 <= v <= 100.0,
+         "Hz, control cycle (5..100: the braking and stop timing assume at least 5 Hz)"),
         ("speed", 0.36, lambda v: 0.0 <= v <= 5.0, "m/s, speed set-point"),
         ("max_age", 0.3, lambda v: v > 0.0, "s, oldest usable estimate"),
+        ("future_tolerance", 0.05, lambda v: 0.0 <= v <= 1.0,
+         "s, an estimate stamped further than this ahead of now is stale (a clock fault)"),
+        ("e_stop_timeout", 0.5, lambda v: 0.0 <= v <= 10.0,
+         "s, e-stop heartbeat silence that latches an e-stop (0: no heartbeat required)"),
+        ("odom_timeout", 0.2, lambda v: v > 0.0, "s, older measured odometry is not used"),
         ("gap_distance", 3.0, lambda v: v >= 0.0, "m, blind travel allowed in a gap"),
         ("gap_steer_decay", 1.0, lambda v: v >= 0.0,
          "m, e-folding distance of the held steering angle in a gap (0: hold)"),
-        ("max_decel", 1.0, lambda v: v > 0.0, "m/s^2, braking limit"),
+        ("max_decel", 1.0, lambda v: v > 0.0,
+         "m/s^2, braking limit; also the tractor's braking assumed by the odometer"),
         ("max_accel", 0.5, lambda v: v > 0.0, "m/s^2, acceleration limit"),
         ("slowdown_decel", 0.5, lambda v: v > 0.0,
          "m/s^2, deceleration of the approach profile to an obstacle or row end"),
@@ -110,7 +176,8 @@ class ControllerParams(object):
          "s, obstacle and row-end distances are medians over this window"),
         ("confidence_full", 0.5, lambda v: 0.0 < v <= 1.0, "confidence for full speed"),
         ("min_speed_ratio", 0.5, lambda v: 0.0 <= v <= 1.0, "speed fraction at confidence 0"),
-        ("max_dt", 0.5, lambda v: v > 0.0, "s, longest cycle integrated"),
+        ("max_dt", 0.5, lambda v: v > 0.0,
+         "s, longest cycle over which the speed is ramped (the odometer counts any cycle)"),
     )
 
     def __init__(self, **kwargs):
@@ -128,55 +195,70 @@ class ControllerParams(object):
         if self.slowdown_decel > self.max_decel:
             raise ValueError("slowdown_decel (%g) must not exceed max_decel (%g)"
                              % (self.slowdown_decel, self.max_decel))
+        if self.future_tolerance >= self.max_age:
+            raise ValueError("future_tolerance (%g) must be below max_age (%g)"
+                             % (self.future_tolerance, self.max_age))
+        if self.max_dt < 2.0 / self.rate:
+            raise ValueError("max_dt (%g) must be at least two cycles at rate %g Hz"
+                             % (self.max_dt, self.rate))
 
     @classmethod
     def names(cls):
+        """Names of all parameters, in declaration order."""
         return [s[0] for s in cls._SPEC]
+
+    @classmethod
+    def describe(cls, name):
+        """One-line description (with unit) of a parameter."""
+        return {s[0]: s[3] for s in cls._SPEC}[name]
 
 
 class DistanceWindow(object):
     """Median of a distance over the estimates of a short time window.
 
     A distance ahead (m) reported by one estimate is advanced by the travel
-    since that estimate (odometer, m); the median over the estimates whose
-    stamps lie within ``window`` s of the newest one rejects single-scan
-    outliers (a mis-fitted row line that puts a trunk into the corridor)
-    while a real object, seen in most scans, passes with a delay of about
-    half the window.  +Inf (nothing there) takes part in the median; NaN
-    (unknown) is not stored.
+    since that estimate (odometer, m); the median over the entries added
+    within ``window`` s of the newest one rejects single-scan outliers (a
+    mis-fitted row line that puts a trunk into the corridor) while a real
+    object, seen in most scans, passes with a delay of about half the window.
+    +Inf (nothing there) and :data:`UNKNOWN` (-Inf, could be anywhere) take
+    part in the median; NaN is not stored. Entries only leave the window when
+    newer ones push them out: without new entries (the rows hidden) the last
+    distances are kept and counted down by the odometer.
+
+    Times are those of the caller's monotonic clock (the supervisor's).
     """
 
     def __init__(self, window, capacity=256):
         self.window = float(window)
-        self._items = []          # (stamp s, odometer m, distance m), oldest first
+        self._items = collections.deque()  # (t s, odometer m, distance m), oldest first
         self._capacity = capacity
         self._scratch = []
 
     def clear(self):
-        del self._items[:]
+        """Forget every entry."""
+        self._items.clear()
 
-    def add(self, stamp, odometer, distance):
+    def add(self, t, odometer, distance):
+        """Store a distance (m) reported at monotonic time t (s) and odometer mark (m)."""
         if math.isnan(distance):
             return
         items = self._items
-        items.append((stamp, odometer, distance))
-        cut = stamp - self.window
-        drop = 0
-        while drop < len(items) - 1 and (items[drop][0] < cut or len(items) - drop > self._capacity):
-            drop += 1
-        if drop:
-            del items[:drop]
+        items.append((t, odometer, distance))
+        cut = t - self.window
+        while len(items) > 1 and (items[0][0] < cut or len(items) > self._capacity):
+            items.popleft()
 
     def __len__(self):
         return len(self._items)
 
     @property
-    def newest_stamp(self):
-        """Stamp (s) of the newest stored distance, -Inf if none."""
+    def newest(self):
+        """Monotonic time (s) of the newest entry, -Inf if none."""
         return self._items[-1][0] if self._items else float("-inf")
 
     def median(self, odometer):
-        """Median distance (m) now, +Inf if nothing stored."""
+        """Median distance (m) now, +Inf if nothing stored, -Inf if unknown wins."""
         items = self._items
         if not items:
             return float("inf")
@@ -190,31 +272,65 @@ class DistanceWindow(object):
         if n % 2:
             return vals[mid]
         lo, hi = vals[mid - 1], vals[mid]
-        return hi if math.isinf(hi) else 0.5 * (lo + hi)
+        # a tie between a distance and "clear" needs a majority to stop
+        return hi if math.isinf(hi) and hi > 0 else 0.5 * (lo + hi) if math.isfinite(lo) else lo
+
+
+def _ramp(v0, target, up, down, dt):
+    """Speed v0 (m/s) moving towards target at up / down (m/s^2) for dt (s).
+
+    :returns: (distance m, speed at the end m/s).
+    """
+    if dt <= 0.0:
+        return 0.0, v0
+    rate = up if target >= v0 else down
+    t_reach = abs(target - v0) / rate
+    if t_reach >= dt:
+        v1 = v0 + math.copysign(rate * dt, target - v0)
+        return 0.5 * (v0 + v1) * dt, v1
+    return 0.5 * (v0 + target) * t_reach + target * (dt - t_reach), target
 
 
 class Supervisor(object):
     """Stop logic, speed profile and steering for the row controller."""
 
-    def __init__(self, params=None, steering=None):
+    def __init__(self, params=None, steering=None, latched=Reason.NONE):
         """
         :param params: ControllerParams.
         :param steering: SteeringParams (gains, wheelbase, actuator limits).
+        :param latched: a latching Reason to start with (restored after a
+            restart of the node), or Reason.NONE.
         """
         self.p = params if params is not None else ControllerParams()
         self.sp = steering if steering is not None else SteeringParams()
         self.law = PurePursuit(self.sp)
         self.steer = RateLimiter(self.sp.max_steering_rate, self.sp.max_steering_angle)
+        latched = Reason(latched)
+        if latched not in LATCHING and latched != Reason.NONE:
+            raise ValueError("latched must be one of %s, got %r"
+                             % ("|".join(r.value for r in LATCHING), latched.value))
         self.estimate = None
         self.e_stop = False
-        self.latched = ""        # a latching stop reason, cleared by resume()
-        self.last_stop_reason = ""
+        self.latched = latched   # a latching stop reason, cleared by resume()
+        self.latch_detail = "restored after restart" if latched else ""
+        self.last_stop_reason = latched
         self.speed = 0.0         # m/s, last commanded
-        self.odometer = 0.0      # m, integral of the commanded speed
+        self.v_model = 0.0       # m/s, the tractor's speed as the odometer models it
+        self.odometer = 0.0      # m, travel (larger of model and measured odometry)
+        self.mono = 0.0          # s, own monotonic clock: sum of the non-negative cycle times
         self.gap_travel = 0.0    # m travelled on invalid estimates
-        self.state = "waiting"
-        self.reason = "no_estimate"
+        self.clock_steps = 0     # backward steps of the clock seen
+        self.state = State.WAITING
+        self.reason = Reason.NO_ESTIMATE
+        self.detail = ""
+        self.obstacle_unknown = False
         self._last_now = None
+        self._hist_t = collections.deque(maxlen=_HISTORY)  # ROS time of each step
+        self._hist_odo = collections.deque(maxlen=_HISTORY)
+        self._odom_v = 0.0       # m/s, measured
+        self._odom_mono = None   # own-clock time of the measurement
+        self._heard_mono = None  # own-clock time of the last e-stop heartbeat
+        self._moving = False     # driving since a fresh valid estimate: a gap may be crossed
         self._obstacles = DistanceWindow(self.p.distance_window)
         self._row_ends = DistanceWindow(self.p.distance_window)
         self._hold_steer = 0.0   # steering angle at the last valid estimate
@@ -223,39 +339,134 @@ class Supervisor(object):
         self.obstacle_clearance = float("inf")
         self.row_end_remaining = float("inf")
 
-    # --- inputs ------------------------------------------------------------
-    def set_estimate(self, est):
-        """Store the newest estimate (an :class:`Estimate`)."""
-        self.estimate = est
-        self._obstacles.add(est.stamp, self.odometer, est.obstacle_distance)
-        if est.valid and self.latched != "row_end":
-            self._row_ends.add(est.stamp, self.odometer, est.end_of_row_distance)
+    # --- clocks --------------------------------------------------------------
+    def _mono_at(self, now):
+        """Own-clock time of an input arriving at ROS time now (s)."""
+        if self._last_now is None or not math.isfinite(now):
+            return self.mono
+        return self.mono + max(now - self._last_now, 0.0)
 
-    def set_e_stop(self, active):
-        """E-stop input; true latches a stop until released and resumed."""
+    def _travel_since_step(self, dt):
+        """Travel (m) over dt s after the last step, as the odometer counts it."""
+        d, _ = _ramp(self.v_model, self.speed, self.p.max_accel, self.p.max_decel, dt)
+        if self._odom_fresh(self.mono + max(dt, 0.0)):
+            d = max(d, self._odom_v * max(dt, 0.0))
+        return d
+
+    def _odom_fresh(self, mono):
+        return self._odom_mono is not None and mono - self._odom_mono <= self.p.odom_timeout
+
+    def odometer_at(self, stamp):
+        """Odometer (m) at ROS time stamp, from the step history.
+
+        After the last step it is extrapolated with the same model the next
+        step integrates; before the history it is the oldest mark (more
+        travel since: the safe side).
+        """
+        ts = self._hist_t
+        if not ts:
+            return self.odometer
+        if stamp >= ts[-1]:
+            return self.odometer + self._travel_since_step(min(stamp - ts[-1], self.p.max_dt))
+        i = bisect.bisect_right(ts, stamp)
+        if i == 0:
+            return self._hist_odo[0]
+        t0, t1 = ts[i - 1], ts[i]
+        o0, o1 = self._hist_odo[i - 1], self._hist_odo[i]
+        return o0 + (o1 - o0) * (stamp - t0) / (t1 - t0) if t1 > t0 else o1
+
+    # --- inputs ------------------------------------------------------------
+    def set_estimate(self, est, now):
+        """Store the newest estimate (an :class:`Estimate`) received at ROS time now (s).
+
+        Distances of a valid estimate enter the median windows, marked with
+        the odometer at the estimate's stamp; an invalid estimate knows no
+        corridor and adds nothing (what was seen is kept).
+        """
+        self.estimate = est
+        if not est.valid:
+            return
+        t = self._mono_at(now)
+        mark = self.odometer_at(est.stamp)
+        d = est.obstacle_distance
+        self._obstacles.add(t, mark, UNKNOWN if math.isnan(d) else d)
+        if self.latched != Reason.ROW_END:
+            self._row_ends.add(t, mark, est.end_of_row_distance)
+
+    def set_e_stop(self, active, now):
+        """E-stop heartbeat received at ROS time now (s); true latches a stop."""
         self.e_stop = bool(active)
+        self._heard_mono = self._mono_at(now)
         if self.e_stop:
-            self._latch("e_stop")
+            self._latch(Reason.E_STOP, "e_stop pressed")
+
+    def set_odometry(self, speed, now):
+        """Measured speed (m/s, any sign) of the tractor received at ROS time now (s)."""
+        v = abs(float(speed))
+        if v <= _MAX_ODOM_SPEED:     # also rejects NaN
+            self._odom_v = v
+            self._odom_mono = self._mono_at(now)
 
     def resume(self):
-        """Re-arm after a latching stop.
+        """Re-arm after a latching stop: clears the latched reason only.
 
-        :returns: (success, message).  Refused while e_stop is active.
+        Remembered obstacles stay until valid estimates show the way clear;
+        the row end just stopped at is forgotten. From standstill the tractor
+        still needs a fresh valid estimate to move.
+
+        :returns: (success, message).
         """
         if self.e_stop:
             return False, "e_stop is still active"
+        if self._heartbeat() != "ok":
+            return False, "no e-stop heartbeat"
+        if not self.latched:
+            return False, "nothing to resume"
         was = self.latched
-        self.latched = ""
-        self._row_end = None
-        self._row_ends.clear()
-        self._obstacles.clear()
-        return True, ("resumed after %s" % was) if was else "nothing to resume"
+        self.latched = Reason.NONE
+        self.latch_detail = ""
+        if was == Reason.ROW_END:
+            self._row_end = None
+            self._row_ends.clear()
+        return True, "resumed after %s" % was
 
-    def _latch(self, reason):
+    def _latch(self, reason, detail):
         # an e-stop latch is only replaced by resume()
-        if self.latched != "e_stop" or reason == "e_stop":
+        if self.latched != Reason.E_STOP or reason == Reason.E_STOP:
+            if self.latched != reason:
+                self.latch_detail = detail
             self.latched = reason
             self.last_stop_reason = reason
+
+    def _heartbeat(self, mono=None):
+        """'ok', 'never' (not heard yet) or 'silent' (heard, then silent too long)."""
+        if self.p.e_stop_timeout <= 0.0:
+            return "ok"
+        if self._heard_mono is None:
+            return "never"
+        age = (self.mono if mono is None else mono) - self._heard_mono
+        return "silent" if age > self.p.e_stop_timeout else "ok"
+
+    def _staleness(self, now, est):
+        """Why est cannot be used at ROS time now, or '' when it is fresh."""
+        age = now - est.stamp
+        if age > self.p.max_age:
+            return "estimate %.3f s old (max_age %.3f s)" % (age, self.p.max_age)
+        if -age > self.p.future_tolerance:
+            return ("estimate stamped %.3f s in the future (tolerance %.3f s): clock fault"
+                    % (-age, self.p.future_tolerance))
+        return ""
+
+    def urgent(self, now):
+        """True when a step at ROS time now (s) would stop at once (e-stop,
+        heartbeat silence, no or stale estimate, unusable clock)."""
+        if not math.isfinite(now):
+            return True
+        if self.e_stop or self.latched == Reason.E_STOP:
+            return True
+        if self._heartbeat(self._mono_at(now)) != "ok":
+            return True
+        return self.estimate is None or bool(self._staleness(now, self.estimate))
 
     def _update_row_end(self):
         """Row-end stop point from the median of recent valid estimates.
@@ -263,10 +474,9 @@ class Supervisor(object):
         +Inf (rows go on) clears it; with no recent valid estimate (a gap)
         the last point is kept and counted down by odometry.
         """
-        if self.latched == "row_end" or not len(self._row_ends):
+        if self.latched == Reason.ROW_END or not len(self._row_ends):
             return
-        newest = self._row_ends.newest_stamp
-        if self.estimate is not None and self.estimate.stamp - newest > self.p.distance_window:
+        if self.mono - self._row_ends.newest > self.p.distance_window:
             return
         d = self._row_ends.median(self.odometer)
         if math.isinf(d):
@@ -295,56 +505,108 @@ class Supervisor(object):
 
     # --- cycle -------------------------------------------------------------
     def step(self, now):
-        """Run one control cycle at time now (s); returns a :class:`Command`."""
+        """Run one control cycle at ROS time now (s); returns a :class:`Command`."""
         p = self.p
-        dt = 0.0 if self._last_now is None else min(max(now - self._last_now, 0.0), p.max_dt)
+        now = float(now)
+        if not math.isfinite(now):
+            return self._output(0.0, Reason.STALE, State.STOPPED,
+                                "clock reads %r" % now, immediate=True)
+        dt = 0.0
+        stepped_back = 0.0
+        if self._last_now is not None:
+            dt = now - self._last_now
+            if dt < 0.0:
+                stepped_back = -dt
+                # the clock stepped back: marks by stamp restart from here, and
+                # the cycle is taken to have lasted its nominal time
+                self.clock_steps += 1
+                self._hist_t.clear()
+                self._hist_odo.clear()
+                dt = 1.0 / p.rate
+            # a forward jump of hours is a clock fault: count it, but finitely
+            dt = min(dt, _MAX_ODOMETER_DT)
+        travel = self._travel_since_step(dt)
+        _, self.v_model = _ramp(self.v_model, self.speed, p.max_accel, p.max_decel, dt)
         self._last_now = now
-        travel = self.speed * dt
+        self.mono += dt
         self.odometer += travel
+        self._hist_t.append(now)
+        self._hist_odo.append(self.odometer)
+        if self._odom_fresh(self.mono):
+            self.v_model = max(self.v_model, self._odom_v)
+        dt_ramp = min(dt, p.max_dt)
+
         est = self.estimate
         steer_target = self.steer.value
         v_target = 0.0
-        immediate = ""           # reason for an immediate zero
+        immediate = Reason.NONE   # reason for an immediate zero
+        detail = ""
+        waiting = False
+        heartbeat = self._heartbeat()
         if self.e_stop:
-            self._latch("e_stop")
-        if self.latched == "e_stop":
-            immediate = "e_stop"
+            self._latch(Reason.E_STOP, "e_stop pressed")
+        elif heartbeat == "silent":
+            self._latch(Reason.E_STOP, "e-stop heartbeat silent for more than %.2f s"
+                        % p.e_stop_timeout)
+        if self.latched == Reason.E_STOP:
+            immediate, detail = Reason.E_STOP, self.latch_detail
+        elif stepped_back:
+            # what was stamped before the step cannot be placed in time:
+            # stop, and go on with estimates stamped after it
+            immediate = Reason.STALE
+            detail = "clock stepped back %.3f s" % stepped_back
+        elif heartbeat == "never":
+            immediate, detail, waiting = Reason.E_STOP, "no e-stop heartbeat yet", True
         elif est is None:
-            immediate = "no_estimate"
-        elif abs(now - est.stamp) > p.max_age:
-            # a stamp further in the future than max_age is a clock fault
-            # (e.g. a wrong time_offset): its age cannot be trusted either
-            immediate = "stale"
-        elif est.valid:
-            self.gap_travel = 0.0
-            v_set = speed_for_confidence(p.speed, est.confidence, p.confidence_full,
-                                         p.min_speed_ratio)
-            steer_target = self.law.steering_angle(est.lateral_error, est.heading_error, v_set)
-            self._hold_steer = steer_target
-            self._hold_speed = v_set
-            v_target = v_set
+            immediate, detail, waiting = Reason.NO_ESTIMATE, "no estimate received", True
         else:
-            self.gap_travel += travel
-            if self.gap_travel >= self._gap_allowance():
-                immediate = "gap"
+            detail = self._staleness(now, est)
+            if detail:
+                immediate = Reason.STALE
+            elif est.valid:
+                self.gap_travel = 0.0
+                v_set = speed_for_confidence(p.speed, est.confidence, p.confidence_full,
+                                             p.min_speed_ratio)
+                steer_target = self.law.steering_angle(est.lateral_error, est.heading_error,
+                                                       v_set)
+                self._hold_steer = steer_target
+                self._hold_speed = v_set
+                v_target = v_set
+                self._moving = True
+            elif self._moving:
+                self.gap_travel += travel
+                if self.gap_travel >= self._gap_allowance():
+                    immediate = Reason.GAP
+                    detail = "invalid estimates for %.2f m" % self.gap_travel
+                else:
+                    decay = (math.exp(-self.gap_travel / p.gap_steer_decay)
+                             if p.gap_steer_decay > 0 else 1.0)
+                    steer_target = self._hold_steer * decay
+                    v_target = self._hold_speed
+            elif self.reason == Reason.GAP:
+                immediate, detail = Reason.GAP, self.detail
             else:
-                decay = (math.exp(-self.gap_travel / p.gap_steer_decay)
-                         if p.gap_steer_decay > 0 else 1.0)
-                steer_target = self._hold_steer * decay
-                v_target = self._hold_speed
+                immediate, waiting = Reason.LANE_NOT_FOUND, True
+                detail = "invalid estimates at standstill: waiting for a valid one"
 
-        # Distance-based limits from the recent estimates (valid or not).
+        # Distance-based limits from what the recent valid estimates saw.
         self.obstacle_clearance = float("inf")
         self.row_end_remaining = float("inf")
+        self.obstacle_unknown = False
+        v_now = max(self.speed, self.v_model)
         if est is not None and not immediate:
             d_obs = self._obstacles.median(self.odometer)
-            if math.isfinite(d_obs):
+            if d_obs == UNKNOWN:
+                self.obstacle_unknown = True
+                self.obstacle_clearance = UNKNOWN
+                self._latch(Reason.OBSTACLE, "corridor unknown (unreadable beams)")
+            elif math.isfinite(d_obs):
                 c = d_obs - p.front_overhang - p.stop_margin
                 self.obstacle_clearance = c
                 # the median lags by about half the window: add that travel
-                lag = self.speed * 0.5 * p.distance_window
-                if c <= self.speed * self.speed / (2.0 * p.max_decel) + lag:
-                    self._latch("obstacle")
+                lag = v_now * 0.5 * p.distance_window
+                if c <= v_now * v_now / (2.0 * p.max_decel) + lag:
+                    self._latch(Reason.OBSTACLE, "clearance %.2f m" % c)
                 else:
                     v_target = min(v_target, math.sqrt(2.0 * p.slowdown_decel * (c - lag)))
             self._update_row_end()
@@ -352,30 +614,45 @@ class Supervisor(object):
                 rem = self._row_end[0] - (self.odometer - self._row_end[1])
                 self.row_end_remaining = rem
                 if rem <= _ARRIVED:
-                    self._latch("row_end")
+                    self._latch(Reason.ROW_END, "row end reached")
                 else:
                     v_target = min(v_target, math.sqrt(2.0 * p.slowdown_decel * rem))
 
         if immediate:
             self.speed = 0.0
-            if immediate not in ("no_estimate",):
+            state = State.WAITING if waiting else State.STOPPED
+            if not waiting:
                 self.last_stop_reason = immediate
-            self.state = "waiting" if immediate == "no_estimate" else "stopped"
-            self.reason = immediate
-        elif self.latched:
+            return self._output(0.0, immediate, state, detail, immediate=True)
+        if self.latched:
             # obstacle / row end: brake within max_decel
-            self.speed = max(self.speed - p.max_decel * dt, 0.0)
-            self.state = "stopping" if self.speed > 0.0 else "stopped"
-            self.reason = self.latched
+            speed = max(self.speed - p.max_decel * dt_ramp, 0.0)
+            state = State.STOPPING if speed > 0.0 else State.STOPPED
+            return self._output(speed, self.latched, state, self.latch_detail,
+                                steer_target=steer_target, dt=dt)
+        if v_target > self.speed:
+            speed = min(v_target, self.speed + p.max_accel * dt_ramp)
         else:
-            if v_target > self.speed:
-                self.speed = min(v_target, self.speed + p.max_accel * dt)
-            else:
-                self.speed = max(v_target, self.speed - p.max_decel * dt)
-            self.state = "running" if est.valid else "gap"
-            self.reason = ""
-        if self.speed == 0.0 and self.state in ("stopped", "waiting", "stopping"):
+            speed = max(v_target, self.speed - p.max_decel * dt_ramp)
+        state = State.RUNNING if est.valid else State.GAP
+        return self._output(speed, Reason.NONE, state, "", steer_target=steer_target, dt=dt)
+
+    def _output(self, speed, reason, state, detail, steer_target=None, dt=0.0,
+                immediate=False):
+        """Set the commanded speed, slew the steering, build the Command."""
+        if not math.isfinite(speed) or speed < 0.0:
+            speed = 0.0
+        self.speed = speed
+        if speed == 0.0:
+            self._moving = False
+        self.state = state
+        self.reason = reason
+        self.detail = detail
+        if immediate or steer_target is None or (speed == 0.0 and state != State.RUNNING):
             steer_target = self.steer.value   # do not steer at standstill
         delta = self.steer.step(steer_target, dt)
-        v, wz = twist_from_steering(self.speed, delta, self.sp.wheelbase)
-        return Command(v, delta, wz, self.state, self.reason)
+        v, wz = twist_from_steering(speed, delta, self.sp.wheelbase)
+        if not (math.isfinite(v) and math.isfinite(wz) and math.isfinite(delta)):
+            self.speed = 0.0
+            v, wz, delta = 0.0, 0.0, 0.0 if not math.isfinite(delta) else delta
+        return Command(v, delta, wz, state, reason, detail)

@@ -47,7 +47,8 @@ def run(mode=None, speed=0.36, duration=120.0, lat_noise=0.05, head_noise=math.r
             if filters is not None:
                 me = filters[0].update(me)
                 mp = filters[1].update(mp)
-            sup.set_estimate(Estimate(t, True, me, mp, 0.9))
+            sup.set_e_stop(False, t)
+            sup.set_estimate(Estimate(t, True, me, mp, 0.9), t)
             cmd = sup.step(t)
             cmd_delta, v = cmd.steering_angle, cmd.speed
         # actuator: first-order lag with slew and angle limits

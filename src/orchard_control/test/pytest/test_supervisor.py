@@ -11,20 +11,29 @@ DT = 0.1
 
 
 class Rig(object):
-    """Supervisor + fake clock; estimates stamped at the current time."""
+    """Supervisor + fake clock.
 
-    def __init__(self, **kw):
-        self.sup = Supervisor(ControllerParams(**kw), SteeringParams())
+    An estimate fed before a cycle describes the tractor where it was at the
+    previous cycle (its distances are computed from the odometer then), so
+    it is stamped with that cycle's time and received now. The e-stop
+    heartbeat (released) arrives before every cycle while ``beat`` is true.
+    """
+
+    def __init__(self, latched="", **kw):
+        self.sup = Supervisor(ControllerParams(**kw), SteeringParams(), latched=latched)
         self.t = 100.0
+        self.beat = True
 
     def est(self, valid=True, lat=0.0, head=0.0, conf=0.9, eor=float("inf"),
             obs=float("inf"), stamp=None):
-        self.sup.set_estimate(Estimate(self.t if stamp is None else stamp, valid, lat, head,
-                                       conf, eor, obs))
+        self.sup.set_estimate(Estimate(self.t - DT if stamp is None else stamp, valid, lat,
+                                       head, conf, eor, obs), self.t)
 
     def step(self, n=1, feed=None):
         cmd = None
         for _ in range(n):
+            if self.beat:
+                self.sup.set_e_stop(False, self.t)
             if feed is not None:
                 feed()
             cmd = self.sup.step(self.t)
@@ -108,13 +117,14 @@ def test_gap_distance_zero_stops_at_once():
 def test_e_stop_latches_until_released_and_resumed():
     r = Rig()
     r.drive(3.0)
-    r.sup.set_e_stop(True)
+    r.sup.set_e_stop(True, r.t)
+    r.beat = False
     cmd = r.step(feed=r.est)
     assert cmd.speed == 0.0 and cmd.reason == "e_stop"
     ok, msg = r.sup.resume()
     assert not ok and "e_stop" in msg
     assert r.drive(1.0).speed == 0.0
-    r.sup.set_e_stop(False)
+    r.beat = True
     assert r.drive(1.0).speed == 0.0        # released, not re-armed
     ok, _ = r.sup.resume()
     assert ok
@@ -301,7 +311,8 @@ def test_steering_rate_limited_and_no_steering_at_standstill():
     cmd = r.step(feed=lambda: r.est(lat=1.0))
     assert cmd.steering_angle - before == pytest.approx(math.radians(3.0))
     assert cmd.angular_z == pytest.approx(cmd.speed * math.tan(cmd.steering_angle) / 2.10)
-    r.sup.set_e_stop(True)
+    r.sup.set_e_stop(True, r.t)
+    r.beat = False
     held = r.step(feed=lambda: r.est(lat=-1.0)).steering_angle
     assert held == pytest.approx(cmd.steering_angle)
 
