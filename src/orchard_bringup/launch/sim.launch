@@ -13,6 +13,8 @@
   <arg name="link" default="/tmp/orchard_lms_$(anon link)" doc="path of the emulator's pty link"/>
   <arg name="time_offset" default="0.0" doc="s, latency subtracted from the scan stamps"/>
   <arg name="path" default="true" doc="record the driven path on driven_path"/>
+  <arg name="e_stop_source" default="true"
+       doc="run the e-stop heartbeat here (false: a test or the operator provides it)"/>
 
   <param name="use_sim_time" value="$(arg use_sim_time)"/>
 
@@ -35,6 +37,10 @@
     <arg name="speed" value="$(arg speed)"/>
     <arg name="time_offset" value="$(arg time_offset)"/>
   </include>
+
+  <!-- the operator's e-stop heartbeat (the controller stops when it is silent);
+       rosservice call /e_stop_source/engage true engages the e-stop -->
+  <node if="$(arg e_stop_source)" pkg="orchard_control" type="e_stop_source" name="e_stop_source"/>
 
   <node if="$(arg path)" pkg="orchard_bringup" type="path_recorder" name="path_recorder"/>
 

@@ -2,7 +2,12 @@
 <!-- The tractor: SICK LMS 2xx on a serial port, row detector, AR filter and
      steering controller, mounting tfs from config/tractor.yaml and
      config/calibration.yaml, diagnostics on /diagnostics_agg.
-     roslaunch orchard_bringup tractor.launch port:=/dev/ttyUSB0 baud:=500000 -->
+     roslaunch orchard_bringup tractor.launch port:=/dev/ttyUSB0 baud:=500000
+     The controller does not move without the e-stop heartbeat on e_stop
+     (std_msgs/Bool, >= 10 Hz; silence for more than 0.5 s stops and latches):
+     run `rosrun orchard_control e_stop_source` where the operator is, or
+     bridge a radio e-stop to that topic. The hardwired e-stop of the tractor
+     stays outside the stack. -->
 <launch>
   <arg name="port" default="/dev/ttyUSB0" doc="serial device of the LMS"/>
   <arg name="baud" default="500000" doc="serial rate: 9600 | 19200 | 38400 | 500000"/>
@@ -13,6 +18,8 @@
   <arg name="tractor_config" default="$(find orchard_bringup)/config/tractor.yaml"
        doc="tractor geometry, steering and antenna mount"/>
   <arg name="rviz" default="false" doc="open rviz on this machine"/>
+  <arg name="e_stop_source" default="false"
+       doc="run the e-stop heartbeat on this machine (a bench: a lost link to the operator then goes unnoticed)"/>
 
   <include file="$(find orchard_bringup)/launch/include/stack.launch">
     <arg name="port" value="$(arg port)"/>
@@ -22,6 +29,8 @@
     <arg name="calibration" value="$(arg calibration)"/>
     <arg name="tractor_config" value="$(arg tractor_config)"/>
   </include>
+
+  <node if="$(arg e_stop_source)" pkg="orchard_control" type="e_stop_source" name="e_stop_source"/>
 
   <include if="$(arg rviz)" file="$(find orchard_bringup)/launch/rviz.launch"/>
 </launch>
