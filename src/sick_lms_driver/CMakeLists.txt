@@ -77,7 +77,7 @@ install(PROGRAMS bench/run_bench fuzz/run.sh DESTINATION ${CATKIN_PACKAGE_BIN_DE
 
 # ---- driver: serial port, state machine, ROS wrapper, nodelet, node (driver section) ----
 # ROS-free: serial port + LmsDriver state machine on top of the protocol core.
-add_library(${PROJECT_NAME}_core src/lms_driver.cpp src/serial_port.cpp)
+add_library(${PROJECT_NAME}_core src/lms_driver.cpp src/serial_port.cpp src/stamp_clock.cpp)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
 target_compile_features(${PROJECT_NAME}_core PUBLIC cxx_std_17)
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
@@ -105,6 +105,8 @@ install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_serial_port test/test_serial_port.cpp)
   target_link_libraries(test_serial_port ${PROJECT_NAME}_core util)
+  catkin_add_gtest(test_stamp_clock test/test_stamp_clock.cpp)
+  target_link_libraries(test_stamp_clock ${PROJECT_NAME}_core)
 
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
