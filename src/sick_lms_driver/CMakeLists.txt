@@ -115,6 +115,13 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_driver_bad_param PRIVATE LMS_DRIVER_NODE="$<TARGET_FILE:lms_driver_node>")
   add_dependencies(test_driver_bad_param lms_driver_node ${PROJECT_NAME}_nodelet)
 
+  # Node against lms2xx_emulator on simulated time; the client publishes /clock.
+  find_package(rosgraph_msgs REQUIRED)
+  add_rostest_gtest(test_driver_sim_clock test/driver_38400_sim_clock.test test/test_driver_sim_clock.cpp)
+  target_include_directories(test_driver_sim_clock SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${rosgraph_msgs_INCLUDE_DIRS})
+  target_link_libraries(test_driver_sim_clock ${catkin_LIBRARIES})
+  add_dependencies(test_driver_sim_clock lms_driver_node ${PROJECT_NAME}_nodelet lms2xx_emulator)
+
   # LmsDriver (no ROS) against the emulator core.
   catkin_add_gtest(test_driver_emulator test/test_driver_emulator.cpp TIMEOUT 120)
   target_link_libraries(test_driver_emulator ${PROJECT_NAME}_core sick_lms_emulator)

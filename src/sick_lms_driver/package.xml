@@ -20,6 +20,7 @@
   <depend>std_msgs</depend>
   <depend>diagnostic_updater</depend>
 
+  <test_depend>rosgraph_msgs</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>gtest</test_depend>

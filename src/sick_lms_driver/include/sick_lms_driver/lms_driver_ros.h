@@ -6,6 +6,7 @@
 #define SICK_LMS_DRIVER_LMS_DRIVER_ROS_H
 
 #include <atomic>
+#include <limits>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -16,6 +17,7 @@
 #include <sensor_msgs/LaserScan.h>
 
 #include "sick_lms_driver/lms_driver.h"
+#include "sick_lms_driver/stamp_clock.h"
 
 namespace sick_lms_driver
 {
@@ -31,10 +33,17 @@ public:
  * (sensor_msgs/LaserScan) and /diagnostics. Holds no protocol logic.
  *
  * Parameters (private): ~port (string, /dev/ttyUSB0), ~baud (int, 38400 Bd),
- * ~frame_id (string, laser), ~time_offset (double, 0.0 s, subtracted from the
- * first-byte arrival time), ~angle (int, 180 deg), ~resolution (double, 1.0 deg),
- * ~units (string, cm), ~address (int, 0), ~diagnostic_tolerance (double, 0.25:
- * the accepted fraction below the expected rate).
+ * ~frame_id (string, laser), ~time_offset (double, 0.0 s of ROS time, subtracted
+ * from the first-byte arrival time), ~angle (int, 180 deg), ~resolution (double,
+ * 1.0 deg), ~units (string, cm), ~address (int, 0), ~diagnostic_tolerance (double,
+ * 0.25: the accepted fraction below the expected rate).
+ *
+ * Stamping: header.stamp = ros::Time::now() - (rate * age + ~time_offset), where age
+ * is the first byte's age on the steady clock at the callback and rate is the ROS
+ * clock's seconds per steady second (StampClock): exactly 1 on wall time, measured over
+ * at least 0.5 s on sim time. Never later than now; a scan that cannot be stamped (no
+ * /clock yet, or on sim time before the rate is measured after a start or a clock jump)
+ * is dropped and counted.
  */
 class LmsDriverRos
 {
@@ -71,8 +80,14 @@ private:
   ros::Timer diag_timer_;
   /// Fields common to every published scan (frame, range limits).
   sensor_msgs::LaserScan scan_template_;
-  /// Scans dropped because the ROS clock could not stamp them (sim time before /clock).
+  /// Converts first-byte ages to ROS time; used by the driver thread only.
+  StampClock stamp_clock_;
+  /// Scans dropped because the ROS clock could not stamp them (sim time before /clock,
+  /// or its rate not yet measured).
   std::atomic<uint64_t> unstamped_scans_{0};
+  /// The ROS clock's rate used for the newest scan [ROS s per steady s]; NaN while unknown.
+  std::atomic<double> clock_rate_{std::numeric_limits<double>::quiet_NaN()};
+  std::atomic<uint64_t> clock_jumps_{0};
   std::string hardware_id_;
   std::unique_ptr<LmsDriver> driver_;
 };

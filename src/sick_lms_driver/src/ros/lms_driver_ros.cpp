@@ -79,7 +79,8 @@ std::string hex(uint8_t b)
 }
 }  // namespace
 
-LmsDriverRos::LmsDriverRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), updater_(nh, pnh)
+LmsDriverRos::LmsDriverRos(ros::NodeHandle nh, ros::NodeHandle pnh)
+  : nh_(nh), pnh_(pnh), updater_(nh, pnh), stamp_clock_(ros::Time::isSimTime())
 {
   readParameters(pnh_);
 
@@ -155,16 +156,26 @@ void LmsDriverRos::readParameters(ros::NodeHandle& pnh)
 
 void LmsDriverRos::scanCallback(const LmsScan& scan)
 {
-  // Stamp = arrival of the telegram's first byte on this clock, minus the configured offset.
-  const double age = std::chrono::duration<double>(SerialPort::Clock::now() - scan.first_byte_time).count();
-  const double back = age + time_offset_;
+  // One clock per comparison: the first byte's age on the steady clock is converted to
+  // ROS seconds (on sim time at the ROS clock's measured rate) before it meets ROS time.
+  const SerialPort::Clock::time_point steady_now = SerialPort::Clock::now();
   const ros::Time now = ros::Time::now();
-  // On sim time the clock reads zero until /clock arrives: such a scan has no valid stamp.
-  if (now.toSec() <= back)
+  const double steady_age = std::chrono::duration<double>(steady_now - scan.first_byte_time).count();
+  const double steady_s = std::chrono::duration<double>(steady_now.time_since_epoch()).count();
+  double back = 0.0;
+  const StampClock::Result result = stamp_clock_.stamp(steady_s, now.toSec(), steady_age, time_offset_, &back);
+  double rate = 0.0;
+  clock_rate_ = stamp_clock_.rate(&rate) ? rate : std::numeric_limits<double>::quiet_NaN();
+  clock_jumps_ = stamp_clock_.jumps();
+  if (result != StampClock::Result::kStamped)
   {
     ++unstamped_scans_;
-    ROS_WARN_THROTTLE(5.0, "ROS time %.3f s cannot stamp a scan (waiting for /clock?); %lu scans dropped",
-                          now.toSec(), static_cast<unsigned long>(unstamped_scans_.load()));
+    if (result == StampClock::Result::kNoClock)
+      ROS_WARN_THROTTLE(5.0, "ROS time %.3f s cannot stamp a scan (waiting for /clock?); %lu scans dropped",
+                        now.toSec(), static_cast<unsigned long>(unstamped_scans_.load()));
+    else
+      ROS_WARN_THROTTLE(5.0, "measuring the rate of /clock (%.1f s after it starts or jumps); %lu scans dropped",
+                        StampClock::kMinBaseline, static_cast<unsigned long>(unstamped_scans_.load()));
     return;
   }
   // A new message per scan: subscribers in the same nodelet manager receive this very object
@@ -239,6 +250,9 @@ void LmsDriverRos::statusTask(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("Error level", s.status_valid ? static_cast<int>(StatusByte::errorLevel(s.device_status)) : -1);
   stat.add("Scans", s.scans);
   stat.add("Scans dropped unstamped (no ROS clock)", unstamped_scans_.load());
+  const double rate = clock_rate_.load();
+  stat.add("Clock rate (ROS s per s)", std::isnan(rate) ? std::string("unknown") : std::to_string(rate));
+  stat.add("Clock jumps", clock_jumps_.load());
   stat.add("CRC errors", s.crc_errors);
   stat.add("NAKs", s.naks);
   stat.add("Resyncs", s.resyncs);
