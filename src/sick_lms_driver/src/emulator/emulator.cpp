@@ -338,6 +338,11 @@ struct Lms2xxEmulator::Impl
         }
         buf[k++] = b;
       }
+      // The device switches rate as the last byte of an A0h answer leaves:
+      // publish the new rate before that byte can reach the host, so that a
+      // host that has read the answer never sees the old rate.
+      if (seg.offset + n >= seg.bytes.size() && seg.baud_after != 0)
+        device_baud.store(seg.baud_after);
       if (k > 0)
       {
         const ssize_t w = ::write(master, buf, k);
