@@ -103,11 +103,14 @@ inline std::vector<Circle> makeLane(const LaneParams& p, std::mt19937* rng)
 }
 
 // Ray-casts the circles from the laser; +Inf where nothing is hit within range_max.
+// hit (optional): per beam, the index in circles of the circle it hit, -1 for none.
 inline void castScan(const std::vector<Circle>& circles, const ScanParams& s, std::mt19937* rng,
-                     std::vector<float>* ranges, ScanView* view)
+                     std::vector<float>* ranges, ScanView* view, std::vector<int>* hit = nullptr)
 {
   const int n = static_cast<int>(std::lround(M_PI / s.resolution)) + 1;
   ranges->assign(static_cast<std::size_t>(n), std::numeric_limits<float>::infinity());
+  if (hit != nullptr)
+    hit->assign(static_cast<std::size_t>(n), -1);
   std::normal_distribution<double> noise(0.0, 1.0);
   for (int i = 0; i < n; ++i)
   {
@@ -115,8 +118,10 @@ inline void castScan(const std::vector<Circle>& circles, const ScanParams& s, st
     const double ux = std::cos(a);
     const double uy = std::sin(a);
     double best = std::numeric_limits<double>::infinity();
-    for (const Circle& c : circles)
+    int best_k = -1;
+    for (std::size_t k = 0; k < circles.size(); ++k)
     {
+      const Circle& c = circles[k];
       const double qx = s.laser.x - c.x;
       const double qy = s.laser.y - c.y;
       const double b = qx * ux + qy * uy;
@@ -126,12 +131,17 @@ inline void castScan(const std::vector<Circle>& circles, const ScanParams& s, st
         continue;
       const double d = -b - std::sqrt(disc);
       if (d > 0.0 && d < best)
+      {
         best = d;
+        best_k = static_cast<int>(k);
+      }
     }
     if (best <= s.range_max)
     {
       const double e = s.noise > 0.0 ? s.noise * noise(*rng) : 0.0;
       (*ranges)[static_cast<std::size_t>(i)] = static_cast<float>(best + e);
+      if (hit != nullptr)
+        (*hit)[static_cast<std::size_t>(i)] = best_k;
     }
   }
   view->ranges = ranges->data();

@@ -4,9 +4,13 @@
 // Core tests on synthetic orchard scans (seeded). The tolerances asserted here
 // are the ones stated in README.md.
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
+#include <new>
 #include <random>
 #include <string>
 #include <tuple>
@@ -21,6 +25,18 @@
 
 using namespace orchard_perception;  // NOLINT
 namespace syn = orchard_perception::synthetic;
+
+// Counts heap allocations so the detector's hot path can be checked to make none.
+static std::atomic<std::uint64_t> g_allocations{ 0 };
+void* operator new(std::size_t n)
+{
+  ++g_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n))
+    return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace
 {
@@ -52,6 +68,16 @@ class BothMethods : public ::testing::TestWithParam<HoughMethod>
 std::string methodName(const ::testing::TestParamInfo<HoughMethod>& info)
 {
   return info.param == HoughMethod::Grid ? "grid" : "polar";
+}
+
+// True when some beam reads closer than range_min: the clutter generator can
+// put a weed against the scanner window, which then cannot range it.
+bool touchesScanner(const Scan& s)
+{
+  for (float d : s.ranges)
+    if (d < s.view.range_min)
+      return true;
+  return false;
 }
 
 }  // namespace
@@ -190,6 +216,8 @@ TEST_P(BothMethods, CleanRowsWithinTwoCentimetresAndHalfDegree)
           EXPECT_LE(r.confidence, 1.0);
           EXPECT_TRUE(std::isinf(r.end_of_row_distance));
           EXPECT_TRUE(std::isinf(r.obstacle_distance));
+          EXPECT_TRUE(std::isinf(r.unknown_distance));
+          EXPECT_EQ(r.unknown_beams, 0);
           worst_lat = std::max(worst_lat, std::fabs(el));
           worst_head = std::max(worst_head, std::fabs(eh));
           if (res < 0.75)
@@ -246,6 +274,7 @@ TEST_P(Realistic, WithinStatedTolerances)
   int n = 0;
   int invalid = 0;
   int gross = 0;
+  int touching = 0;
   for (double res : { 1.0, 0.5, 0.25 })
   {
     for (int lane = 0; lane < 10; ++lane)
@@ -281,6 +310,11 @@ TEST_P(Realistic, WithinStatedTolerances)
           ++invalid;
           continue;
         }
+        // Unreadable beams only where a weed touches the scanner.
+        if (touchesScanner(s))
+          ++touching;
+        else
+          EXPECT_EQ(r.unknown_beams, 0);
         const double el = r.lateral_error - lp.lateral;
         const double eh = r.heading_error - lp.heading;
         if (std::fabs(el) > 0.15 || std::fabs(eh) > 3.0 * kDeg)
@@ -311,9 +345,9 @@ TEST_P(Realistic, WithinStatedTolerances)
   const double p95_head = percentile(head, 0.95);
   const double gross_share = static_cast<double>(gross) / n;
   std::printf("[ %s %s ] %d scans, %d invalid, %d gross: lateral rms %.4f p95 %.4f max %.4f m; heading rms %.3f p95 "
-              "%.3f max %.3f deg\n",
+              "%.3f max %.3f deg; %d valid with a weed against the scanner\n",
               sc.name, houghMethodName(method).c_str(), n, invalid, gross, rms_lat, p95_lat, percentile(lat, 1.0),
-              rms_head / kDeg, p95_head / kDeg, percentile(head, 1.0) / kDeg);
+              rms_head / kDeg, p95_head / kDeg, percentile(head, 1.0) / kDeg, touching);
   EXPECT_LE(static_cast<double>(invalid) / n, 0.05);
   EXPECT_LE(rms_lat, sc.lateral_rms);
   EXPECT_LE(p95_lat, sc.lateral_p95);
@@ -448,6 +482,9 @@ TEST_P(BothMethods, BadScansGiveInvalidAndNeverThrow)
   const RowEstimateResult& ok = det.detect(s.view, sp.laser);
   EXPECT_TRUE(ok.valid) << ok.failure;
   EXPECT_NEAR(ok.lateral_error, 0.0, 0.05);
+  // No two of those NaN beams are neighbours: dropouts, the lane is clear.
+  EXPECT_TRUE(std::isinf(ok.obstacle_distance) && ok.obstacle_distance > 0.0) << ok.obstacle_distance;
+  EXPECT_EQ(ok.unknown_beams, 0);
   // Invalid outputs carry NaN errors.
   std::vector<float> nothing(181, inf);
   v.ranges = nothing.data();
@@ -458,6 +495,7 @@ TEST_P(BothMethods, BadScansGiveInvalidAndNeverThrow)
   EXPECT_EQ(no.confidence, 0.0);
   // No corridor without rows: the obstacle distance is unknown, never "clear" (+Inf).
   EXPECT_TRUE(std::isnan(no.obstacle_distance));
+  EXPECT_TRUE(std::isnan(no.unknown_distance));
 }
 
 TEST_P(BothMethods, LearnsWidthAndInfersCentrelineFromOneRow)
@@ -635,6 +673,7 @@ TEST_P(BothMethods, WeedsAreNotObstacles)
       ++scans;
       EXPECT_TRUE(std::isinf(r.obstacle_distance) && r.obstacle_distance > 0.0)
           << "res " << res << " scan " << k << ": obstacle at " << r.obstacle_distance;
+      EXPECT_TRUE(std::isinf(r.unknown_distance));
     }
   }
   EXPECT_EQ(scans, 60);
@@ -678,6 +717,7 @@ TEST_P(BothMethods, DenseClutterIsNotAnObstacle)
   std::uniform_real_distribution<double> rad_d(0.02, 0.04);
   int raised = 0;
   int n = 0;
+  int touching = 0;
   for (double res : { 1.0, 0.5, 0.25 })
   {
     RowDetector det(configFor(GetParam()));
@@ -699,10 +739,18 @@ TEST_P(BothMethods, DenseClutterIsNotAnObstacle)
       if (!r.valid)
         continue;
       ++n;
-      if (std::isfinite(r.obstacle_distance))
+      // A weed against the scanner window (closer than range_min) blinds it:
+      // that corridor is unknown, rightly; no other scan may raise anything.
+      if (touchesScanner(s))
+      {
+        ++touching;
+        continue;
+      }
+      if (!std::isinf(r.obstacle_distance) || !std::isinf(r.unknown_distance))
         ++raised;
     }
   }
+  std::printf("  %d valid scans, %d with a weed against the scanner\n", n, touching);
   EXPECT_GE(n, 85);
   EXPECT_EQ(raised, 0);
 }
@@ -885,6 +933,518 @@ TEST_P(BothMethods, TrueStepChangeIsFollowedWithinLimit)
   EXPECT_NEAR(r.lateral_error, q.lateral, 0.05);
 }
 
+namespace
+{
+const float kNaNf = std::numeric_limits<float>::quiet_NaN();
+const float kInff = std::numeric_limits<float>::infinity();
+
+// A lane with one object (a person, a vest, a box); `on` lists the beams
+// that hit the object, in beam order.
+struct ObjectScene
+{
+  Scan scan;
+  std::vector<std::size_t> on;
+  syn::ScanParams sp;
+};
+
+// A circle `along` m ahead of the reference point and `across` m left of the centreline.
+syn::Circle laneCircle(const syn::LaneParams& lp, double along, double across, double radius)
+{
+  double dx, dy, nx, ny;
+  syn::laneAxes(lp.heading, &dx, &dy, &nx, &ny);
+  const double u = lp.lateral + across;
+  return { along * dx + u * nx, along * dy + u * ny, radius };
+}
+
+// A flat board `width` m wide across the centreline, its face `along` m ahead
+// of the reference point (overlapping 5 cm circles, so no beam passes it).
+std::vector<syn::Circle> board(const syn::LaneParams& lp, double along, double width)
+{
+  std::vector<syn::Circle> out;
+  for (double u = -0.5 * width; u <= 0.5 * width + 1e-9; u += 0.04)
+    out.push_back(laneCircle(lp, along + 0.05, u, 0.05));
+  return out;
+}
+
+void objectScene(const syn::LaneParams& lp, const std::vector<syn::Circle>& object, double res_deg,
+                 std::mt19937* rng, ObjectScene* o)
+{
+  o->sp = syn::ScanParams();
+  o->sp.resolution = res_deg * kDeg;
+  o->sp.noise = 0.025;
+  std::vector<syn::Circle> circles = syn::makeLane(lp, rng);
+  const int first_object = static_cast<int>(circles.size());
+  circles.insert(circles.end(), object.begin(), object.end());
+  std::vector<int> hit;
+  syn::castScan(circles, o->sp, rng, &o->scan.ranges, &o->scan.view, &hit);
+  o->on.clear();
+  for (std::size_t i = 0; i < hit.size(); ++i)
+    if (hit[i] >= first_object)
+      o->on.push_back(i);
+}
+
+// Along-lane coordinate of the laser in the true lane.
+double laserAlong(const syn::LaneParams& lp, const syn::ScanParams& sp)
+{
+  return std::cos(lp.heading) * sp.laser.x + std::sin(lp.heading) * sp.laser.y;
+}
+
+// Beam angle in the laser frame (castScan's beams start at -90 deg).
+double beamAngle(const ScanView& v, std::size_t i)
+{
+  return v.angle_min + static_cast<double>(i) * v.angle_increment;
+}
+}  // namespace
+
+// An object in the lane whose every beam is unreadable (a retro-reflective
+// vest dazzling the scanner, a black coat: NaN) makes the corridor unknown:
+// NaN obstacle distance with the rows still found, and the unknown stretch
+// starting at the scanner, which sits inside the corridor.
+TEST_P(BothMethods, UnreadableObjectInTheLaneIsUnknown)
+{
+  std::mt19937 rng(61);
+  for (double res : { 1.0, 0.5, 0.25 })
+  {
+    for (double ahead : { 3.0, 6.0, 10.0 })
+    {
+      RowDetector det(configFor(GetParam()));
+      syn::LaneParams lp;
+      lp.lateral = 0.1;
+      lp.heading = 2.0 * kDeg;
+      ObjectScene o;
+      const double along = syn::ScanParams().laser.x + ahead;
+      objectScene(lp, { laneCircle(lp, along, 0.0, 0.25) }, res, &rng, &o);
+      ASSERT_GE(o.on.size(), 2u) << "res " << res << " ahead " << ahead;
+      // Readable, the object is an obstacle at its near face.
+      const RowEstimateResult& seen = det.detect(o.scan.view, o.sp.laser);
+      ASSERT_TRUE(seen.valid) << seen.failure;
+      EXPECT_NEAR(seen.obstacle_distance, along - 0.25, kObstacleTol) << "res " << res << " ahead " << ahead;
+      EXPECT_TRUE(std::isinf(seen.unknown_distance));
+      for (std::size_t i : o.on)
+        o.scan.ranges[i] = kNaNf;
+      const RowEstimateResult& r = det.detect(o.scan.view, o.sp.laser);
+      ASSERT_TRUE(r.valid) << r.failure;
+      EXPECT_TRUE(std::isnan(r.obstacle_distance)) << "res " << res << " ahead " << ahead << ": "
+                                                   << r.obstacle_distance;
+      EXPECT_EQ(r.unknown_beams, static_cast<int>(o.on.size())) << "res " << res << " ahead " << ahead;
+      EXPECT_NEAR(r.unknown_distance, laserAlong(lp, o.sp), 0.05) << "res " << res << " ahead " << ahead;
+    }
+  }
+}
+
+// With the scanner outside the corridor (vehicle 1 m right of the centreline,
+// a 0.52 m half-corridor), the unknown stretch begins where the unreadable
+// rays enter the corridor; unreadable beams whose rays run away from it
+// (towards the near row and behind it) are ignored.
+TEST_P(BothMethods, UnknownBeginsWhereTheRaysEnterTheCorridor)
+{
+  std::mt19937 rng(67);
+  RowDetectorConfig c = configFor(GetParam());
+  c.corridor_margin = 0.9;
+  RowDetector det(c);
+  syn::LaneParams lp;
+  lp.lateral = 1.0;
+  syn::ScanParams sp;
+  sp.resolution = 0.5 * kDeg;
+  sp.noise = 0.025;
+  Scan s;
+  syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+  const std::vector<float> clean = s.ranges;
+  const RowEstimateResult& base = det.detect(s.view, sp.laser);
+  ASSERT_TRUE(base.valid) << base.failure;
+  ASSERT_TRUE(std::isinf(base.obstacle_distance));
+  const double half = 0.5 * (lp.row_width - 2.0 * lp.trunk_radius) - c.corridor_margin;
+  const double outside = lp.lateral - sp.laser.y - half;  // m from the laser to the corridor's edge
+  ASSERT_GT(outside, 0.3);
+
+  // Forward-right beams, 20-40 deg right of the vehicle: away from the corridor.
+  for (std::size_t i = 0; i < s.ranges.size(); ++i)
+  {
+    const double a = beamAngle(s.view, i) + sp.laser.yaw;
+    if (a <= -20.0 * kDeg && a >= -40.0 * kDeg)
+      s.ranges[i] = kNaNf;
+  }
+  const RowEstimateResult& away = det.detect(s.view, sp.laser);
+  ASSERT_TRUE(away.valid) << away.failure;
+  EXPECT_TRUE(std::isinf(away.obstacle_distance)) << away.obstacle_distance;
+  EXPECT_EQ(away.unknown_beams, 0);
+  EXPECT_TRUE(std::isinf(away.unknown_distance));
+
+  // Forward-left beams, 20-24 deg: into the corridor, entering it
+  // outside / tan(a) ahead of the laser; the nearest entry is the steepest beam's.
+  s.ranges = clean;
+  s.view.ranges = s.ranges.data();
+  double expected = RowEstimateResult::kInf;
+  int nan_beams = 0;
+  for (std::size_t i = 0; i < s.ranges.size(); ++i)
+  {
+    const double a = beamAngle(s.view, i) + sp.laser.yaw;
+    if (a >= 20.0 * kDeg && a <= 24.0 * kDeg)
+    {
+      s.ranges[i] = kNaNf;
+      ++nan_beams;
+      expected = std::min(expected, sp.laser.x + outside / std::tan(a));
+    }
+  }
+  const RowEstimateResult& into = det.detect(s.view, sp.laser);
+  ASSERT_TRUE(into.valid) << into.failure;
+  EXPECT_TRUE(std::isnan(into.obstacle_distance)) << into.obstacle_distance;
+  EXPECT_EQ(into.unknown_beams, nan_beams);
+  EXPECT_NEAR(into.unknown_distance, expected, 0.15);
+  EXPECT_GT(into.unknown_distance, sp.laser.x + 0.5);
+}
+
+// A single unreadable beam is a dropout, however many of them there are, and
+// how many in a row count is obstacle_min_points.
+TEST_P(BothMethods, SingleUnreadableBeamIsADropout)
+{
+  std::mt19937 rng(71);
+  syn::LaneParams lp;
+  lp.lateral = -0.1;
+  syn::ScanParams sp;
+  sp.resolution = 0.5 * kDeg;
+  sp.noise = 0.025;
+  Scan s;
+  syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+  const std::vector<float> clean = s.ranges;
+  const std::size_t ahead = s.ranges.size() / 2;  // the beam straight ahead
+  for (int min_points : { 2, 3 })
+  {
+    RowDetectorConfig c = configFor(GetParam());
+    c.obstacle_min_points = min_points;
+    RowDetector det(c);
+    // The beam straight ahead, then every third beam of the scan.
+    for (int pattern = 0; pattern < 2; ++pattern)
+    {
+      s.ranges = clean;
+      s.view.ranges = s.ranges.data();
+      for (std::size_t i = 0; i < s.ranges.size(); ++i)
+        if (pattern == 0 ? i == ahead : i % 3 == 0)
+          s.ranges[i] = kNaNf;
+      const RowEstimateResult& r = det.detect(s.view, sp.laser);
+      ASSERT_TRUE(r.valid) << r.failure;
+      EXPECT_TRUE(std::isinf(r.obstacle_distance) && r.obstacle_distance > 0.0)
+          << "min_points " << min_points << " pattern " << pattern << ": " << r.obstacle_distance;
+      EXPECT_EQ(r.unknown_beams, 0);
+      EXPECT_TRUE(std::isinf(r.unknown_distance));
+    }
+    // obstacle_min_points - 1 unreadable beams in a row straight ahead are
+    // still dropouts, obstacle_min_points are not.
+    for (int run = min_points - 1; run <= min_points; ++run)
+    {
+      s.ranges = clean;
+      s.view.ranges = s.ranges.data();
+      for (int k = 0; k < run; ++k)
+        s.ranges[ahead + static_cast<std::size_t>(k)] = kNaNf;
+      const RowEstimateResult& r = det.detect(s.view, sp.laser);
+      ASSERT_TRUE(r.valid) << r.failure;
+      if (run < min_points)
+      {
+        EXPECT_TRUE(std::isinf(r.obstacle_distance)) << "min_points " << min_points << " run " << run;
+        EXPECT_EQ(r.unknown_beams, 0);
+      }
+      else
+      {
+        EXPECT_TRUE(std::isnan(r.obstacle_distance)) << "min_points " << min_points << " run " << run;
+        EXPECT_EQ(r.unknown_beams, run);
+      }
+    }
+  }
+}
+
+// Sideways unreadable beams only cross the corridor beside the scanner: a
+// reflector on a trunk 80 deg to the side must not stop the tractor, nor may
+// every beam beyond 70 deg to either side. The same reflector on a trunk 2 m
+// ahead (37 deg) hides the lane ahead; with unknown_min_depth 0 so do the
+// sideways beams.
+TEST_P(BothMethods, SidewaysUnreadableBeamsBesideTheScannerAreIgnored)
+{
+  std::mt19937 rng(73);
+  syn::LaneParams lp;
+  syn::ScanParams sp;
+  sp.resolution = 0.5 * kDeg;
+  sp.noise = 0.025;
+  const std::vector<syn::Circle> circles = syn::makeLane(lp, &rng);
+  Scan s;
+  std::vector<int> hit;
+  syn::castScan(circles, sp, &rng, &s.ranges, &s.view, &hit);
+  const std::vector<float> clean = s.ranges;
+  // The beams that hit the left-row trunk whose centre is `ahead` m in front of the laser.
+  auto trunkBeams = [&](double ahead) {
+    std::vector<std::size_t> beams;
+    for (std::size_t i = 0; i < hit.size(); ++i)
+    {
+      if (hit[i] < 0)
+        continue;
+      const syn::Circle& t = circles[static_cast<std::size_t>(hit[i])];
+      if (t.y > 0.0 && std::fabs(t.x - (sp.laser.x + ahead)) < 0.3)
+        beams.push_back(i);
+    }
+    return beams;
+  };
+  RowDetector det(configFor(GetParam()));
+  const std::vector<std::size_t> side = trunkBeams(0.2);   // 82 deg to the left
+  const std::vector<std::size_t> front = trunkBeams(2.2);  // 34 deg to the left
+  ASSERT_GE(side.size(), 4u);
+  ASSERT_GE(front.size(), 2u);
+
+  s.ranges = clean;
+  for (std::size_t i : side)
+    s.ranges[i] = kNaNf;
+  const RowEstimateResult& r80 = det.detect(s.view, sp.laser);
+  ASSERT_TRUE(r80.valid) << r80.failure;
+  EXPECT_TRUE(std::isinf(r80.obstacle_distance)) << r80.obstacle_distance;
+  EXPECT_EQ(r80.unknown_beams, 0);
+
+  s.ranges = clean;
+  for (std::size_t i = 0; i < s.ranges.size(); ++i)
+    if (std::fabs(beamAngle(s.view, i) + sp.laser.yaw) >= 70.0 * kDeg)
+      s.ranges[i] = kNaNf;
+  const RowEstimateResult& wide = det.detect(s.view, sp.laser);
+  ASSERT_TRUE(wide.valid) << wide.failure;
+  EXPECT_TRUE(std::isinf(wide.obstacle_distance)) << wide.obstacle_distance;
+  EXPECT_EQ(wide.unknown_beams, 0);
+  EXPECT_TRUE(std::isinf(wide.unknown_distance));
+
+  s.ranges = clean;
+  for (std::size_t i : front)
+    s.ranges[i] = kNaNf;
+  const RowEstimateResult& r34 = det.detect(s.view, sp.laser);
+  ASSERT_TRUE(r34.valid) << r34.failure;
+  EXPECT_TRUE(std::isnan(r34.obstacle_distance)) << r34.obstacle_distance;
+  EXPECT_EQ(r34.unknown_beams, static_cast<int>(front.size()));
+
+  RowDetectorConfig c = configFor(GetParam());
+  c.unknown_min_depth = 0.0;
+  RowDetector any(c);
+  s.ranges = clean;
+  for (std::size_t i : side)
+    s.ranges[i] = kNaNf;
+  const RowEstimateResult& r0 = any.detect(s.view, sp.laser);
+  ASSERT_TRUE(r0.valid) << r0.failure;
+  EXPECT_TRUE(std::isnan(r0.obstacle_distance)) << r0.obstacle_distance;
+}
+
+// -Inf (REP 117: too close to measure) and values below range_min are
+// unreadable like NaN; +Inf and values beyond range_max are "nothing in
+// range": the lane stays clear.
+TEST_P(BothMethods, TooCloseIsUnreadableAndOutOfRangeIsClear)
+{
+  std::mt19937 rng(79);
+  syn::LaneParams lp;
+  lp.lateral = 0.2;
+  lp.heading = -3.0 * kDeg;
+  ObjectScene o;
+  const double along = syn::ScanParams().laser.x + 4.0;
+  objectScene(lp, { laneCircle(lp, along, 0.0, 0.25) }, 0.5, &rng, &o);
+  ASSERT_GE(o.on.size(), 4u);
+  const std::vector<float> clean = o.scan.ranges;
+  ASSERT_GT(o.scan.view.range_min, 0.02);
+  struct Case
+  {
+    const char* name;
+    float value;
+    bool unknown;
+  };
+  const Case cases[] = { { "-Inf", -kInff, true },
+                         { "0.02 (below range_min)", 0.02f, true },
+                         { "0 (below range_min)", 0.0f, true },
+                         { "NaN", kNaNf, true },
+                         { "+Inf", kInff, false },
+                         { "100 (beyond range_max)", 100.0f, false } };
+  RowDetector det(configFor(GetParam()));
+  for (const Case& k : cases)
+  {
+    o.scan.ranges = clean;
+    for (std::size_t i : o.on)
+      o.scan.ranges[i] = k.value;
+    const RowEstimateResult& r = det.detect(o.scan.view, o.sp.laser);
+    ASSERT_TRUE(r.valid) << k.name << ": " << r.failure;
+    if (k.unknown)
+    {
+      EXPECT_TRUE(std::isnan(r.obstacle_distance)) << k.name << ": " << r.obstacle_distance;
+      EXPECT_EQ(r.unknown_beams, static_cast<int>(o.on.size())) << k.name;
+      EXPECT_NEAR(r.unknown_distance, laserAlong(lp, o.sp), 0.05) << k.name;
+    }
+    else
+    {
+      EXPECT_TRUE(std::isinf(r.obstacle_distance) && r.obstacle_distance > 0.0) << k.name << ": "
+                                                                               << r.obstacle_distance;
+      EXPECT_EQ(r.unknown_beams, 0) << k.name;
+      EXPECT_TRUE(std::isinf(r.unknown_distance)) << k.name;
+    }
+  }
+}
+
+// An object whose middle beams are unreadable (a dark coat between two
+// readable sleeves, a board with a reflective middle) and whose edges return
+// is one obstacle at its distance: the unreadable beams bridge the cluster and
+// are explained by it. On its own each edge (one or two returns) is narrower
+// than obstacle_min_width. A round object's edges may lie further apart in
+// range than obstacle_cluster_radius; then its middle is unknown, never clear.
+TEST_P(BothMethods, ObjectWithUnreadableMiddleIsOneObstacle)
+{
+  std::mt19937 rng(83);
+  const double min_width = configFor(GetParam()).obstacle_min_width;
+  for (double res : { 1.0, 0.5 })
+  {
+    for (double ahead : { 3.0, 5.0 })
+    {
+      for (std::size_t keep : { 1u, 2u })
+      {
+        for (int round = 0; round < 2; ++round)
+        {
+          RowDetector det(configFor(GetParam()));
+          syn::LaneParams lp;
+          lp.lateral = -0.15;
+          lp.heading = 2.5 * kDeg;
+          const double along = syn::ScanParams().laser.x + ahead;
+          ObjectScene o;
+          objectScene(lp, round ? std::vector<syn::Circle>{ laneCircle(lp, along + 0.3, 0.0, 0.3) } : board(lp, along, 0.5),
+                      res, &rng, &o);
+          const std::string what = std::string(round ? "round" : "board") + " res " + std::to_string(res) +
+                                   " ahead " + std::to_string(ahead) + " keep " + std::to_string(keep);
+          ASSERT_GE(o.on.size(), 2 * keep + 2) << what;
+          // The edges alone are no obstacle: their chord is under obstacle_min_width.
+          ASSERT_LT(2.0 * (ahead + 0.3) * std::sin(0.5 * res * kDeg * (static_cast<double>(keep) - 1.0)), min_width);
+          for (std::size_t k = keep; k + keep < o.on.size(); ++k)
+            o.scan.ranges[o.on[k]] = kNaNf;
+          const RowEstimateResult& r = det.detect(o.scan.view, o.sp.laser);
+          ASSERT_TRUE(r.valid) << what << ": " << r.failure;
+          if (round)
+          {
+            EXPECT_FALSE(std::isinf(r.obstacle_distance)) << what;
+            if (std::isfinite(r.obstacle_distance))
+              EXPECT_NEAR(r.obstacle_distance, along + 0.15, 0.15 + kObstacleTol) << what;
+            continue;
+          }
+          EXPECT_NEAR(r.obstacle_distance, along, kObstacleTol) << what;
+          EXPECT_EQ(r.unknown_beams, 0) << what;
+          EXPECT_TRUE(std::isinf(r.unknown_distance)) << what;
+        }
+      }
+    }
+  }
+}
+
+// The weed scenes of WeedsAreNotObstacles and the realistic scenes' clutter,
+// with isolated dropouts (one beam in 20, never two in a row) and every beam
+// that hits something more than 75 deg to the side unreadable, give no false
+// unknowns: the lane stays clear in every scene that is clear without them.
+TEST_P(BothMethods, DropoutsAndSidewaysReflectorsGiveNoFalseUnknowns)
+{
+  std::mt19937 rng(89);
+  std::uniform_real_distribution<double> rad_d(0.02, 0.04);
+  std::uniform_real_distribution<double> ahead_d(0.5, 10.0);
+  std::uniform_real_distribution<double> across_d(-0.9, 0.9);
+  std::uniform_int_distribution<int> drop_d(0, 19);
+  int scenes = 0;
+  int dropped = 0;
+  for (double res : { 1.0, 0.5, 0.25 })
+  {
+    for (int k = 0; k < 20; ++k)
+    {
+      RowDetector det(configFor(GetParam()));
+      syn::LaneParams lp;
+      lp.lateral = k < 10 ? 0.1 : 0.3 * std::sin(0.7 * k);
+      lp.heading = k < 10 ? 2.0 * kDeg : 5.0 * kDeg * std::cos(0.5 * k);
+      if (k >= 10)
+      {
+        lp.jitter = 0.03;
+        lp.missing_prob = 0.15;
+        lp.clutter = 12;
+        lp.clutter_radius = rad_d(rng);
+      }
+      syn::ScanParams sp;
+      sp.resolution = res * kDeg;
+      sp.noise = 0.025;
+      std::vector<syn::Circle> circles = syn::makeLane(lp, &rng);
+      double dx, dy, nx, ny;
+      syn::laneAxes(lp.heading, &dx, &dy, &nx, &ny);
+      for (int i = 0; k < 10 && i < 1 + k % 4; ++i)
+      {
+        const double t = sp.laser.x + (k < 5 && i == 0 ? 0.5 + 0.2 * k : ahead_d(rng));
+        const double o = lp.lateral + across_d(rng);
+        circles.push_back({ t * dx + o * nx, t * dy + o * ny, rad_d(rng) });
+      }
+      Scan s;
+      std::vector<int> hit;
+      syn::castScan(circles, sp, &rng, &s.ranges, &s.view, &hit);
+      const RowEstimateResult& clean = det.detect(s.view, sp.laser);
+      if (!clean.valid || !std::isinf(clean.obstacle_distance))
+        continue;
+      ++scenes;
+      bool last = false;
+      for (std::size_t i = 0; i < s.ranges.size(); ++i)
+      {
+        const bool sideways = std::fabs(beamAngle(s.view, i) + sp.laser.yaw - lp.heading) > 75.0 * kDeg;
+        // A sideways run, then isolated dropouts (never next to another unreadable beam).
+        const bool drop = (sideways && hit[i] >= 0) || (!last && drop_d(rng) == 0);
+        if (drop)
+        {
+          s.ranges[i] = kNaNf;
+          ++dropped;
+        }
+        last = drop;
+      }
+      const RowEstimateResult& r = det.detect(s.view, sp.laser);
+      ASSERT_TRUE(r.valid) << "res " << res << " scene " << k << ": " << r.failure;
+      EXPECT_TRUE(std::isinf(r.obstacle_distance) && r.obstacle_distance > 0.0)
+          << "res " << res << " scene " << k << ": " << r.obstacle_distance << ", " << r.unknown_beams
+          << " unknown beams from " << r.unknown_distance << " m";
+      EXPECT_EQ(r.unknown_beams, 0) << "res " << res << " scene " << k;
+    }
+  }
+  std::printf("  %d clear scenes, %d unreadable beams, no unknown\n", scenes, dropped);
+  EXPECT_GE(scenes, 55);
+}
+
+// Once its buffers have grown, detect() allocates nothing beyond what its
+// line finder does (the rasteriser's grid clear, the Hough peaks' sort and
+// cv::HoughLines), on clear scans and on scans whose unreadable beams make the
+// corridor unknown, bridge an obstacle cluster or are dropouts.
+TEST_P(BothMethods, DetectAllocatesNothingBeyondTheLineFinder)
+{
+  std::mt19937 rng(97);
+  syn::LaneParams lp;
+  lp.lateral = 0.1;
+  lp.clutter = 6;
+  const double along = syn::ScanParams().laser.x + 4.0;
+  std::vector<ObjectScene> scenes(4);
+  objectScene(lp, board(lp, along, 0.5), 0.5, &rng, &scenes[0]);  // an obstacle
+  objectScene(lp, board(lp, along, 0.5), 0.5, &rng, &scenes[1]);
+  for (std::size_t k = 2; k + 2 < scenes[1].on.size(); ++k)
+    scenes[1].scan.ranges[scenes[1].on[k]] = kNaNf;  // bridged
+  objectScene(lp, { laneCircle(lp, along, 0.0, 0.25) }, 0.5, &rng, &scenes[2]);
+  for (std::size_t i : scenes[2].on)
+    scenes[2].scan.ranges[i] = kNaNf;  // unknown
+  objectScene(lp, {}, 0.25, &rng, &scenes[3]);
+  for (std::size_t i = 0; i < scenes[3].scan.ranges.size(); i += 7)
+    scenes[3].scan.ranges[i] = kNaNf;  // dropouts
+  RowDetector det(configFor(GetParam()));
+  LineFinder finder(configFor(GetParam()).finder);
+  for (int warm = 0; warm < 3; ++warm)
+    for (const ObjectScene& o : scenes)
+    {
+      det.detect(o.scan.view, o.sp.laser, 0.01 * warm);
+      finder.findLines(o.scan.view, o.sp.laser);
+    }
+  const bool expect_unknown[4] = { false, false, true, false };
+  for (std::size_t k = 0; k < scenes.size(); ++k)
+  {
+    const ObjectScene& o = scenes[k];
+    const std::uint64_t a0 = g_allocations;
+    finder.findLines(o.scan.view, o.sp.laser);
+    const std::uint64_t a1 = g_allocations;
+    const RowEstimateResult& r = det.detect(o.scan.view, o.sp.laser, 0.05 + 0.01 * k);
+    const std::uint64_t a2 = g_allocations;
+    ASSERT_TRUE(r.valid) << "scene " << k << ": " << r.failure;
+    EXPECT_EQ(std::isnan(r.obstacle_distance), expect_unknown[k]) << "scene " << k;
+    EXPECT_EQ(a2 - a1, a1 - a0) << "scene " << k << ": detect() " << a2 - a1 << " allocations, its line finder "
+                                << a1 - a0;
+  }
+}
+
 TEST(RowDetector, RejectsBadConfig)
 {
   RowDetectorConfig c;
@@ -904,6 +1464,11 @@ TEST(RowDetector, RejectsBadConfig)
   EXPECT_THROW(RowDetector d(c), std::invalid_argument);
   c = RowDetectorConfig();
   c.consistency_reject_limit = -1;
+  EXPECT_THROW(RowDetector d(c), std::invalid_argument);
+  c = RowDetectorConfig();
+  c.unknown_min_depth = -0.1;
+  EXPECT_THROW(RowDetector d(c), std::invalid_argument);
+  c.unknown_min_depth = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(RowDetector d(c), std::invalid_argument);
 }
 

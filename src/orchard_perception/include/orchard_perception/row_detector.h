@@ -46,6 +46,12 @@ struct RowDetectorConfig
   /// beams from its first to its last return) is at least this: weeds (a few
   /// cm) never are, a post or a person is.
   double obstacle_min_width = 0.12;
+  /// m, an unreadable beam (NaN, -Inf, below range_min) hides the corridor
+  /// when its ray, followed from the laser to range_max, runs at least this
+  /// far along the lane inside the corridor; obstacle_min_points such beams in
+  /// a row make the corridor unknown. Sideways beams that only cross the
+  /// corridor beside the scanner do not.
+  double unknown_min_depth = 0.5;
 
   /// Temporal consistency (used when detect() is given stamps): a centreline
   /// further than consistency_offset + consistency_offset_rate * dt (m) or
@@ -88,7 +94,14 @@ struct RowEstimateResult
   double row_width = kNaN;     ///< m, measured, or the learned value with one row
   double confidence = 0.0;     ///< 0..1
   double end_of_row_distance = kNaN;  ///< m along the lane; +Inf when the rows go on past the view
-  double obstacle_distance = kNaN;    ///< m along the lane; +Inf when clear, NaN when invalid
+  /// m along the lane to the nearest obstacle; +Inf when clear; NaN when
+  /// invalid, or, with valid true, when the corridor cannot be seen (see unknown_distance).
+  double obstacle_distance = kNaN;
+  /// m along the lane to where the unreadable stretch of the corridor begins
+  /// (the nearest point of the unreadable rays inside it); +Inf when the
+  /// corridor is readable, NaN when invalid.
+  double unknown_distance = kNaN;
+  int unknown_beams = 0;       ///< unreadable beams that made the corridor unknown (0 when readable)
   std::string failure;         ///< empty when valid, else why not
 
   Line left_line;    ///< the left row line (when left_valid)
@@ -103,8 +116,9 @@ struct RowEstimateResult
  * range, non-maximum suppression, choice of the left/right pair that is
  * parallel and agrees with the learned row width, robust least-squares
  * refinement of both lines, then the lane's errors, width, confidence, end of
- * row and nearest obstacle. The row width is learned (exponential average)
- * while both rows are seen and used to infer the centreline from one row.
+ * row and nearest obstacle (or that unreadable beams hide the corridor). The
+ * row width is learned (exponential average) while both rows are seen and
+ * used to infer the centreline from one row.
  * Not thread-safe; one instance per scan stream. No allocation per call once
  * buffers have grown.
  */
@@ -149,7 +163,7 @@ private:
   void computeSupport();
   void finish(RowEstimateResult* r, const ScanView& scan, const Pose2D& laser_in_ref);
   double viewEnd(const Line& l, const ScanView& scan, const Pose2D& laser_in_ref) const;
-  double obstacleDistance(const RowEstimateResult& r, const ScanView& scan);
+  void searchCorridor(RowEstimateResult* r, const ScanView& scan, const Pose2D& laser_in_ref);
 
   RowDetectorConfig config_;
   LineFinder finder_;
