@@ -113,6 +113,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_row_detector_nodelet ${catkin_LIBRARIES})
   add_rostest(test/row_detector_no_tf.test DEPENDENCIES test_row_detector_nodelet)
   add_rostest(test/row_detector_node.test DEPENDENCIES test_row_detector_nodelet)
+  add_rostest(test/row_detector_unreadable.test DEPENDENCIES test_row_detector_nodelet)
   add_rostest(test/test_mount_tf.test)
 
   add_rostest_gtest(test_row_detector_bad_param test/row_detector_bad_param.test test/test_row_detector_bad_param.cpp)

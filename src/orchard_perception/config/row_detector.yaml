@@ -42,6 +42,7 @@ corridor_margin: 0.3          # m
 obstacle_min_points: 2        # returns an obstacle cluster needs at least
 obstacle_cluster_radius: 0.15 # m, a larger range jump between consecutive corridor returns splits clusters
 obstacle_min_width: 0.12      # m, a corridor cluster this wide across the beams is an obstacle (weeds are not)
+unknown_min_depth: 0.5        # m, unreadable beams (NaN, -Inf, < range_min) whose rays run this far along the corridor hide it
 
 # Temporal consistency with the previous accepted estimate (scan stamps)
 consistency_offset: 0.25      # m, allowed centreline offset change ...

@@ -49,5 +49,13 @@ float64 end_of_row_distance
 
 # m, >= 0. Distance ahead of the reference point to the nearest return inside
 # the lane corridor (between the rows, in front of the vehicle). +Inf when
-# the lane is clear; NaN when invalid (no corridor known: not "clear").
+# the lane is clear; NaN when invalid (no corridor known: not "clear"), or,
+# with valid true, when the corridor cannot be seen (unreadable beams; see
+# unknown_distance). Never treat NaN as clear.
 float64 obstacle_distance
+# m, >= 0. Distance ahead of the reference point along the lane centreline to
+# where the part of the corridor that unreadable beams (NaN, -Inf, below
+# range_min) hide begins; with valid true, finite exactly when
+# obstacle_distance is NaN. +Inf when the corridor is readable; NaN when
+# invalid.
+float64 unknown_distance

@@ -101,6 +101,7 @@ RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
   readInt(pnh, "obstacle_min_points", &c.obstacle_min_points, 1, 1000);
   readDouble(pnh, "obstacle_cluster_radius", &c.obstacle_cluster_radius, 0.0, 10.0, true);
   readDouble(pnh, "obstacle_min_width", &c.obstacle_min_width, 0.0, 10.0);
+  readDouble(pnh, "unknown_min_depth", &c.unknown_min_depth, 0.0, 100.0);
   readDouble(pnh, "consistency_offset", &c.consistency_offset, 0.0, 10.0, true);
   readDouble(pnh, "consistency_angle", &c.consistency_angle, 0.0, M_PI_2, true);
   readDouble(pnh, "consistency_offset_rate", &c.consistency_offset_rate, 0.0, 100.0);
@@ -266,15 +267,24 @@ void RowDetectorRos::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
   e.confidence = r.confidence;
   e.end_of_row_distance = r.end_of_row_distance;
   e.obstacle_distance = r.obstacle_distance;
+  e.unknown_distance = r.unknown_distance;
   estimate_pub_.publish(e);
   ++published_;
   freq_->tick();
 
+  const bool unknown = r.valid && r.unknown_beams > 0;
   recent_valid_[static_cast<std::size_t>(recent_pos_)] = r.valid;
+  recent_unknown_[static_cast<std::size_t>(recent_pos_)] = unknown;
   recent_pos_ = (recent_pos_ + 1) % kWindow;
   recent_count_ = std::min(recent_count_ + 1, kWindow);
   if (!r.valid)
     last_failure_.assign(r.failure);
+  if (unknown)
+  {
+    ++unknown_scans_;
+    last_unknown_beams_ = r.unknown_beams;
+    last_unknown_distance_ = r.unknown_distance;
+  }
 
   if (marker_pub_.getNumSubscribers() > 0)
     publishMarkers(r, e.header);
@@ -327,9 +337,14 @@ void RowDetectorRos::publishMarkers(const RowEstimateResult& r, const std_msgs::
 void RowDetectorRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
 {
   int valid = 0;
+  int unknown = 0;
   for (int i = 0; i < recent_count_; ++i)
+  {
     valid += recent_valid_[static_cast<std::size_t>(i)] ? 1 : 0;
+    unknown += recent_unknown_[static_cast<std::size_t>(i)] ? 1 : 0;
+  }
   const double share = recent_count_ > 0 ? static_cast<double>(valid) / recent_count_ : 0.0;
+  const double unknown_share = recent_count_ > 0 ? static_cast<double>(unknown) / recent_count_ : 0.0;
   if (!tf_error_.empty() && published_ == 0)
     stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no tf for the laser mount");
   else if (scans_ == 0)
@@ -338,6 +353,8 @@ void RowDetectorRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
     stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "no estimates published");
   else if (share < 0.5)
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "rows found in less than half of the scans");
+  else if (unknown_share >= 0.5)
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "lane corridor unreadable in half of the scans or more");
   else
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "rows found");
   stat.add("Method", method_name_);
@@ -350,6 +367,10 @@ void RowDetectorRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("Last tf error", tf_error_);
   stat.add("Last failure reason", last_failure_);
   stat.addf("Learned row width (m)", "%.3f", detector_->learnedRowWidth());
+  stat.addf("Unknown corridor share (last scans)", "%.2f", unknown_share);
+  stat.add("Scans with an unknown corridor", unknown_scans_);
+  stat.add("Last unknown corridor: unreadable beams", last_unknown_beams_);
+  stat.addf("Last unknown corridor: from (m)", "%.2f", last_unknown_distance_);
 }
 
 }  // namespace orchard_perception

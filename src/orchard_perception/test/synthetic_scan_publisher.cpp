@@ -5,6 +5,11 @@
 // Private params: ~lateral (m), ~heading (rad), ~row_width (m), ~resolution_deg,
 // ~noise (m), ~rate (Hz), ~frame_id, ~seed, and the laser mount the scans are
 // cast from: ~laser_x, ~laser_y (m), ~laser_yaw (rad) (it must match the static tf).
+// ~unreadable_ahead (m, 0: none): a round object (0.25 m radius) on the lane
+// centreline this far ahead of the laser whose every beam reads NaN (a
+// dazzling vest).
+#include <cmath>
+#include <limits>
 #include <random>
 #include <vector>
 
@@ -38,10 +43,21 @@ int main(int argc, char** argv)
   pnh.param("laser_x", sp.laser.x, 1.8);
   pnh.param("laser_y", sp.laser.y, 0.0);
   pnh.param("laser_yaw", sp.laser.yaw, 0.0);
+  double unreadable_ahead = 0.0;
+  pnh.param("unreadable_ahead", unreadable_ahead, 0.0);
   sp.resolution = resolution_deg * M_PI / 180.0;
 
   std::mt19937 rng(static_cast<unsigned>(seed));
-  const std::vector<syn::Circle> circles = syn::makeLane(lp, &rng);
+  std::vector<syn::Circle> circles = syn::makeLane(lp, &rng);
+  const int object = unreadable_ahead > 0.0 ? static_cast<int>(circles.size()) : -1;
+  if (object >= 0)
+  {
+    double dx, dy, nx, ny;
+    syn::laneAxes(lp.heading, &dx, &dy, &nx, &ny);
+    const double t = dx * sp.laser.x + dy * sp.laser.y + unreadable_ahead;
+    circles.push_back({ t * dx + lp.lateral * nx, t * dy + lp.lateral * ny, 0.25 });
+  }
+  std::vector<int> hit;
   ros::Publisher pub = nh.advertise<sensor_msgs::LaserScan>("scan", 10);
   sensor_msgs::LaserScan msg;
   msg.header.frame_id = frame_id;
@@ -50,7 +66,10 @@ int main(int argc, char** argv)
   ros::Rate r(rate);
   while (ros::ok())
   {
-    syn::castScan(circles, sp, &rng, &ranges, &view);
+    syn::castScan(circles, sp, &rng, &ranges, &view, &hit);
+    for (std::size_t i = 0; i < ranges.size(); ++i)
+      if (object >= 0 && hit[i] == object)
+        ranges[i] = std::numeric_limits<float>::quiet_NaN();
     msg.header.stamp = ros::Time::now();
     msg.angle_min = static_cast<float>(view.angle_min);
     msg.angle_increment = static_cast<float>(view.angle_increment);

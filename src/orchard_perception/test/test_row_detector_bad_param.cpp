@@ -76,6 +76,16 @@ TEST(BadParameter, ObstacleMinWidthNegative)
   expectOneLineNaming("_obstacle_min_width:=-0.1", "obstacle_min_width");
 }
 
+TEST(BadParameter, UnknownMinDepthNegative)
+{
+  expectOneLineNaming("_unknown_min_depth:=-0.5", "unknown_min_depth");
+}
+
+TEST(BadParameter, UnknownMinDepthOfWrongType)
+{
+  expectOneLineNaming("_unknown_min_depth:=deep", "unknown_min_depth");
+}
+
 TEST(BadParameter, ConsistencyOffsetZero)
 {
   expectOneLineNaming("_consistency_offset:=0.0", "consistency_offset");

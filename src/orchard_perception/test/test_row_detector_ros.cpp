@@ -4,8 +4,11 @@
 // rostest client: the row detector (node or nodelet) runs on synthetic scans
 // with a static laser mount; checks row_estimate, row_markers, row_grid and
 // the diagnostics. Private params: ~lateral, ~heading (the published truth),
-// ~method (the detector's), ~timeout (s).
+// ~method (the detector's), ~timeout (s), ~expect_no_tf, and
+// ~expect_unknown_from (m, 0: the lane is clear): the scans carry an
+// unreadable object, so the corridor must be unknown from this distance.
 #include <cmath>
+#include <map>
 #include <mutex>
 #include <set>
 #include <string>
@@ -32,6 +35,7 @@ bool g_diag_seen = false;
 std::string g_diag_method;
 int g_diag_level = -1;
 std::string g_diag_message;
+std::map<std::string, std::string> g_diag_values;
 
 void scanCb(const sensor_msgs::LaserScan::ConstPtr& m)
 {
@@ -70,8 +74,11 @@ void diagCb(const diagnostic_msgs::DiagnosticArray::ConstPtr& m)
       g_diag_level = s.level;
       g_diag_message = s.message;
       for (const auto& kv : s.values)
+      {
+        g_diag_values[kv.key] = kv.value;
         if (kv.key == "Method")
           g_diag_method = kv.value;
+      }
     }
 }
 }  // namespace
@@ -123,12 +130,18 @@ TEST(RowDetectorRos, PublishesEstimatesOfSyntheticScans)
     EXPECT_NE(g_diag_message.find("tf"), std::string::npos) << g_diag_message;
     return;
   }
+  double unknown_from = 0.0;
+  pnh.param("expect_unknown_from", unknown_from, 0.0);
+  const bool expect_unknown = unknown_from > 0.0;
   const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
   while (ros::WallTime::now() < deadline)
   {
     {
       std::lock_guard<std::mutex> l(g_mutex);
-      if (g_estimates.size() >= 20 && g_marker_ns.size() >= 3 && g_images > 0 && g_diag_seen)
+      // With an unknown corridor, until the diagnostics have counted it.
+      const bool diag_done =
+          g_diag_seen && (!expect_unknown || g_diag_level == diagnostic_msgs::DiagnosticStatus::WARN);
+      if (g_estimates.size() >= 20 && g_marker_ns.size() >= 3 && g_images > 0 && diag_done)
         break;
     }
     ros::WallDuration(0.05).sleep();
@@ -151,7 +164,17 @@ TEST(RowDetectorRos, PublishesEstimatesOfSyntheticScans)
     EXPECT_NEAR(e.heading_error, heading, 0.5 * M_PI / 180.0);
     EXPECT_NEAR(e.row_width, 3.0 - 0.16, 0.1);
     EXPECT_GT(e.confidence, 0.3);
-    EXPECT_TRUE(std::isinf(e.obstacle_distance));
+    if (expect_unknown)
+    {
+      // Valid, and the corridor unknown (never clear) from the scanner on.
+      EXPECT_TRUE(std::isnan(e.obstacle_distance)) << e.obstacle_distance;
+      EXPECT_NEAR(e.unknown_distance, unknown_from, 0.1);
+    }
+    else
+    {
+      EXPECT_TRUE(std::isinf(e.obstacle_distance) && e.obstacle_distance > 0.0) << e.obstacle_distance;
+      EXPECT_TRUE(std::isinf(e.unknown_distance) && e.unknown_distance > 0.0) << e.unknown_distance;
+    }
   }
   EXPECT_EQ(valid, static_cast<int>(g_estimates.size()));
   EXPECT_EQ(g_marker_ns.count("rows"), 1u);
@@ -161,6 +184,19 @@ TEST(RowDetectorRos, PublishesEstimatesOfSyntheticScans)
   EXPECT_EQ(g_image_encoding, "mono8");
   EXPECT_TRUE(g_diag_seen);
   EXPECT_EQ(g_diag_method, method);
+  ASSERT_EQ(g_diag_values.count("Scans with an unknown corridor"), 1u);
+  if (expect_unknown)
+  {
+    EXPECT_EQ(g_diag_level, diagnostic_msgs::DiagnosticStatus::WARN);
+    EXPECT_NE(g_diag_message.find("unreadable"), std::string::npos) << g_diag_message;
+    EXPECT_NE(g_diag_values["Scans with an unknown corridor"], "0");
+    EXPECT_NEAR(std::stod(g_diag_values["Last unknown corridor: from (m)"]), unknown_from, 0.1);
+    EXPECT_GE(std::stoi(g_diag_values["Last unknown corridor: unreadable beams"]), 2);
+  }
+  else
+  {
+    EXPECT_EQ(g_diag_values["Scans with an unknown corridor"], "0");
+  }
 }
 
 int main(int argc, char** argv)

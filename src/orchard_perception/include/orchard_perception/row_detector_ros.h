@@ -5,6 +5,7 @@
 #define ORCHARD_PERCEPTION_ROW_DETECTOR_ROS_H
 
 #include <array>
+#include <limits>
 #include <memory>
 #include <string>
 #include <unordered_map>
@@ -94,12 +95,16 @@ private:
   // Statistics for diagnostics.
   static constexpr int kWindow = 100;
   std::array<bool, kWindow> recent_valid_{};
+  std::array<bool, kWindow> recent_unknown_{};  // valid, with the corridor unknown
   int recent_count_ = 0;
   int recent_pos_ = 0;
   unsigned long scans_ = 0;
   unsigned long corrupt_ = 0;
   unsigned long tf_failures_ = 0;
   unsigned long published_ = 0;
+  unsigned long unknown_scans_ = 0;
+  int last_unknown_beams_ = 0;
+  double last_unknown_distance_ = std::numeric_limits<double>::quiet_NaN();
   std::string last_failure_;
   std::string tf_error_;
 };
