@@ -108,9 +108,16 @@ class Simulator:
         """One scan (ranges, m, +inf = no return) from the current pose."""
         tr = self.tractor
         ox, oy, oyaw = raycast.scan_origin(tr.x, tr.y, tr.yaw, self.mount)
-        r = raycast.cast(ox, oy, oyaw, self.angles, self.scene.visible_circles(self.t),
-                         self.world.scanner.max_range)
-        return raycast.add_noise(r, self.world.scanner.noise_std, self.rng)
+        max_range = self.world.scanner.max_range
+        clean = raycast.cast(ox, oy, oyaw, self.angles, self.scene.visible_circles(self.t),
+                             max_range)
+        r = raycast.add_noise(clean, self.world.scanner.noise_std, self.rng)
+        unreadable = self.scene.unreadable_circles(self.t)
+        if len(unreadable):
+            # a beam whose first hit is an unreadable obstacle has no range
+            ru = raycast.cast(ox, oy, oyaw, self.angles, unreadable, max_range)
+            r[np.isfinite(ru) & (ru <= clean + 1e-9)] = np.nan
+        return r
 
     def truth(self):
         """(lateral_error m, heading_error rad, along_lane m) of base_link now."""

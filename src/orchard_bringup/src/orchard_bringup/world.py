@@ -47,13 +47,24 @@ class RowSpec:
         return d / np.linalg.norm(d)
 
 
+#: What an obstacle returns to the scanner (ObstacleSpec.surface).
+OBSTACLE_SURFACES = ("normal", "unreadable")
+
+
 @dataclass
 class ObstacleSpec:
-    """A round obstacle that appears at ``appear_at_s`` (sim time, s)."""
+    """A round obstacle that appears at ``appear_at_s`` (sim time, s).
+
+    ``surface``: ``normal`` returns ranges; ``unreadable`` (a retro-reflective
+    vest dazzling the scanner, a black object returning no signal) gives the
+    beams that hit it no range at all: NaN, as the driver reports the LMS's
+    invalid codes.
+    """
     x: float
     y: float
     radius: float
     appear_at_s: float = 0.0
+    surface: str = "normal"
 
 
 @dataclass
@@ -206,11 +217,16 @@ def parse_world(raw, name=""):
         _fail("obstacles", "must be a list")
     for i, o in enumerate(obstacles):
         p = "obstacles[%d]" % i
-        _mapping(o, p, ("x", "y", "radius", "appear_at_s"), ("x", "y", "radius"))
+        _mapping(o, p, ("x", "y", "radius", "appear_at_s", "surface"), ("x", "y", "radius"))
+        surface = o.get("surface", "normal")
+        if surface not in OBSTACLE_SURFACES:
+            _fail(p + ".surface", "must be one of %s, got %r" % ("|".join(OBSTACLE_SURFACES),
+                                                                  surface))
         world.obstacles.append(ObstacleSpec(
             x=_number(o["x"], p + ".x"), y=_number(o["y"], p + ".y"),
             radius=_number(o["radius"], p + ".radius", 0.0, strict=True),
-            appear_at_s=_number(o.get("appear_at_s", 0.0), p + ".appear_at_s", 0.0)))
+            appear_at_s=_number(o.get("appear_at_s", 0.0), p + ".appear_at_s", 0.0),
+            surface=surface))
     if raw.get("specified_segment") is not None:
         world.specified_segment = _interval(raw["specified_segment"], "specified_segment")
     if raw.get("scanner") is not None:
@@ -333,20 +349,31 @@ class Scene:
     clutter: np.ndarray           # (K, 3)
     obstacles: np.ndarray         # (J, 3)
     obstacle_appear_s: np.ndarray  # (J,)
+    obstacle_unreadable: np.ndarray = None  # (J,) bool: beams hitting it read NaN
 
     def __post_init__(self):
         self._cache = {}
+        if self.obstacle_unreadable is None:
+            self.obstacle_unreadable = np.zeros(len(self.obstacles), dtype=bool)
 
     def _stack(self, kind, t):
         # Rebuild only when another obstacle has appeared.
         n = int(np.count_nonzero(self.obstacle_appear_s <= t))
         key = (kind, n)
         if key not in self._cache:
-            obs = self.obstacles[self.obstacle_appear_s <= t]
-            parts = [self.trunks, self.canopies, self.clutter] if kind == "visible" \
-                else [self.trunks]
-            self._cache[key] = np.vstack(parts + [obs])
+            shown = self.obstacle_appear_s <= t
+            obs = self.obstacles[shown]
+            if kind == "unreadable":
+                self._cache[key] = self.obstacles[shown & self.obstacle_unreadable]
+            else:
+                parts = [self.trunks, self.canopies, self.clutter] if kind == "visible" \
+                    else [self.trunks]
+                self._cache[key] = np.vstack(parts + [obs])
         return self._cache[key]
+
+    def unreadable_circles(self, t):
+        """Obstacles present at sim time t whose hits read NaN, (N, 3)."""
+        return self._stack("unreadable", t)
 
     def visible_circles(self, t):
         """All circles the scanner can see at sim time t (s), (N, 3)."""
@@ -407,6 +434,8 @@ def build_scene(world):
         clutter = np.column_stack([xy, np.full(k, world.clutter_radius)])
     obstacles = np.array([[o.x, o.y, o.radius] for o in world.obstacles]).reshape(-1, 3)
     appear = np.array([o.appear_at_s for o in world.obstacles], dtype=float)
+    unreadable = np.array([o.surface == "unreadable" for o in world.obstacles], dtype=bool)
     return Scene(trunks=np.vstack(trunks) if trunks else empty,
                  canopies=np.vstack(canopies) if canopies else empty,
-                 clutter=clutter, obstacles=obstacles, obstacle_appear_s=appear)
+                 clutter=clutter, obstacles=obstacles, obstacle_appear_s=appear,
+                 obstacle_unreadable=unreadable)

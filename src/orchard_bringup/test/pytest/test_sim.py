@@ -110,3 +110,29 @@ def test_scan_sees_rows_symmetrically(raw_world, tractor_cfg, calibration):
     assert np.all(np.abs(pts_y[left] - 1.5) < 0.09)
     assert np.all(np.abs(pts_y[right] + 1.5) < 0.09)
     assert abs(left.sum() - right.sum()) <= 2
+
+
+def test_unreadable_obstacle_reads_nan(raw_world, tractor_cfg, calibration):
+    """Beams whose first hit is an unreadable obstacle read NaN; the rest are
+    unchanged, and a normal obstacle in front of it still ranges."""
+    raw_world["scanner"] = {"noise_std": 0.0}
+    raw_world["obstacles"] = [{"x": 9.0, "y": 0.0, "radius": 0.3, "surface": "unreadable"}]
+    sim = make(raw_world, tractor_cfg, calibration)
+    r = sim.scan()
+    del raw_world["obstacles"][0]["surface"]
+    plain = make(raw_world, tractor_cfg, calibration).scan()
+    hidden = np.isnan(r)
+    assert hidden.sum() >= 3
+    assert np.all(np.isfinite(plain[hidden]))          # those beams hit the obstacle
+    assert np.array_equal(r[~hidden], plain[~hidden])
+    raw_world["obstacles"] = [{"x": 9.0, "y": 0.0, "radius": 0.3, "surface": "unreadable"},
+                              {"x": 6.0, "y": 0.0, "radius": 0.3}]
+    both = make(raw_world, tractor_cfg, calibration).scan()
+    assert not np.isnan(both[np.argmin(np.abs(sim.angles))])
+
+
+def test_bad_obstacle_surface_names_the_key(raw_world):
+    from orchard_bringup.world import WorldError
+    raw_world["obstacles"] = [{"x": 9.0, "y": 0.0, "radius": 0.3, "surface": "shiny"}]
+    with pytest.raises(WorldError, match=r"obstacles\[0\]\.surface"):
+        parse_world(raw_world)
