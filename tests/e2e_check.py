@@ -28,12 +28,12 @@ import unittest
 import rospy
 import rostest
 from geometry_msgs.msg import Twist
-from orchard_perception.msg import RowEstimate
+from orchard_msgs.msg import RowEstimate
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import Float64, String
 
-PKG = "orchard_bringup"
+PKG = "orchard_tests"
 
 
 def rms(values):

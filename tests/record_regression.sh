@@ -58,5 +58,5 @@ with rosbag.Bag(dst, "w", compression=rosbag.Compression.BZ2) as out:
 PY
 rosbag info "$here/data/regression.bag" >&2
 # 2. the reference estimates from a replay of that bag
-rostest --package orchard_bringup --pkgdir "$(rospack find orchard_bringup)" "$here/regression.test" record:=true
+rostest --package orchard_tests --pkgdir "$here" "$here/regression.test" record:=true
 echo "wrote $here/data/regression.bag and $here/data/regression_estimates.csv" >&2

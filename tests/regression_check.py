@@ -21,10 +21,10 @@ import rosbag
 import rosgraph
 import rospy
 import rostest
-from orchard_perception.msg import RowEstimate
+from orchard_msgs.msg import RowEstimate
 from tf2_msgs.msg import TFMessage
 
-PKG = "orchard_bringup"
+PKG = "orchard_tests"
 TOPICS = ("row_estimate", "row_estimate_filtered")
 FIELDS = ("lateral_error", "heading_error", "left_distance", "right_distance", "row_width")
 ANGLES = ("heading_error",)

@@ -23,7 +23,7 @@ fi
 mkdir -p "$ROS_HOME"
 # Every component must be there: a partial stack would drive blind.
 missing=()
-for exe in orchard_bringup/orchard_sim orchard_bringup/run_trials \
+for exe in orchard_sim/orchard_sim orchard_sim/run_trials \
            sick_lms_driver/lms2xx_emulator orchard_control/ar_filter \
            orchard_control/row_controller orchard_perception/mount_tf_publisher; do
   catkin_find --first-only --libexec "${exe%%/*}" "${exe#*/}" > /dev/null 2>&1 || missing+=("$exe")
@@ -39,13 +39,13 @@ if (( ${#missing[@]} )); then
   exit 1
 fi
 
-world=$(rospack find orchard_bringup)/worlds/default.yaml
+world=$(rospack find orchard_sim)/worlds/default.yaml
 rm -rf "$out"
 mkdir -p "$out"
 echo "demo: speed trials on $world at $speeds m/s, time scale $time_scale, 500000 baud"
 start=$(date +%s)
 set +e
-rosrun orchard_bringup run_trials --world "$world" --speeds "$speeds" --out "$out" \
+rosrun orchard_sim run_trials --world "$world" --speeds "$speeds" --out "$out" \
   --time-scale "$time_scale" --baud 500000 --check-floors
 rc=$?
 set -e

@@ -11,3 +11,9 @@ if [[ -f "$ORCHARD_WS/devel/setup.bash" ]]; then
   # shellcheck disable=SC1091
   source "$ORCHARD_WS/devel/setup.bash"
 fi
+# tests/ is the package orchard_tests (cross-package suites): not built by
+# catkin, found by rostest on the package path.
+case ":${ROS_PACKAGE_PATH:-}:" in
+  *":$ORCHARD_WS/tests:"*) ;;
+  *) export ROS_PACKAGE_PATH=$ORCHARD_WS/tests${ROS_PACKAGE_PATH:+:$ROS_PACKAGE_PATH} ;;
+esac

@@ -27,9 +27,10 @@ catkin_make -j2 -DPYTHON_EXECUTABLE=/usr/bin/python3 run_tests > logs/run_tests.
 grep -E '^\[ +(PASSED|FAILED) +\]|SUMMARY|RESULT:|FAILURE' logs/run_tests.log | grep -v '^-- ' | tail -n 60 || true
 
 echo "== pytest"
-for dir in src/*/test/pytest; do
+for dir in src/*/test/pytest tests/pytest; do
   [[ -d "$dir" ]] || continue
   pkg=$(basename "$(dirname "$(dirname "$dir")")")
+  [[ $dir == tests/pytest ]] && pkg=orchard_tests
   xml=$results/$pkg/pytest-$pkg.xml
   mkdir -p "$(dirname "$xml")"
   /usr/bin/python3 -m pytest -q -p no:cacheprovider "$dir" --junitxml="$xml" 2>&1 | tail -n 15
@@ -48,10 +49,10 @@ for t in tests/*.test; do
   [[ -f "$t" ]] || continue
   name=$(basename "$t" .test)
   out=$results/tests/$name
-  # tests/ is reached as orchard_bringup/test/system, so the test nodes next
-  # to each .test file resolve as orchard_bringup executables.
-  rostest --results-base-dir "$out" --package=orchard_bringup \
-    --pkgdir="$ORCHARD_WS/src/orchard_bringup" "$ORCHARD_WS/$t" > "logs/rostest-$name.log" 2>&1
+  # tests/ is the package orchard_tests (on ROS_PACKAGE_PATH, see env.sh):
+  # the test nodes next to each .test file resolve as its executables.
+  rostest --results-base-dir "$out" --package=orchard_tests \
+    --pkgdir="$ORCHARD_WS/tests" "$ORCHARD_WS/$t" > "logs/rostest-$name.log" 2>&1
   rc=$?
   grep -E 'RESULT:|SUMMARY|FAILURE' "logs/rostest-$name.log" | sed "s|^|[$name] |" || true
   if [[ $rc -ne 0 ]] && [[ -z $(find "$out" -name '*.xml' 2>/dev/null) ]]; then

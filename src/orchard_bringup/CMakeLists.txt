@@ -1,18 +1,12 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 cmake_minimum_required(VERSION 3.0.2)
 project(orchard_bringup)
 
 find_package(catkin REQUIRED)
-catkin_python_setup()
 catkin_package()
 
-catkin_install_python(PROGRAMS scripts/orchard_sim scripts/run_trials
-  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY config worlds
-  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-
-catkin_install_python(PROGRAMS scripts/path_recorder
-  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY launch urdf
+install(DIRECTORY config launch urdf
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)

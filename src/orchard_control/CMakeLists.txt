@@ -15,7 +15,7 @@ install(DIRECTORY config launch
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
-  roslaunch_add_file_check(launch)
+  roslaunch_add_file_check(launch IGNORE_UNSET_ARGS)
   add_rostest(test/ar_filter.test)
   add_rostest(test/bad_params.test)
   add_rostest(test/controller_stale.test)

@@ -20,7 +20,8 @@
   <exec_depend>nav_msgs</exec_depend>
   <exec_depend>diagnostic_msgs</exec_depend>
   <exec_depend>diagnostic_updater</exec_depend>
-  <exec_depend>orchard_perception</exec_depend>
+  <exec_depend>orchard_msgs</exec_depend>
+  <exec_depend>orchard_tractor</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
 

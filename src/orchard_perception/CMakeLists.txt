@@ -8,8 +8,8 @@ find_package(catkin REQUIRED COMPONENTS
   cv_bridge
   diagnostic_updater
   geometry_msgs
-  message_generation
   nodelet
+  orchard_msgs
   pluginlib
   roscpp
   sensor_msgs
@@ -21,11 +21,8 @@ find_package(catkin REQUIRED COMPONENTS
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(Eigen3 REQUIRED)
 
-# Python package orchard_perception (calibration, sensor mounts): setup.py
+# Python package orchard_perception (the mounting calibration): setup.py
 catkin_python_setup()
-
-add_message_files(FILES RowEstimate.msg)
-generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
@@ -34,8 +31,8 @@ catkin_package(
     cv_bridge
     diagnostic_updater
     geometry_msgs
-    message_runtime
     nodelet
+    orchard_msgs
     pluginlib
     roscpp
     sensor_msgs

@@ -3,7 +3,7 @@
          base_class_type="nodelet::Nodelet">
     <description>
       Finds the two tree rows of an orchard lane in each laser scan (rasterised grid or polar Hough,
-      robust least-squares refinement) and publishes orchard_perception/RowEstimate, rviz markers and
+      robust least-squares refinement) and publishes orchard_msgs/RowEstimate, rviz markers and
       the debug grid.
     </description>
   </class>

@@ -13,8 +13,7 @@
 
   <buildtool_depend>catkin</buildtool_depend>
   <buildtool_depend>python3-setuptools</buildtool_depend>
-  <build_depend>message_generation</build_depend>
-  <exec_depend>message_runtime</exec_depend>
+  <depend>orchard_msgs</depend>
 
   <depend>std_msgs</depend>
   <depend>sensor_msgs</depend>
@@ -33,7 +32,7 @@
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>
-  <exec_depend>python3-rospkg</exec_depend>
+  <exec_depend>orchard_tractor</exec_depend>
   <depend>rosbag</depend>
 
   <test_depend>roslaunch</test_depend>

@@ -13,7 +13,7 @@ import time
 import numpy as np
 import rospy
 from geometry_msgs.msg import Twist
-from orchard_perception.msg import RowEstimate
+from orchard_msgs.msg import RowEstimate
 
 
 def main():

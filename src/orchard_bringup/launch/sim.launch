@@ -4,7 +4,11 @@
      a pseudo-terminal and the real driver decodes them.
      roslaunch orchard_bringup sim.launch world:=... speed:=1.0 rviz:=true -->
 <launch>
-  <arg name="world" default="$(find orchard_bringup)/worlds/default.yaml" doc="world file"/>
+  <arg name="world" default="$(find orchard_sim)/worlds/default.yaml" doc="world file"/>
+  <arg name="tractor_config" default="$(find orchard_bringup)/config/tractor.yaml"
+       doc="tractor geometry, steering and antenna mount (the simulator's and the stack's)"/>
+  <arg name="calibration" default="$(find orchard_bringup)/config/calibration.yaml"
+       doc="scanner mounting calibration (where the simulator puts the laser, and the stack's tf)"/>
   <arg name="speed" default="0.36" doc="m/s, driving speed along the lane"/>
   <arg name="rviz" default="false" doc="open rviz"/>
   <arg name="time_scale" default="1.0" doc="simulated seconds per wall second"/>
@@ -18,11 +22,11 @@
 
   <param name="use_sim_time" value="$(arg use_sim_time)"/>
 
-  <node pkg="orchard_bringup" type="orchard_sim" name="orchard_sim" output="screen" required="true">
+  <node pkg="orchard_sim" type="orchard_sim" name="orchard_sim" output="screen" required="true">
     <param name="world" value="$(arg world)"/>
     <param name="time_scale" value="$(arg time_scale)"/>
-    <param name="tractor_config" value="$(find orchard_bringup)/config/tractor.yaml"/>
-    <param name="calibration" value="$(find orchard_bringup)/config/calibration.yaml"/>
+    <param name="tractor_config" value="$(arg tractor_config)"/>
+    <param name="calibration" value="$(arg calibration)"/>
   </node>
 
   <node pkg="sick_lms_driver" type="lms2xx_emulator" name="lms2xx_emulator" output="screen"
@@ -36,13 +40,15 @@
     <arg name="baud" value="$(arg baud)"/>
     <arg name="speed" value="$(arg speed)"/>
     <arg name="time_offset" value="$(arg time_offset)"/>
+    <arg name="tractor_config" value="$(arg tractor_config)"/>
+    <arg name="calibration" value="$(arg calibration)"/>
   </include>
 
   <!-- the operator's e-stop heartbeat (the controller stops when it is silent);
        rosservice call /e_stop_source/engage true engages the e-stop -->
   <node if="$(arg e_stop_source)" pkg="orchard_control" type="e_stop_source" name="e_stop_source"/>
 
-  <node if="$(arg path)" pkg="orchard_bringup" type="path_recorder" name="path_recorder"/>
+  <node if="$(arg path)" pkg="orchard_sim" type="path_recorder" name="path_recorder"/>
 
   <include if="$(arg rviz)" file="$(find orchard_bringup)/launch/rviz.launch"/>
 </launch>

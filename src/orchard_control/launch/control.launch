@@ -1,7 +1,7 @@
 <launch>
-  <!-- AR filter and row controller. tractor_config: path of
-       orchard_bringup/config/tractor.yaml (empty: built-in defaults). -->
-  <arg name="tractor_config" default=""/>
+  <!-- AR filter and row controller. tractor_config: path of the tractor's
+       tractor.yaml (orchard_bringup/config/tractor.yaml on this tractor). -->
+  <arg name="tractor_config" doc="path of tractor.yaml (required)"/>
   <arg name="filter" default="true"/>
   <node pkg="orchard_control" type="ar_filter" name="ar_filter" output="screen">
     <rosparam command="load" file="$(find orchard_control)/config/ar_filter.yaml"/>

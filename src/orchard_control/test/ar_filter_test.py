@@ -9,7 +9,7 @@ import numpy as np
 import rospy
 import rostest
 from diagnostic_msgs.msg import DiagnosticArray
-from orchard_perception.msg import RowEstimate
+from orchard_msgs.msg import RowEstimate
 
 PKG = "orchard_control"
 

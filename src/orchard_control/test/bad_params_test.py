@@ -12,18 +12,22 @@ import rostest
 
 PKG = "orchard_control"
 
+TRACTOR = "_tractor_config:=" + os.path.join(os.path.dirname(os.path.abspath(__file__)),
+                                             "data", "tractor.yaml")
+
 CASES = [
     # (executable, args, parameter named in the message)
     ("ar_filter", ["_window:=5"], "~window"),
     ("ar_filter", ["_mode:=smooth"], "~mode"),
-    ("row_controller", ["_speed:=-1.0"], "~speed"),
-    ("row_controller", ["_max_age:=abc"], "~max_age"),
+    ("row_controller", [TRACTOR, "_speed:=-1.0"], "~speed"),
+    ("row_controller", [TRACTOR, "_max_age:=abc"], "~max_age"),
+    ("row_controller", [], "~tractor_config"),
     ("row_controller", ["_tractor_config:=/nonexistent/tractor.yaml"], "~tractor_config"),
-    ("row_controller", ["_max_steering_angle_deg:=95.0"], "~max_steering_angle_deg"),
-    ("row_controller", ["_rate:=1.0"], "~rate"),
-    ("row_controller", ["_e_stop_timeout:=-1.0"], "~e_stop_timeout"),
-    ("row_controller", ["_future_tolerance:=0.5"], "~future_tolerance"),
-    ("row_controller", ["_latched:=gap"], "~latched"),
+    ("row_controller", [TRACTOR, "_max_decel:=2.0"], "~max_decel"),
+    ("row_controller", [TRACTOR, "_rate:=1.0"], "~rate"),
+    ("row_controller", [TRACTOR, "_e_stop_timeout:=-1.0"], "~e_stop_timeout"),
+    ("row_controller", [TRACTOR, "_future_tolerance:=0.5"], "~future_tolerance"),
+    ("row_controller", [TRACTOR, "_latched:=gap"], "~latched"),
     ("e_stop_source", ["_rate:=1.0"], "~rate"),
 ]
 
@@ -40,9 +44,9 @@ class TestBadParams(unittest.TestCase):
         for (exe, args, name), proc in zip(CASES, procs):
             out, _ = proc.communicate(timeout=60)
             lines = [l for l in out.splitlines() if l.strip()]
-            self.assertNotEqual(proc.returncode, 0, "%s %s exited 0" % (exe, args))
+            self.assertEqual(proc.returncode, 2, "%s %s exited %d" % (exe, args, proc.returncode))
             self.assertEqual(len(lines), 1, "%s %s printed %r" % (exe, args, lines))
-            self.assertIn("parameter " + name, lines[0])
+            self.assertIn("%s: parameter %s: " % (exe, name), lines[0])
 
 
 if __name__ == "__main__":

@@ -18,7 +18,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import Twist
 from rosgraph_msgs.msg import Clock
-from orchard_perception.msg import RowEstimate
+from orchard_msgs.msg import RowEstimate
 from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 

@@ -170,7 +170,7 @@ RowDetectorRos::RowDetectorRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   updater_.add("Row detector", this, &RowDetectorRos::diagnose);
   diag_timer_ = nh_.createTimer(ros::Duration(1.0), [this](const ros::TimerEvent&) { updater_.update(); });
 
-  estimate_pub_ = nh_.advertise<orchard_perception::RowEstimate>("row_estimate", 10);
+  estimate_pub_ = nh_.advertise<orchard_msgs::RowEstimate>("row_estimate", 10);
   marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("row_markers", 2);
   grid_pub_ = nh_.advertise<sensor_msgs::Image>("row_grid", 1);
   scan_sub_ = nh_.subscribe("scan", 5, &RowDetectorRos::scanCb, this);
@@ -250,7 +250,7 @@ void RowDetectorRos::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
   view.range_max = msg->range_max > 0.0f ? msg->range_max : std::numeric_limits<double>::infinity();
   const RowEstimateResult& r = detector_->detect(view, mount->pose, msg->header.stamp.toSec());
 
-  RowEstimate& e = estimate_msg_;
+  orchard_msgs::RowEstimate& e = estimate_msg_;
   e.header.stamp = msg->header.stamp;
   e.header.frame_id = reference_frame_;
   e.header.seq = msg->header.seq;

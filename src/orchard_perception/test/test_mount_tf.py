@@ -12,10 +12,13 @@ import rostest
 import tf2_ros
 
 # test/data/mount_tractor.yaml and test/data/mount_calibration.yaml composed
-# by hand: laser = antenna + R(0) * (2.57, -0.056, -1.70), yaw 2.8 deg.
+# by hand: laser = antenna + R(5 deg) * (2.57, -0.056, -1.70), yaw 5 + 2.8 deg.
 ANTENNA = (0.30, 0.05, 2.40)
-LASER = (0.30 + 2.57, 0.05 - 0.056, 2.40 - 1.70)
-LASER_YAW_DEG = 2.8
+ANTENNA_YAW_DEG = 5.0
+_C, _S = math.cos(math.radians(5.0)), math.sin(math.radians(5.0))
+LASER = (0.30 + _C * 2.57 + _S * 0.056, 0.05 + _S * 2.57 - _C * 0.056, 2.40 - 1.70)
+LASER_YAW_DEG = 7.8
+LASER_IN_ANTENNA_YAW_DEG = 2.8
 
 
 def yaw_of(q):
@@ -43,7 +46,7 @@ class MountTfTest(unittest.TestCase):
         self.assertAlmostEqual(q.y, 0.0, places=9)
 
     def test_antenna(self):
-        self.check(self.lookup("gps_antenna"), ANTENNA, 0.0)
+        self.check(self.lookup("gps_antenna"), ANTENNA, ANTENNA_YAW_DEG)
 
     def test_laser(self):
         self.check(self.lookup("laser"), LASER, LASER_YAW_DEG)
@@ -51,7 +54,7 @@ class MountTfTest(unittest.TestCase):
     def test_laser_in_antenna(self):
         tf = self.buffer.lookup_transform("gps_antenna", "laser", rospy.Time(0),
                                           rospy.Duration(10.0))
-        self.check(tf, (2.57, -0.056, -1.70), LASER_YAW_DEG)
+        self.check(tf, (2.57, -0.056, -1.70), LASER_IN_ANTENNA_YAW_DEG)
 
 
     def run_bad(self, name, **params):
@@ -68,9 +71,10 @@ class MountTfTest(unittest.TestCase):
         status, lines = self.run_bad(
             "mount_tf_no_file", tractor_config=os.path.join(here, "data", "mount_tractor.yaml"),
             calibration="/nonexistent/calibration.yaml")
-        self.assertNotEqual(status, 0)
+        self.assertEqual(status, 2)
         self.assertEqual(len(lines), 1, lines)
-        self.assertIn("cannot read /nonexistent/calibration.yaml", lines[0])
+        self.assertIn("mount_tf_publisher: parameter ~calibration: cannot read "
+                      "/nonexistent/calibration.yaml", lines[0])
 
     def test_missing_key_stops_with_one_line(self):
         here = os.path.dirname(os.path.abspath(__file__))
@@ -81,9 +85,10 @@ class MountTfTest(unittest.TestCase):
                 "mount_tf_no_key",
                 tractor_config=os.path.join(here, "data", "mount_tractor.yaml"),
                 calibration=calib.name)
-        self.assertNotEqual(status, 0)
+        self.assertEqual(status, 2)
         self.assertEqual(len(lines), 1, lines)
-        self.assertIn("missing key 'laser_in_antenna.yaw_deg'", lines[0])
+        self.assertIn("parameter ~calibration: ", lines[0])
+        self.assertIn("laser_in_antenna.yaw_deg: required key is missing", lines[0])
 
 
 if __name__ == "__main__":

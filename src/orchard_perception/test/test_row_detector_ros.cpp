@@ -21,13 +21,13 @@
 #include <sensor_msgs/LaserScan.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include "orchard_perception/RowEstimate.h"
+#include "orchard_msgs/RowEstimate.h"
 
 namespace
 {
 std::mutex g_mutex;
 std::set<double> g_scan_stamps;
-std::vector<orchard_perception::RowEstimate> g_estimates;
+std::vector<orchard_msgs::RowEstimate> g_estimates;
 std::set<std::string> g_marker_ns;
 int g_images = 0;
 std::string g_image_encoding;
@@ -43,7 +43,7 @@ void scanCb(const sensor_msgs::LaserScan::ConstPtr& m)
   g_scan_stamps.insert(m->header.stamp.toSec());
 }
 
-void estimateCb(const orchard_perception::RowEstimate::ConstPtr& m)
+void estimateCb(const orchard_msgs::RowEstimate::ConstPtr& m)
 {
   std::lock_guard<std::mutex> l(g_mutex);
   g_estimates.push_back(*m);

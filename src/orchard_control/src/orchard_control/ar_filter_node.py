@@ -7,7 +7,7 @@ import threading
 import rospy
 import diagnostic_updater
 from diagnostic_msgs.msg import DiagnosticStatus
-from orchard_perception.msg import RowEstimate
+from orchard_msgs.msg import RowEstimate
 
 from orchard_control.ar import ArFilter, MODES
 from orchard_control.params import ParamError, as_bool, as_float, as_int
@@ -94,9 +94,9 @@ def main():
     """Node ``ar_filter``: AR(k) noise removal on the row errors.
 
     Subscribed topics:
-        ``row_estimate`` (orchard_perception/RowEstimate)
+        ``row_estimate`` (orchard_msgs/RowEstimate)
     Published topics:
-        ``row_estimate_filtered`` (orchard_perception/RowEstimate): the same
+        ``row_estimate_filtered`` (orchard_msgs/RowEstimate): the same
         message with lateral_error and heading_error replaced by the AR
         estimate; every other field, and invalid estimates, passed through.
         ``/diagnostics`` (diagnostic_msgs/DiagnosticArray): order,

@@ -2,7 +2,7 @@
 
 import math
 
-__all__ = ["ParamError", "as_int", "as_float", "as_bool", "load_tractor_config"]
+__all__ = ["ParamError", "as_int", "as_float", "as_bool"]
 
 
 class ParamError(ValueError):
@@ -40,30 +40,3 @@ def as_bool(name, value):
     if not isinstance(value, bool):
         raise ParamError(name, "must be true or false, got %r" % (value,))
     return value
-
-
-def load_tractor_config(path):
-    """Read the steering-relevant values of orchard_bringup's tractor.yaml.
-
-    :returns: dict with any of wheelbase (m), max_steering_angle_deg,
-        max_steering_rate_deg_s, max_decel (m/s^2), front_overhang (m,
-        footprint.front) found under the ``tractor`` key.
-    :raises ParamError: unreadable file or missing ``tractor`` mapping.
-    """
-    import yaml
-    try:
-        with open(path) as f:
-            doc = yaml.safe_load(f)
-    except (OSError, yaml.YAMLError) as exc:
-        raise ParamError("tractor_config", "cannot read %r: %s" % (path, str(exc).splitlines()[0]))
-    tractor = doc.get("tractor") if isinstance(doc, dict) else None
-    if not isinstance(tractor, dict):
-        raise ParamError("tractor_config", "%r has no 'tractor' mapping" % path)
-    out = {}
-    for key in ("wheelbase", "max_steering_angle_deg", "max_steering_rate_deg_s", "max_decel"):
-        if key in tractor:
-            out[key] = tractor[key]
-    fp = tractor.get("footprint")
-    if isinstance(fp, dict) and "front" in fp:
-        out["front_overhang"] = fp["front"]
-    return out

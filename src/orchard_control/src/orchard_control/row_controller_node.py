@@ -1,6 +1,5 @@
 """ROS wrapper of the row controller: row_estimate_filtered -> cmd_vel."""
 
-import math
 import sys
 import threading
 
@@ -9,24 +8,17 @@ import diagnostic_updater
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
-from orchard_perception.msg import RowEstimate
+from orchard_msgs.msg import RowEstimate
 from std_msgs.msg import Bool, Float64
 from std_srvs.srv import Trigger, TriggerResponse
 
-from orchard_control.params import ParamError, as_float, load_tractor_config
+from orchard_tractor import TractorConfigError, load_tractor
+
+from orchard_control.params import ParamError, as_float
 from orchard_control.steering import SteeringParams
 from orchard_control.supervisor import (LATCHING, ControllerParams, Estimate, Reason, State,
                                         Supervisor)
 
-# Tractor defaults (orchard_bringup/config/tractor.yaml); overridden by
-# ~tractor_config, which is overridden by the individual parameters.
-_TRACTOR_DEFAULTS = {
-    "wheelbase": 2.10,
-    "max_steering_angle_deg": 35.0,
-    "max_steering_rate_deg_s": 30.0,
-    "max_decel": 1.0,
-    "front_overhang": 3.2,
-}
 _LEVEL = {
     "running": DiagnosticStatus.OK,
     "gap": DiagnosticStatus.WARN,
@@ -45,21 +37,19 @@ _STOP_LEVEL = {
 
 def _read_params():
     """All parameters, checked; raises ParamError naming the first bad one."""
-    tractor = dict(_TRACTOR_DEFAULTS)
     path = rospy.get_param("~tractor_config", "")
-    if not isinstance(path, str):
-        raise ParamError("tractor_config", "must be a file path, got %r" % (path,))
-    if path:
-        tractor.update(load_tractor_config(path))
-    for key in _TRACTOR_DEFAULTS:
-        tractor[key] = rospy.get_param("~" + key, tractor[key])
-    wheelbase = as_float("wheelbase", tractor["wheelbase"], 0.0, 20.0, lo_open=True)
-    max_angle = as_float("max_steering_angle_deg", tractor["max_steering_angle_deg"], 0.0, 89.0,
-                         lo_open=True)
-    max_rate = as_float("max_steering_rate_deg_s", tractor["max_steering_rate_deg_s"], 0.0,
-                        1000.0, lo_open=True)
-    kwargs = {"max_decel": as_float("max_decel", tractor["max_decel"], 0.0, 20.0, lo_open=True),
-              "front_overhang": as_float("front_overhang", tractor["front_overhang"], 0.0, 20.0)}
+    if not isinstance(path, str) or not path:
+        raise ParamError("tractor_config", "required (the path of tractor.yaml), got %r"
+                         % (path,))
+    try:
+        tractor = load_tractor(path)
+    except TractorConfigError as exc:
+        raise ParamError("tractor_config", str(exc))
+    # the tractor's own limits: braking and the bumper come from tractor.yaml only
+    kwargs = {"max_decel": tractor.max_decel, "front_overhang": tractor.footprint.front}
+    for name in kwargs:
+        if rospy.has_param("~" + name):
+            raise ParamError(name, "comes from tractor.yaml (~tractor_config); do not set it")
     defaults = ControllerParams()
     for name in ControllerParams.names():
         if name in kwargs:
@@ -72,8 +62,9 @@ def _read_params():
     lmin = as_float("lookahead_min", rospy.get_param("~lookahead_min", 2.5), 0.0, 50.0,
                     lo_open=True)
     lgain = as_float("lookahead_gain", rospy.get_param("~lookahead_gain", 1.0), 0.0, 20.0)
-    sparams = SteeringParams(wheelbase=wheelbase, max_steering_angle=math.radians(max_angle),
-                             max_steering_rate=math.radians(max_rate), lookahead_min=lmin,
+    sparams = SteeringParams(wheelbase=tractor.wheelbase,
+                             max_steering_angle=tractor.max_steering_angle,
+                             max_steering_rate=tractor.max_steering_rate, lookahead_min=lmin,
                              lookahead_gain=lgain)
     latched = rospy.get_param("~latched", "")
     if latched not in ("",) + tuple(r.value for r in LATCHING):
@@ -240,7 +231,7 @@ def main():
     """Node ``row_controller``: pure-pursuit row following with fail-safe stops.
 
     Subscribed topics:
-        ``row_estimate_filtered`` (orchard_perception/RowEstimate),
+        ``row_estimate_filtered`` (orchard_msgs/RowEstimate),
         ``e_stop`` (std_msgs/Bool): the e-stop heartbeat, published by the
         operator's e-stop source at 10 Hz or more; true stops at once and
         latches, silence for longer than ``~e_stop_timeout`` too.
@@ -260,9 +251,8 @@ def main():
     ``~max_age`` 0.3 s, ``~future_tolerance`` 0.05 s, ``~e_stop_timeout``
     0.5 s, ``~odom_timeout`` 0.2 s, ...), ``~lookahead_min`` (2.5 m),
     ``~lookahead_gain`` (1.0 s), ``~tractor_config`` (string, "", path of
-    tractor.yaml) and the tractor values it supplies (``~wheelbase``,
-    ``~max_steering_angle_deg``, ``~max_steering_rate_deg_s``,
-    ``~max_decel``, ``~front_overhang``). ``~latched`` (string, ""): the
+    tractor.yaml, required): the wheelbase, steering limits, braking and
+    front overhang come from it only. ``~latched`` (string, ""): the
     latched stop, written by the node itself so that a restarted controller
     starts latched.
     Required tf: none.  Provided tf: none.

@@ -75,7 +75,7 @@ struct RowDetectorConfig
 
 /**
  * @brief Everything the detector knows about one scan; the fields of
- * orchard_perception/RowEstimate plus diagnostics. Frame: the reference frame.
+ * orchard_msgs/RowEstimate plus diagnostics. Frame: the reference frame.
  */
 struct RowEstimateResult
 {

@@ -21,7 +21,7 @@
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
-#include "orchard_perception/RowEstimate.h"
+#include "orchard_msgs/RowEstimate.h"
 #include "orchard_perception/row_detector.h"
 
 namespace orchard_perception
@@ -83,7 +83,7 @@ private:
   ros::Publisher grid_pub_;
   ros::Timer diag_timer_;
 
-  orchard_perception::RowEstimate estimate_msg_;
+  orchard_msgs::RowEstimate estimate_msg_;
   visualization_msgs::MarkerArray markers_;
   cv_bridge::CvImage grid_image_;
   sensor_msgs::Image grid_msg_;

@@ -1,1 +1,1 @@
-"""orchard_perception Python tools: scanner mounting calibration and sensor mounts."""
+"""orchard_perception Python tools: the scanner mounting calibration."""

@@ -137,8 +137,8 @@ def test_good_csv_writes_yaml_that_round_trips(tmp_path, good_csv):
     assert png.stat().st_size > 10000
 
     # The written file is a valid calibration input for the mount tf.
-    from orchard_perception.mounts import laser_in_antenna
-    pose = laser_in_antenna(data)
+    from orchard_tractor import parse_laser_in_antenna
+    pose = parse_laser_in_antenna(data)
     assert pose.x == mount["x"] and pose.z == mount["z"]
 
 

@@ -1,1 +1,0 @@
-"""orchard_bringup: the orchard simulator and the speed-trial runner."""

@@ -1,0 +1,161 @@
+"""Records one speed trial from a running stack (used by run_trials).
+
+Run as ``python3 -m orchard_sim.recorder --out FILE --timeout S`` with
+ROS_MASTER_URI pointing at the trial's master. It records sim/ground_truth,
+sim/status, row_estimate, row_estimate_filtered, the stamps of scan and the
+AR filter's order from /diagnostics until the simulator reports the goal, a
+collision or leaving the lane, the tractor stalls, or the timeout (sim time)
+passes, then writes everything as JSON and exits.
+"""
+
+import argparse
+import json
+import math
+import struct
+import sys
+import threading
+import time
+
+import rosgraph
+import rospy
+from diagnostic_msgs.msg import DiagnosticArray
+from nav_msgs.msg import Odometry
+from orchard_msgs.msg import RowEstimate
+from std_msgs.msg import String
+
+#: After the end condition, keep recording this long (sim s) for the tail.
+TAIL_S = 0.3
+
+
+class Recorder:
+    """Collects the samples of one run."""
+
+    def __init__(self):
+        self.lock = threading.Lock()
+        self.truth = []       # [t, x, y, yaw, v]
+        self.raw = []         # [t, valid, lateral, heading]
+        self.ar = []
+        self.scan = []        # t
+        self.status = {}
+        self.ar_order = {}
+        self.subs = [
+            rospy.Subscriber("sim/ground_truth", Odometry, self._truth, queue_size=100),
+            rospy.Subscriber("sim/status", String, self._status, queue_size=10),
+            rospy.Subscriber("row_estimate", RowEstimate, self._est, self.raw, queue_size=100),
+            rospy.Subscriber("row_estimate_filtered", RowEstimate, self._est, self.ar,
+                             queue_size=100),
+            # Only the stamps of the scans matter: read them from the raw
+            # bytes instead of deserialising every range.
+            rospy.Subscriber("scan", rospy.AnyMsg, self._scan, queue_size=100),
+            rospy.Subscriber("/diagnostics", DiagnosticArray, self._diag, queue_size=20),
+        ]
+
+    def _truth(self, m):
+        q = m.pose.pose.orientation
+        yaw = math.atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z))
+        with self.lock:
+            self.truth.append([m.header.stamp.to_sec(), m.pose.pose.position.x,
+                               m.pose.pose.position.y, yaw, m.twist.twist.linear.x])
+
+    def _status(self, m):
+        with self.lock:
+            self.status = json.loads(m.data)
+
+    def _est(self, m, store):
+        with self.lock:
+            store.append([m.header.stamp.to_sec(), bool(m.valid), m.lateral_error,
+                          m.heading_error])
+
+    def _scan(self, m):
+        # std_msgs/Header starts the message: uint32 seq, uint32 secs, uint32 nsecs.
+        _seq, secs, nsecs = struct.unpack_from("<III", m._buff, 0)
+        with self.lock:
+            self.scan.append(secs + 1e-9 * nsecs)
+
+    def _diag(self, m):
+        for st in m.status:
+            if "ar filter" not in st.name.lower() and "ar_filter" not in st.name.lower():
+                continue
+            for kv in st.values:
+                if kv.key.endswith(" order"):
+                    try:
+                        self.ar_order[kv.key[:-len(" order")]] = int(kv.value)
+                    except ValueError:
+                        pass
+
+    def dump(self):
+        """Everything recorded, as a JSON-ready dict."""
+        with self.lock:
+            return {"truth": list(self.truth), "raw": list(self.raw), "ar": list(self.ar),
+                    "scan": list(self.scan), "status": dict(self.status),
+                    "ar_order": dict(self.ar_order)}
+
+
+def _nan_safe(v):
+    """Non-finite floats -> None, recursively (strict JSON)."""
+    if isinstance(v, float):
+        return v if math.isfinite(v) else None
+    if isinstance(v, dict):
+        return {k: _nan_safe(x) for k, x in v.items()}
+    if isinstance(v, (list, tuple)):
+        return [_nan_safe(x) for x in v]
+    return v
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--out", required=True, help="JSON file to write")
+    ap.add_argument("--timeout", type=float, required=True, help="sim seconds")
+    ap.add_argument("--wall-timeout", type=float, default=600.0, help="wall seconds")
+    ap.add_argument("--stall", type=float, default=20.0,
+                    help="sim seconds standing still (after moving) that end the run")
+    ap.add_argument("--no-estimate", type=float, default=30.0,
+                    help="sim seconds without any row_estimate that end the run")
+    args = ap.parse_args(argv)
+    wall0 = time.monotonic()
+    while not rosgraph.is_master_online():
+        if time.monotonic() - wall0 > 30.0:
+            sys.stderr.write("recorder: no ROS master at %s\n" % rosgraph.get_master_uri())
+            return 2
+        time.sleep(0.2)
+    rospy.init_node("trial_recorder", disable_signals=True)
+    rec = Recorder()
+    end_t = None
+    reason = "timeout"
+    moved_t = None
+    while True:
+        time.sleep(0.05)
+        wall = time.monotonic() - wall0
+        st = rec.status
+        t = st.get("t", 0.0)
+        if wall > args.wall_timeout:
+            reason = "wall timeout"
+            break
+        if not st:
+            continue
+        if st.get("speed_mps", 0.0) > 0.05:
+            moved_t = t
+        if end_t is None:
+            for flag in ("collision", "left_lane", "goal_reached"):
+                if st.get(flag):
+                    reason, end_t = flag, t
+                    break
+            if end_t is None and t > args.timeout:
+                reason, end_t = "timeout", t
+            if end_t is None and moved_t is not None and t - moved_t > args.stall:
+                reason, end_t = "stalled", t
+            if end_t is None and t > args.no_estimate and not rec.raw:
+                reason, end_t = "no row_estimate", t
+        elif t >= end_t + TAIL_S:
+            break
+    data = rec.dump()
+    data["reason"] = reason
+    data["wall_s"] = time.monotonic() - wall0
+    with open(args.out, "w") as f:
+        json.dump(_nan_safe(data), f)
+    rospy.signal_shutdown("done")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

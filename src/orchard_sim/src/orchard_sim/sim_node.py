@@ -1,0 +1,270 @@
+"""ROS wrapper of the orchard simulator (node ``orchard_sim``)."""
+
+import json
+import math
+import os
+import sys
+import threading
+import time
+
+import diagnostic_updater
+import rospy
+import tf2_ros
+from diagnostic_msgs.msg import DiagnosticStatus
+from geometry_msgs.msg import TransformStamped, Twist
+from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import LaserScan
+from std_msgs.msg import String
+
+from .sim import Simulator
+from orchard_tractor import (TractorConfigError, laser_on_base, load_laser_in_antenna,
+                             load_tractor)
+from .world import WorldError, load_world
+
+#: Sim time (s) of the first step: keeps "now - duration" arithmetic of the
+#: other nodes away from negative times.
+CLOCK_START_S = 100.0
+#: Rotation period of an LMS 2xx mirror (s).
+LMS_ROTATION_S = 1.0 / 75.0
+
+
+def _required_path(name):
+    """The file path in the private parameter name; ValueError when unset."""
+    value = rospy.get_param("~" + name, "")
+    if not isinstance(value, str) or not value:
+        raise ValueError("~%s: required (a file path), got %r" % (name, value))
+    return value
+
+
+def _quat_z(yaw):
+    return 0.0, 0.0, math.sin(0.5 * yaw), math.cos(0.5 * yaw)
+
+
+class SimNode:
+    """Owns the Simulator, its parameters, publishers and the clock loop."""
+
+    def __init__(self):
+        world_path = _required_path("world")
+        tractor_path = _required_path("tractor_config")
+        calib_path = _required_path("calibration")
+        self.time_scale = float(rospy.get_param("~time_scale", 1.0))
+        if not self.time_scale > 0.0:
+            raise ValueError("~time_scale: must be > 0, got %g" % self.time_scale)
+        self.scan_rate = float(rospy.get_param("~scan_rate", 75.0))
+        if not self.scan_rate > 0.0:
+            raise ValueError("~scan_rate: must be > 0 Hz, got %g" % self.scan_rate)
+        self.dt = float(rospy.get_param("~step", 0.005))
+        if not 0.0 < self.dt <= 0.05:
+            raise ValueError("~step: must be in (0, 0.05] s, got %g" % self.dt)
+        self.truth_rate = float(rospy.get_param("~truth_rate", 50.0))
+        if not self.truth_rate > 0.0:
+            raise ValueError("~truth_rate: must be > 0 Hz, got %g" % self.truth_rate)
+        self.max_clock_rate = float(rospy.get_param("~max_clock_rate", 200.0))
+        if not self.max_clock_rate > 0.0:
+            raise ValueError("~max_clock_rate: must be > 0 Hz, got %g" % self.max_clock_rate)
+        self.max_wall_scan_rate = float(rospy.get_param("~max_wall_scan_rate", 150.0))
+        if not self.max_wall_scan_rate > 0.0:
+            raise ValueError("~max_wall_scan_rate: must be > 0 Hz, got %g"
+                             % self.max_wall_scan_rate)
+        self.frame_id = rospy.get_param("~frame_id", "laser")
+        self.publish_clock = bool(rospy.get_param("~publish_clock",
+                                                  rospy.get_param("/use_sim_time", False)))
+        try:
+            world = load_world(world_path)
+        except WorldError as e:
+            raise ValueError("~world: %s" % e)
+        try:
+            cfg = load_tractor(tractor_path)
+        except TractorConfigError as e:
+            raise ValueError("~tractor_config: %s" % e)
+        try:
+            mount = laser_on_base(cfg, load_laser_in_antenna(calib_path))
+        except TractorConfigError as e:
+            raise ValueError("~calibration: %s" % e)
+        self.sim = Simulator(world, cfg, mount)
+        self.res = math.radians(world.scanner.resolution_deg)
+        self.max_range = world.scanner.max_range
+        self.lock = threading.Lock()
+        self.pending_cmd = None
+        self.cmd_count = 0
+        self.clock_pub = rospy.Publisher("/clock", Clock, queue_size=10) \
+            if self.publish_clock else None
+        self.scan_pub = rospy.Publisher("sim/scan", LaserScan, queue_size=5)
+        self.truth_pub = rospy.Publisher("sim/ground_truth", Odometry, queue_size=20)
+        self.status_pub = rospy.Publisher("sim/status", String, queue_size=5, latch=True)
+        self.tf_pub = tf2_ros.TransformBroadcaster()
+        self.cmd_sub = rospy.Subscriber("cmd_vel", Twist, self._cmd_cb, queue_size=5)
+        self.updater = diagnostic_updater.Updater()
+        self.updater.setHardwareID("orchard_sim")
+        self.updater.add("run", self._diag_run)
+        self.wall_late_s = 0.0
+        rospy.loginfo("orchard_sim: world %s, %d trunks, time_scale %.2f, scans %.1f Hz",
+                      world_path, len(self.sim.scene.trunks), self.time_scale, self.scan_rate)
+
+    def _cmd_cb(self, msg):
+        with self.lock:
+            self.pending_cmd = (msg.linear.x, msg.angular.z)
+            self.cmd_count += 1
+
+    def _diag_run(self, stat):
+        s = self.sim.status()
+        if s.collision:
+            stat.summary(DiagnosticStatus.ERROR, "collision")
+        elif s.left_lane:
+            stat.summary(DiagnosticStatus.ERROR, "left the lane")
+        elif self.wall_late_s > 0.5:
+            stat.summary(DiagnosticStatus.WARN, "sim falls behind wall clock (%.2f s)"
+                         % self.wall_late_s)
+        elif s.goal_reached:
+            stat.summary(DiagnosticStatus.OK, "goal reached")
+        else:
+            stat.summary(DiagnosticStatus.OK, "running")
+        stat.add("along_lane_m", "%.3f" % s.along_lane_m)
+        stat.add("cmd_vel received", str(self.cmd_count))
+        stat.add("time_scale", "%.2f" % self.time_scale)
+        return stat
+
+    def _stamp(self):
+        if self.publish_clock:
+            return rospy.Time.from_sec(CLOCK_START_S + self.sim.t)
+        return rospy.Time.now()
+
+    def _publish_scan(self, stamp):
+        msg = LaserScan()
+        msg.header.stamp = stamp
+        msg.header.frame_id = self.frame_id
+        msg.angle_min = -0.5 * math.pi
+        msg.angle_max = 0.5 * math.pi
+        msg.angle_increment = self.res
+        msg.time_increment = LMS_ROTATION_S * self.res / (2.0 * math.pi)
+        msg.scan_time = 1.0 / self.scan_rate
+        msg.range_min = 0.0
+        msg.range_max = self.max_range
+        msg.ranges = self.sim.scan().tolist()
+        self.scan_pub.publish(msg)
+
+    def _publish_truth(self, stamp):
+        tr = self.sim.tractor
+        qx, qy, qz, qw = _quat_z(tr.yaw)
+        odom = Odometry()
+        odom.header.stamp = stamp
+        odom.header.frame_id = "map"
+        odom.child_frame_id = "base_link"
+        p = odom.pose.pose
+        p.position.x, p.position.y = tr.x, tr.y
+        p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w = qx, qy, qz, qw
+        odom.twist.twist.linear.x = tr.v
+        odom.twist.twist.angular.z = tr.yaw_rate
+        self.truth_pub.publish(odom)
+        t = TransformStamped()
+        t.header = odom.header
+        t.child_frame_id = "base_link"
+        t.transform.translation.x, t.transform.translation.y = tr.x, tr.y
+        r = t.transform.rotation
+        r.x, r.y, r.z, r.w = qx, qy, qz, qw
+        self.tf_pub.sendTransform(t)
+
+    def _publish_status(self):
+        d = self.sim.status().as_dict()
+        d["stamp"] = self._stamp().to_sec()
+        self.status_pub.publish(String(data=json.dumps(d)))
+
+    def spin(self):
+        """Run the clock loop until shutdown."""
+        wall0 = time.monotonic()
+        next_scan = next_truth = next_status = 0.0
+        last_flags = None
+        # Faster than real time, scans beyond what the emulator can sample
+        # (one per 13.3 ms wall rotation) are not ray-cast at all.
+        min_scan_wall = 1.0 / self.max_wall_scan_rate
+        last_scan_wall = -1.0
+        # Every node on sim time wakes up for each /clock message: faster
+        # than real time, publish it every few steps (at most max_clock_rate
+        # per wall second); at real time every step.
+        clock_every = max(1, int(math.ceil(self.time_scale / (self.max_clock_rate * self.dt)
+                                           - 1e-9)))
+        steps = 0
+        while not rospy.is_shutdown():
+            with self.lock:
+                cmd, self.pending_cmd = self.pending_cmd, None
+            if cmd is not None:
+                self.sim.command(*cmd)
+            self.sim.step(self.dt)
+            t = self.sim.t
+            stamp = self._stamp()
+            steps += 1
+            if self.clock_pub is not None and steps % clock_every == 0:
+                self.clock_pub.publish(Clock(clock=stamp))
+            if t >= next_truth:
+                self._publish_truth(stamp)
+                next_truth += 1.0 / self.truth_rate
+            if t >= next_scan:
+                now = time.monotonic()
+                if now - last_scan_wall >= min_scan_wall:
+                    self._publish_scan(stamp)
+                    last_scan_wall = now
+                next_scan += 1.0 / self.scan_rate
+            s = self.sim
+            flags = (s.collision, s.left_lane, s.goal_reached)
+            if t >= next_status or flags != last_flags:
+                self._publish_status()
+                next_status = t + 0.1
+                last_flags = flags
+                self.updater.update()
+            # Pace the loop: sim time runs time_scale times faster than wall.
+            lag = wall0 + t / self.time_scale - time.monotonic()
+            if lag > 0.0:
+                if steps % clock_every == 0:
+                    time.sleep(lag)
+                self.wall_late_s = 0.0
+            else:
+                self.wall_late_s = -lag
+
+
+def main():
+    """Node ``orchard_sim``: the orchard, the tractor and the LMS ray-cast.
+
+    Subscribed Topics
+        cmd_vel (geometry_msgs/Twist): speed (m/s) and yaw rate (rad/s); turned
+            into a front-wheel angle atan(omega * L / v). The last command is
+            held; a command older than 0.5 s (sim time) brakes the tractor.
+
+    Published Topics
+        /clock (rosgraph_msgs/Clock): sim time, when ~publish_clock.
+        sim/scan (sensor_msgs/LaserScan): ray-cast ranges in ``~frame_id``
+            (angle_min -pi/2, 0 ahead, the world's resolution; +Inf = no return).
+        sim/ground_truth (nav_msgs/Odometry): base_link in map.
+        sim/status (std_msgs/String): JSON {t, along_lane_m, lateral_error_m,
+            heading_error_rad, collision, left_lane, goal_reached, cmd_stale,
+            speed_mps, stamp}; latched, 10 Hz and on every change.
+        /diagnostics (diagnostic_msgs/DiagnosticArray): run state.
+
+    Parameters
+        ~world (string, required): world YAML file.
+        ~time_scale (double, 1.0): sim seconds per wall second.
+        ~scan_rate (double, 75.0 Hz, sim time): rate of sim/scan.
+        ~max_wall_scan_rate (double, 150.0 Hz, wall time): scans due sooner
+            than this after the last one are skipped (faster than real time).
+        ~step (double, 0.005 s): integration step, also the /clock period
+            at real time.
+        ~max_clock_rate (double, 200 Hz, wall time): faster than real time,
+            /clock is published every ceil(time_scale / (rate * step)) steps.
+        ~truth_rate (double, 50.0 Hz): rate of sim/ground_truth and the tf.
+        ~frame_id (string, laser): frame of sim/scan.
+        ~publish_clock (bool, /use_sim_time): publish /clock (be the clock master).
+        ~tractor_config (string, required): tractor.yaml (sim.launch passes
+            orchard_bringup's config/tractor.yaml).
+        ~calibration (string, required): calibration.yaml, the laser in
+            gps_antenna, placed on base_link by tractor.yaml's antenna.
+
+    Provided tf
+        map -> base_link (truth_rate).
+    """
+    rospy.init_node("orchard_sim")
+    try:
+        node = SimNode()
+    except ValueError as e:
+        rospy.logfatal("orchard_sim: parameter %s" % e)
+        sys.exit(2)
+    node.spin()

@@ -1,0 +1,441 @@
+"""Orchard world file: strict loading, validation and scene generation.
+
+The world file format is documented in the package README ("Writing a world
+file"). Everything is in the ``map`` frame, metres and degrees. Loading never
+guesses: an unknown key, a missing key or a value out of range raises
+:class:`WorldError` whose message names the offending key, e.g.
+``rows[1].trunk_radius: must be >= 0, got -0.1``.
+"""
+
+import math
+from dataclasses import dataclass, field
+from typing import List, Optional, Tuple
+
+import numpy as np
+import yaml
+
+#: Maximum range (m) of each LMS 2xx range mode: 8183 counts in mm or cm.
+RANGE_MODES = {"8m": 8.183, "80m": 81.83}
+#: Angular resolutions (deg) of a 180 deg LMS 2xx scan.
+RESOLUTIONS_DEG = (1.0, 0.5, 0.25)
+
+
+class WorldError(ValueError):
+    """A world file that cannot be used; the message names the key."""
+
+
+@dataclass
+class RowSpec:
+    """One straight line of trees."""
+    start: Tuple[float, float]
+    end: Tuple[float, float]
+    tree_spacing: float
+    trunk_radius: float
+    canopy_radius: float = 0.0
+    position_jitter: float = 0.0
+    missing: List[Tuple[float, float]] = field(default_factory=list)
+
+    @property
+    def length(self):
+        """Distance (m) from the first to the last nominal trunk."""
+        return math.hypot(self.end[0] - self.start[0], self.end[1] - self.start[1])
+
+    @property
+    def direction(self):
+        """Unit vector (map) from start to end."""
+        d = np.subtract(self.end, self.start)
+        return d / np.linalg.norm(d)
+
+
+#: What an obstacle returns to the scanner (ObstacleSpec.surface).
+OBSTACLE_SURFACES = ("normal", "unreadable")
+
+
+@dataclass
+class ObstacleSpec:
+    """A round obstacle that appears at ``appear_at_s`` (sim time, s).
+
+    ``surface``: ``normal`` returns ranges; ``unreadable`` (a retro-reflective
+    vest dazzling the scanner, a black object returning no signal) gives the
+    beams that hit it no range at all: NaN, as the driver reports the LMS's
+    invalid codes.
+    """
+    x: float
+    y: float
+    radius: float
+    appear_at_s: float = 0.0
+    surface: str = "normal"
+
+
+@dataclass
+class ScannerSpec:
+    """Scanner settings of the simulated LMS."""
+    noise_std: float = 0.025
+    resolution_deg: float = 1.0
+    range_mode: str = "80m"
+
+    @property
+    def max_range(self):
+        """Largest range (m) the scanner reports; beyond it: no return."""
+        return RANGE_MODES[self.range_mode]
+
+
+@dataclass
+class WorldSpec:
+    """A validated world file."""
+    rows: List[RowSpec]
+    start_pose: Tuple[float, float, float]
+    goal_along_lane: float
+    clutter_density_per_m2: float = 0.0
+    clutter_radius: float = 0.02
+    clutter_clear_width: float = 0.0
+    obstacles: List[ObstacleSpec] = field(default_factory=list)
+    specified_segment: Optional[Tuple[float, float]] = None
+    scanner: ScannerSpec = field(default_factory=ScannerSpec)
+    seed: int = 0
+    name: str = ""
+
+
+# ----------------------------------------------------------------------------
+# validation helpers: each takes the dotted path of the value for the message
+
+
+def _fail(path, msg):
+    raise WorldError("%s: %s" % (path, msg))
+
+
+def _mapping(value, path, allowed, required=()):
+    if not isinstance(value, dict):
+        _fail(path, "must be a mapping, got %s" % type(value).__name__)
+    for key in value:
+        if key not in allowed:
+            _fail("%s.%s" % (path, key) if path else str(key),
+                  "unknown key (allowed: %s)" % ", ".join(allowed))
+    for key in required:
+        if key not in value:
+            _fail("%s.%s" % (path, key) if path else key, "required key is missing")
+    return value
+
+
+def _number(value, path, minimum=None, strict=False, maximum=None):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        _fail(path, "must be a number, got %r" % (value,))
+    value = float(value)
+    if not math.isfinite(value):
+        _fail(path, "must be finite, got %r" % value)
+    if minimum is not None:
+        if strict and value <= minimum:
+            _fail(path, "must be > %g, got %g" % (minimum, value))
+        if not strict and value < minimum:
+            _fail(path, "must be >= %g, got %g" % (minimum, value))
+    if maximum is not None and value > maximum:
+        _fail(path, "must be <= %g, got %g" % (maximum, value))
+    return value
+
+
+def _vector(value, path, n):
+    if not isinstance(value, (list, tuple)) or len(value) != n:
+        _fail(path, "must be a list of %d numbers, got %r" % (n, value))
+    return tuple(_number(v, "%s[%d]" % (path, i)) for i, v in enumerate(value))
+
+
+def _interval(value, path, minimum=None):
+    a, b = _vector(value, path, 2)
+    if minimum is not None and a < minimum:
+        _fail(path, "must start at >= %g, got %g" % (minimum, a))
+    if b <= a:
+        _fail(path, "end must be > start, got [%g, %g]" % (a, b))
+    return (a, b)
+
+
+def _parse_row(raw, path):
+    _mapping(raw, path,
+             ("start", "end", "tree_spacing", "trunk_radius", "canopy_radius",
+              "position_jitter", "missing"),
+             ("start", "end", "tree_spacing", "trunk_radius"))
+    row = RowSpec(
+        start=_vector(raw["start"], path + ".start", 2),
+        end=_vector(raw["end"], path + ".end", 2),
+        tree_spacing=_number(raw["tree_spacing"], path + ".tree_spacing", 0.0, strict=True),
+        trunk_radius=_number(raw["trunk_radius"], path + ".trunk_radius", 0.0),
+        canopy_radius=_number(raw.get("canopy_radius", 0.0), path + ".canopy_radius", 0.0),
+        position_jitter=_number(raw.get("position_jitter", 0.0),
+                                path + ".position_jitter", 0.0))
+    if row.length < 1e-6:
+        _fail(path + ".end", "must differ from start")
+    if row.canopy_radius and row.canopy_radius < row.trunk_radius:
+        _fail(path + ".canopy_radius",
+              "must be 0 or >= trunk_radius (%g), got %g" % (row.trunk_radius,
+                                                              row.canopy_radius))
+    missing = raw.get("missing", [])
+    if missing is None:
+        missing = []
+    if not isinstance(missing, list):
+        _fail(path + ".missing", "must be a list of [from, to] intervals")
+    row.missing = [_interval(m, "%s.missing[%d]" % (path, i), 0.0)
+                   for i, m in enumerate(missing)]
+    return row
+
+
+def parse_world(raw, name=""):
+    """Validate a world given as parsed YAML.
+
+    @param raw: the mapping read from the world file.
+    @param name: label of the world (usually the file name).
+    @return: a WorldSpec.
+    @raise WorldError: naming the first offending key.
+    """
+    if raw is None:
+        _fail("world", "file is empty")
+    _mapping(raw, "",
+             ("rows", "clutter", "obstacles", "start_pose", "goal_along_lane",
+              "specified_segment", "scanner", "seed"),
+             ("rows", "start_pose", "goal_along_lane"))
+    rows_raw = raw["rows"]
+    if not isinstance(rows_raw, list) or not rows_raw:
+        _fail("rows", "must be a non-empty list of rows")
+    rows = [_parse_row(r, "rows[%d]" % i) for i, r in enumerate(rows_raw)]
+    if len(rows) >= 2:
+        cosang = abs(float(np.dot(rows[0].direction, rows[1].direction)))
+        if cosang < math.cos(math.radians(5.0)):
+            _fail("rows[1]", "must be parallel to rows[0] within 5 deg (the lane)")
+        if float(np.dot(rows[0].direction, rows[1].direction)) < 0.0:
+            _fail("rows[1]", "must run in the same direction as rows[0]")
+    world = WorldSpec(rows=rows,
+                      start_pose=_vector(raw["start_pose"], "start_pose", 3),
+                      goal_along_lane=_number(raw["goal_along_lane"], "goal_along_lane"),
+                      name=name)
+    if "clutter" in raw and raw["clutter"] is not None:
+        c = _mapping(raw["clutter"], "clutter", ("density_per_m2", "radius", "clear_width"))
+        world.clutter_density_per_m2 = _number(c.get("density_per_m2", 0.0),
+                                               "clutter.density_per_m2", 0.0)
+        world.clutter_radius = _number(c.get("radius", 0.02), "clutter.radius", 0.0)
+        world.clutter_clear_width = _number(c.get("clear_width", 0.0), "clutter.clear_width",
+                                            0.0)
+    obstacles = raw.get("obstacles", []) or []
+    if not isinstance(obstacles, list):
+        _fail("obstacles", "must be a list")
+    for i, o in enumerate(obstacles):
+        p = "obstacles[%d]" % i
+        _mapping(o, p, ("x", "y", "radius", "appear_at_s", "surface"), ("x", "y", "radius"))
+        surface = o.get("surface", "normal")
+        if surface not in OBSTACLE_SURFACES:
+            _fail(p + ".surface", "must be one of %s, got %r" % ("|".join(OBSTACLE_SURFACES),
+                                                                  surface))
+        world.obstacles.append(ObstacleSpec(
+            x=_number(o["x"], p + ".x"), y=_number(o["y"], p + ".y"),
+            radius=_number(o["radius"], p + ".radius", 0.0, strict=True),
+            appear_at_s=_number(o.get("appear_at_s", 0.0), p + ".appear_at_s", 0.0),
+            surface=surface))
+    if raw.get("specified_segment") is not None:
+        world.specified_segment = _interval(raw["specified_segment"], "specified_segment")
+    if raw.get("scanner") is not None:
+        s = _mapping(raw["scanner"], "scanner", ("noise_std", "resolution_deg", "range_mode"))
+        sc = ScannerSpec()
+        sc.noise_std = _number(s.get("noise_std", sc.noise_std), "scanner.noise_std", 0.0)
+        res = _number(s.get("resolution_deg", sc.resolution_deg), "scanner.resolution_deg")
+        if res not in RESOLUTIONS_DEG:
+            _fail("scanner.resolution_deg", "must be one of 1.0, 0.5, 0.25, got %g" % res)
+        sc.resolution_deg = res
+        mode = s.get("range_mode", sc.range_mode)
+        if mode not in RANGE_MODES:
+            _fail("scanner.range_mode", "must be one of %s, got %r"
+                  % (", ".join(sorted(RANGE_MODES)), mode))
+        sc.range_mode = mode
+        world.scanner = sc
+    if "seed" in raw:
+        seed = raw["seed"]
+        if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
+            _fail("seed", "must be an integer >= 0, got %r" % (seed,))
+        world.seed = seed
+    return world
+
+
+def load_world(path):
+    """Read and validate a world file.
+
+    @param path: file name of the YAML world.
+    @return: a WorldSpec.
+    @raise WorldError: the file is unreadable, not YAML or not a valid world.
+    """
+    try:
+        with open(path) as f:
+            raw = yaml.safe_load(f)
+    except OSError as e:
+        raise WorldError("%s: cannot read: %s" % (path, e.strerror))
+    except yaml.YAMLError as e:
+        raise WorldError("%s: not valid YAML: %s" % (path, e))
+    return parse_world(raw, name=path)
+
+
+# ----------------------------------------------------------------------------
+# lane frame
+
+
+class Lane:
+    """The lane between rows[0] and rows[1] (or along rows[0] if it is alone).
+
+    Lane coordinates: ``s`` along the rows from the midpoint of the two rows'
+    start points, ``n`` to the left of the lane direction. The target course is
+    the midline (n = 0).
+    """
+
+    def __init__(self, world):
+        r0 = world.rows[0]
+        if len(world.rows) >= 2:
+            r1 = world.rows[1]
+            d = r0.direction + r1.direction
+            self.origin = 0.5 * (np.asarray(r0.start) + np.asarray(r1.start))
+        else:
+            r1 = None
+            d = r0.direction
+            self.origin = np.asarray(r0.start, dtype=float)
+        self.u = d / np.linalg.norm(d)
+        self.nrm = np.array([-self.u[1], self.u[0]])
+        self.yaw = math.atan2(self.u[1], self.u[0])
+        # Offsets (n) of the nominal row lines that bound the lane.
+        self.row_n = [self.to_lane(r.start[0], r.start[1])[1] for r in world.rows[:2]]
+        if r1 is None:
+            self.width = float("nan")
+        else:
+            self.width = abs(self.row_n[0] - self.row_n[1])
+
+    def to_lane(self, x, y):
+        """Map point (m) -> (s, n) lane coordinates (m); arrays broadcast."""
+        dx = np.asarray(x) - self.origin[0]
+        dy = np.asarray(y) - self.origin[1]
+        return dx * self.u[0] + dy * self.u[1], dx * self.nrm[0] + dy * self.nrm[1]
+
+    def truth(self, x, y, yaw):
+        """Ground truth of a base_link pose in the map.
+
+        @param x, y: base_link position (m, map). @param yaw: rad.
+        @return: (lateral_error m, heading_error rad, along_lane m) with the
+            signs of orchard_msgs/RowEstimate: lateral_error is positive
+            when the centreline lies to the left of base_link, heading_error
+            positive when the rows turn left relative to the vehicle.
+        """
+        s, n = self.to_lane(x, y)
+        heading = wrap_half_pi(self.yaw - yaw)
+        # The perpendicular distance to the midline, signed as seen from the
+        # vehicle: the midline is to the left when base_link is at n < 0.
+        return -n, heading, s
+
+
+def wrap_pi(a):
+    """Angle (rad) into [-pi, pi)."""
+    return (a + math.pi) % (2.0 * math.pi) - math.pi
+
+
+def wrap_half_pi(a):
+    """Line direction (rad) into (-pi/2, pi/2]."""
+    a = wrap_pi(a)
+    if a > math.pi / 2:
+        a -= math.pi
+    elif a <= -math.pi / 2:
+        a += math.pi
+    return a
+
+
+# ----------------------------------------------------------------------------
+# scene
+
+
+@dataclass
+class Scene:
+    """The circles of one world instance (map frame, m)."""
+    trunks: np.ndarray            # (N, 3): x, y, r
+    canopies: np.ndarray          # (M, 3)
+    clutter: np.ndarray           # (K, 3)
+    obstacles: np.ndarray         # (J, 3)
+    obstacle_appear_s: np.ndarray  # (J,)
+    obstacle_unreadable: np.ndarray = None  # (J,) bool: beams hitting it read NaN
+
+    def __post_init__(self):
+        self._cache = {}
+        if self.obstacle_unreadable is None:
+            self.obstacle_unreadable = np.zeros(len(self.obstacles), dtype=bool)
+
+    def _stack(self, kind, t):
+        # Rebuild only when another obstacle has appeared.
+        n = int(np.count_nonzero(self.obstacle_appear_s <= t))
+        key = (kind, n)
+        if key not in self._cache:
+            shown = self.obstacle_appear_s <= t
+            obs = self.obstacles[shown]
+            if kind == "unreadable":
+                self._cache[key] = self.obstacles[shown & self.obstacle_unreadable]
+            else:
+                parts = [self.trunks, self.canopies, self.clutter] if kind == "visible" \
+                    else [self.trunks]
+                self._cache[key] = np.vstack(parts + [obs])
+        return self._cache[key]
+
+    def unreadable_circles(self, t):
+        """Obstacles present at sim time t whose hits read NaN, (N, 3)."""
+        return self._stack("unreadable", t)
+
+    def visible_circles(self, t):
+        """All circles the scanner can see at sim time t (s), (N, 3)."""
+        return self._stack("visible", t)
+
+    def solid_circles(self, t):
+        """Circles the tractor must not touch at sim time t: trunks, obstacles."""
+        return self._stack("solid", t)
+
+
+def trunk_positions(row):
+    """Nominal trunk distances (m) along a row, with the gaps removed."""
+    n = int(math.floor(row.length / row.tree_spacing + 1e-9))
+    d = np.arange(n + 1) * row.tree_spacing
+    keep = np.ones(d.shape, dtype=bool)
+    for a, b in row.missing:
+        keep &= ~((d >= a - 1e-9) & (d <= b + 1e-9))
+    return d[keep]
+
+
+def build_scene(world):
+    """Place trunks, canopies, clutter and obstacles with the world's seed.
+
+    @param world: a WorldSpec.
+    @return: a Scene; the same world and seed always give the same scene.
+    """
+    rng = np.random.default_rng(world.seed)
+    trunks, canopies = [], []
+    for row in world.rows:
+        d = trunk_positions(row)
+        pts = np.asarray(row.start) + d[:, None] * row.direction[None, :]
+        if row.position_jitter > 0.0:
+            pts = pts + rng.normal(0.0, row.position_jitter, pts.shape)
+        trunks.append(np.column_stack([pts, np.full(len(d), row.trunk_radius)]))
+        if row.canopy_radius > 0.0:
+            canopies.append(np.column_stack([pts, np.full(len(d), row.canopy_radius)]))
+    empty = np.zeros((0, 3))
+    clutter = empty
+    if world.clutter_density_per_m2 > 0.0 and len(world.rows) >= 2:
+        lane = Lane(world)
+        r0, r1 = world.rows[0], world.rows[1]
+        s0 = min(lane.to_lane(*r0.start)[0], lane.to_lane(*r1.start)[0])
+        s1 = max(lane.to_lane(*r0.end)[0], lane.to_lane(*r1.end)[0])
+        n_lo, n_hi = sorted(lane.row_n)
+        # Keep weeds clear of the trunks themselves: inside the lane only.
+        margin = max(r0.trunk_radius, r1.trunk_radius) + world.clutter_radius
+        n_lo, n_hi = n_lo + margin, n_hi - margin
+        # Two strips along the rows, clear_width kept free around the midline
+        # (the driven track); sampled as one interval with the middle cut out.
+        mid, half_clear = 0.5 * (n_lo + n_hi), 0.5 * world.clutter_clear_width
+        strip = max(0.0, mid - half_clear - n_lo)
+        area = max(0.0, (s1 - s0) * 2.0 * strip)
+        k = rng.poisson(world.clutter_density_per_m2 * area)
+        s = rng.uniform(s0, s1, k)
+        w = rng.uniform(0.0, 2.0 * strip, k)
+        n = np.where(w < strip, n_lo + w, mid + half_clear + (w - strip))
+        xy = lane.origin[None, :] + s[:, None] * lane.u[None, :] + n[:, None] * lane.nrm[None, :]
+        clutter = np.column_stack([xy, np.full(k, world.clutter_radius)])
+    obstacles = np.array([[o.x, o.y, o.radius] for o in world.obstacles]).reshape(-1, 3)
+    appear = np.array([o.appear_at_s for o in world.obstacles], dtype=float)
+    unreadable = np.array([o.surface == "unreadable" for o in world.obstacles], dtype=bool)
+    return Scene(trunks=np.vstack(trunks) if trunks else empty,
+                 canopies=np.vstack(canopies) if canopies else empty,
+                 clutter=clutter, obstacles=obstacles, obstacle_appear_s=appear,
+                 obstacle_unreadable=unreadable)

@@ -1,0 +1,92 @@
+"""Runner pieces without ROS: argument parsing, recordings -> report files."""
+import argparse
+import json
+import math
+
+import pytest
+
+from orchard_sim import trials
+from orchard_sim.world import Lane, parse_world
+
+
+def test_parse_speeds():
+    assert trials.parse_speeds("0.36, 1.43") == [0.36, 1.43]
+    with pytest.raises(argparse.ArgumentTypeError):
+        trials.parse_speeds("0.36,fast")
+    with pytest.raises(argparse.ArgumentTypeError):
+        trials.parse_speeds("0.36,-1")
+
+
+def test_free_ports_differ():
+    assert trials.free_port() > 1024
+
+
+def fake_recording(speed):
+    # base_link drives along y = 0.1 (centreline 0.1 m to its right) from
+    # x = -2 to 16 at `speed`; the detector reports -0.1 m, the filter -0.09.
+    truth, raw, ar = [], [], []
+    t, x = 100.0, -2.0
+    while x <= 16.0:
+        truth.append([t, x, 0.1, 0.0, speed])
+        raw.append([t + 0.01, True, -0.1, 0.0])
+        ar.append([t + 0.01, True, -0.09, 0.0])
+        t += 0.1
+        x += 0.1 * speed
+    raw.append([t, False, None, None])
+    return {"truth": truth, "raw": raw, "ar": ar, "scan": [100.0 + i / 75.0 for i in range(750)],
+            "status": {"t": t - 100.0, "goal_reached": True, "collision": False,
+                       "left_lane": False},
+            "ar_order": {"lateral_error": 4, "heading_error": 3}, "reason": "goal_reached"}
+
+
+def test_record_and_report(tmp_path, raw_world):
+    raw_world["specified_segment"] = [2.0, 8.0]
+    world = parse_world(raw_world)
+    lane = Lane(world)
+    records = [trials.record_from_json(fake_recording(s), s, lane) for s in (0.5, 1.0)]
+    rec = records[0]
+    assert rec.completed and not rec.collision and rec.ar_order == 4
+    assert rec.truth.lateral[0] == pytest.approx(-0.1)
+    assert len(rec.raw.t) == len(rec.truth.t)      # the invalid estimate is dropped
+    report = trials.write_report("w.yaml", world, records, str(tmp_path))
+    on_disk = json.loads((tmp_path / "report.json").read_text())
+    assert on_disk == report
+    run = on_disk["runs"][1]
+    assert run["speed_mps"] == 1.0 and run["completed"]
+    assert run["ground_truth"]["lateral_rms_m"] == pytest.approx(0.1)
+    assert run["ground_truth"]["lateral_max_m"] == pytest.approx(0.1)
+    assert run["measured"]["specified"]["raw"]["lateral_rms_m"] == pytest.approx(0.1)
+    assert run["measured"]["complete"]["ar"]["lateral_rms_m"] == pytest.approx(0.09)
+    assert math.isclose(run["scan_rate_hz"], 75.0, rel_tol=1e-6)
+    md = (tmp_path / "report.md").read_text()
+    assert "| 1.00 | yes | no |" in md
+    for png in ("errors_over_distance.png", "paths.png"):
+        assert (tmp_path / png).stat().st_size > 10000
+
+
+def test_stop_reaches_children_in_their_own_sessions():
+    import os
+    import subprocess
+    import time
+    # Like roslaunch's nodes: children that left the parent's session.
+    proc = subprocess.Popen(["bash", "-c", "setsid sleep 60 & setsid sleep 60 & wait"],
+                            start_new_session=True)
+    deadline = time.monotonic() + 5.0
+    while len(trials._descendants(proc.pid)) < 2 and time.monotonic() < deadline:
+        time.sleep(0.05)
+    kids = trials._descendants(proc.pid)
+    assert len(kids) >= 2
+    trials._stop(proc, grace_s=1.0)
+    assert proc.poll() is not None
+
+    def gone(pid):
+        try:
+            with open("/proc/%d/stat" % pid) as f:
+                return f.read().rsplit(")", 1)[1].split()[0] == "Z"
+        except OSError:
+            return True
+    deadline = time.monotonic() + 5.0
+    while not all(gone(k) for k in kids) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert all(gone(k) for k in kids)
+    assert os.getpid() not in kids
