@@ -4,7 +4,7 @@
 SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 
-.PHONY: all deps build test demo bench fuzz clean
+.PHONY: all deps build test lint demo bench fuzz clean
 
 all: build
 
@@ -16,6 +16,9 @@ build: deps
 
 test: build
 	tools/run-tests.sh
+
+lint: deps
+	tools/lint.sh
 
 demo: build
 	tools/demo.sh

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """Recorded-scan regression: publishes the static transforms of ~bag, replays
 its scan with `rosbag play --clock --pause`, stepped scan by scan, through the
-row detector and the AR filter that the .test file starts, and compares every row_estimate and row_estimate_filtered
-with the reference CSV ~reference (matched by header stamp).
+row detector and the AR filter that the .test file starts, and compares every
+row_estimate and row_estimate_filtered with the reference CSV ~reference
+(matched by header stamp).
 
 Tolerance: |lateral_error|, |left/right_distance|, |row_width| within
 ~tolerance_m (default 1e-4 m), |heading_error| within ~tolerance_rad (default
@@ -123,7 +124,8 @@ class Replay(unittest.TestCase):
             for t in TOPICS:
                 for stamp in sorted(self.got[t]):
                     m = self.got[t][stamp]
-                    w.writerow((t, stamp, int(m.valid)) + tuple(repr(getattr(m, k)) for k in FIELDS))
+                    w.writerow((t, stamp, int(m.valid))
+                               + tuple(repr(getattr(m, k)) for k in FIELDS))
 
     def test_replay_matches_reference(self):
         self.replay()
@@ -158,6 +160,7 @@ class Replay(unittest.TestCase):
                 if not (math.isnan(ref) or math.isinf(ref)):
                     worst[k] = max(worst[k], abs(ref - val))
         print("%d estimates match; largest differences %s" % (len(rows), worst))
+
 
 if __name__ == "__main__":
     rostest.rosrun(PKG, "regression_check", Replay, sys.argv)

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Runs every test of the workspace: catkin_lint, gtests and rostests
+# Runs every test of the workspace: the lint checks (tools/lint.sh), gtests and rostests
 # registered by the packages, pytest suites, the cross-package rostests in
 # tests/, and the decoder fuzz smoke. The verdict comes from
 # catkin_test_results over build/test_results (catkin_make run_tests exits 0
@@ -13,14 +13,17 @@ rm -rf "$results"
 mkdir -p "$checks" logs
 junit() { /usr/bin/python3 tools/junit.py "$@"; }
 
-echo "== catkin_lint -W2 src"
-if lint_out=$(catkin_lint -W2 --strict src 2>&1); then
-  echo "$lint_out"
-  junit write "$checks/catkin_lint.xml" catkin_lint lint_W2 pass
-else
-  echo "$lint_out"
-  junit write "$checks/catkin_lint.xml" catkin_lint lint_W2 fail "$lint_out"
-fi
+# The tree's habits (tools/lint.sh): each check is one test case.
+for check in catkin_lint flake8; do
+  echo "== lint: $check"
+  if lint_out=$(tools/lint.sh "$check" 2>&1); then
+    echo "$lint_out"
+    junit write "$checks/lint-$check.xml" lint "$check" pass
+  else
+    echo "$lint_out"
+    junit write "$checks/lint-$check.xml" lint "$check" fail "$lint_out"
+  fi
+done
 
 echo "== catkin_make run_tests (gtest, rostest)"
 catkin_make -j2 -DPYTHON_EXECUTABLE=/usr/bin/python3 run_tests > logs/run_tests.log 2>&1

@@ -13,7 +13,6 @@ import os
 import subprocess
 
 import numpy as np
-import pytest
 import yaml
 
 from orchard_sim.sim import Simulator

@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Opens config/orchard.rviz in real rviz under Xvfb (software GL) against the
 running simulation, saves a screenshot and checks that the row-line markers
 (namespace `rows` of row_markers) are drawn in it: the screenshot's 3D view
@@ -13,7 +15,6 @@ import subprocess
 import sys
 import tempfile
 import threading
-import time
 import unittest
 
 import numpy as np

@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """rostest client for ar_filter: variance reduction, pass-through, diagnostics."""
 
 import math

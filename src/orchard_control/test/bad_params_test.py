@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """rostest client: a bad parameter stops each node at start-up with one line
 naming it and a non-zero exit status."""
 
@@ -43,7 +45,7 @@ class TestBadParams(unittest.TestCase):
                                           universal_newlines=True))
         for (exe, args, name), proc in zip(CASES, procs):
             out, _ = proc.communicate(timeout=60)
-            lines = [l for l in out.splitlines() if l.strip()]
+            lines = [ln for ln in out.splitlines() if ln.strip()]
             self.assertEqual(proc.returncode, 2, "%s %s exited %d" % (exe, args, proc.returncode))
             self.assertEqual(len(lines), 1, "%s %s printed %r" % (exe, args, lines))
             self.assertIn("%s: parameter %s: " % (exe, name), lines[0])

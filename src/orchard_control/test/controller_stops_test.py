@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """rostest client for row_controller: each stop measured on cmd_vel.
 
 Run with one scenario name as argument: stale, gap, e_stop, heartbeat,

@@ -47,7 +47,8 @@ def find_bench():
 def main():
     here = os.path.dirname(os.path.abspath(__file__))
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--bench", default=None, help="path of bench_row_detector (default: catkin_find)")
+    ap.add_argument("--bench", default=None,
+                    help="path of bench_row_detector (default: catkin_find)")
     ap.add_argument("--out", default=os.path.join(here, "row_detection.png"))
     args = ap.parse_args()
     bench = args.bench or find_bench()
@@ -64,7 +65,8 @@ def main():
     for c in cells:
         ax.add_patch(Rectangle((float(c["x"]) - cell / 2, float(c["y"]) - cell / 2), cell, cell,
                                color="#f4b183", lw=0, zorder=1))
-    ax.scatter([float(p["x"]) for p in points], [float(p["y"]) for p in points], s=4, c="k", zorder=3,
+    ax.scatter([float(p["x"]) for p in points], [float(p["y"]) for p in points], s=4, c="k",
+               zorder=3,
                label="scan returns (base_link)")
     ax.add_patch(Rectangle((0.0, -5.0), 12.0, 10.0, fill=False, ls=":", ec="#999999", zorder=0))
     ax.plot([], [], "s", color="#f4b183", label="occupied 0.1 m grid cells (Hough input)")
@@ -72,13 +74,15 @@ def main():
     for row in lines:
         kind = row["kind"]
         if kind == "laser":
-            ax.plot(float(row["angle"]), float(row["offset"]), "^", color="tab:purple", ms=10, zorder=5,
+            ax.plot(float(row["angle"]), float(row["offset"]), "^", color="tab:purple", ms=10,
+                    zorder=5,
                     label="laser")
             continue
         a, o = float(row["angle"]), float(row["offset"])
         xs, ys = line_points(a, o, 0.0, 12.0)
         if kind == "candidate":
-            ax.plot(xs, ys, color="#9dc3e6", lw=0.8, zorder=2, label="Hough candidates" if first else None)
+            ax.plot(xs, ys, color="#9dc3e6", lw=0.8, zorder=2,
+                    label="Hough candidates" if first else None)
             first = False
         elif kind in ("left", "right"):
             ax.plot(xs, ys, color="tab:blue", lw=2.2, zorder=4,
@@ -96,7 +100,8 @@ def main():
     ax.set_aspect("equal")
     ax.set_xlabel("x forward (m)")
     ax.set_ylabel("y left (m)")
-    ax.set_title("One scan -> grid -> Hough lines (heading range +-20 deg) -> left/right rows -> centreline")
+    ax.set_title("One scan -> grid -> Hough lines (heading range +-20 deg) -> left/right rows"
+                 " -> centreline")
     ax.legend(loc="lower right", fontsize=8, ncol=2, framealpha=0.9)
     fig.tight_layout()
     fig.savefig(args.out)

@@ -56,7 +56,6 @@ class MountTfTest(unittest.TestCase):
                                           rospy.Duration(10.0))
         self.check(tf, (2.57, -0.056, -1.70), LASER_IN_ANTENNA_YAW_DEG)
 
-
     def run_bad(self, name, **params):
         """Run a second mount_tf_publisher with bad params; (status, stderr lines)."""
         script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "scripts",

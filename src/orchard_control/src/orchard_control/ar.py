@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """AR(k) noise removal for the row error series (Barawid et al. 2007, sec. 3.3).
 
 Sign convention (the paper's eq. 17)::

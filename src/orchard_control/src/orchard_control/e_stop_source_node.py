@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """The operator's e-stop heartbeat: publishes ``e_stop`` at a steady rate."""
 
 import sys

@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """ROS wrapper of the row controller: row_estimate_filtered -> cmd_vel."""
 
 import sys

@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Pure-pursuit steering on the lane centreline (no ROS).
 
 Geometry (REP 103, base_link = rear-axle centre): the row detector gives, at

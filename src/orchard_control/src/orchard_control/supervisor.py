@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Row-following supervisor: the stop logic and speed profile (no ROS).
 
 Driven by :meth:`Supervisor.step` once per control cycle with the current

@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """A closed-loop kinematic lane-following simulation for the tests.
 
 Bicycle model on base_link (rear axle), a straight lane along x with its

@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Parameter checks shared by the nodes (the tractor.yaml reader is orchard_tractor's)."""
 
 import pytest

@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Steering law: signs, saturation, rate limit, speed and Twist conversion."""
 
 import math
@@ -25,7 +27,8 @@ def test_signs(law):
     assert law.steering_angle(0.0, -math.radians(5.0), 0.36) < 0.0
     assert law.steering_angle(0.0, 0.0, 0.36) == 0.0
     # symmetric
-    assert law.steering_angle(0.2, 0.05, 1.0) == pytest.approx(-law.steering_angle(-0.2, -0.05, 1.0))
+    assert law.steering_angle(0.2, 0.05, 1.0) == pytest.approx(
+        -law.steering_angle(-0.2, -0.05, 1.0))
 
 
 def test_small_error_gain_matches_linearisation(law):

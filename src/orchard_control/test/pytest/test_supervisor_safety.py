@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Supervisor: the paths on which a tractor could move when it should not.
 
 Each test drives the ROS-free Supervisor with a fake clock through one

@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Speed-trial analysis, free of ROS: RMS over run segments, report tables.
 
 A run is recorded as plain arrays (see :class:`RunRecord`); this module turns
@@ -225,8 +227,8 @@ def report_markdown(report, details=None, notes=()):
     for r in runs:
         g = r["ground_truth"]
         lines.append("| %.2f | %s | %s | %s |" % (r["speed_mps"], _f(g["lateral_rms_m"], 3),
-                                                 _f(g["lateral_max_m"], 3),
-                                                 _f(g["heading_rms_deg"], 2)))
+                                                  _f(g["lateral_max_m"], 3),
+                                                  _f(g["heading_rms_deg"], 2)))
     lines += ["", "Paper stationary noise floor: %.2f m, %.1f deg." % PAPER_STATIONARY]
     for n in notes:
         lines.append(n)

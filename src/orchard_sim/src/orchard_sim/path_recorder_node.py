@@ -45,7 +45,6 @@ class PathRecorder:
         self.pub.publish(self.path)
 
 
-
 def main():
     """Node ``path_recorder``: the driven path for rviz.
 

@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Speed-trial plots (matplotlib, Agg backend: no display needed)."""
 
 import math
@@ -20,7 +22,7 @@ def plot_errors(records, path):
     fig, axes = plt.subplots(n, 2, figsize=(12, 2.2 * n + 0.8), sharex=True, squeeze=False)
     for i, rec in enumerate(records):
         for j, (attr, scale, unit) in enumerate((("lateral", 1.0, "m"),
-                                                  ("heading", 180.0 / math.pi, "deg"))):
+                                                 ("heading", 180.0 / math.pi, "deg"))):
             ax = axes[i][j]
             ax.plot(along_at(rec, rec.raw.t), getattr(rec.raw, attr) * scale,
                     color="0.65", lw=0.8, label="raw (row_estimate)")

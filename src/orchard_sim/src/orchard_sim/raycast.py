@@ -1,6 +1,6 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Vectorised 2D ray-cast of an LMS 2xx scan against circles."""
-
-import math
 
 import numpy as np
 

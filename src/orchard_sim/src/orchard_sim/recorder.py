@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Records one speed trial from a running stack (used by run_trials).
 
 Run as ``python3 -m orchard_sim.recorder --out FILE --timeout S`` with

@@ -1,8 +1,9 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """ROS wrapper of the orchard simulator (node ``orchard_sim``)."""
 
 import json
 import math
-import os
 import sys
 import threading
 import time

@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Speed trials: the paper's experiment (sec. 3.4, Tables 1-2) in simulation.
 
 For each speed, run_trials starts the whole stack (``roslaunch orchard_bringup

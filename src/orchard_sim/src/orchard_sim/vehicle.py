@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """The simulated tractor: a kinematic bicycle with a lagged steering actuator.
 
 base_link is the rear-axle centre on the ground (REP 103 axes). The bicycle

@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Orchard world file: strict loading, validation and scene generation.
 
 The world file format is documented in the package README ("Writing a world
@@ -166,7 +168,7 @@ def _parse_row(raw, path):
     if row.canopy_radius and row.canopy_radius < row.trunk_radius:
         _fail(path + ".canopy_radius",
               "must be 0 or >= trunk_radius (%g), got %g" % (row.trunk_radius,
-                                                              row.canopy_radius))
+                                                             row.canopy_radius))
     missing = raw.get("missing", [])
     if missing is None:
         missing = []
@@ -220,8 +222,8 @@ def parse_world(raw, name=""):
         _mapping(o, p, ("x", "y", "radius", "appear_at_s", "surface"), ("x", "y", "radius"))
         surface = o.get("surface", "normal")
         if surface not in OBSTACLE_SURFACES:
-            _fail(p + ".surface", "must be one of %s, got %r" % ("|".join(OBSTACLE_SURFACES),
-                                                                  surface))
+            _fail(p + ".surface", "must be one of %s, got %r"
+                  % ("|".join(OBSTACLE_SURFACES), surface))
         world.obstacles.append(ObstacleSpec(
             x=_number(o["x"], p + ".x"), y=_number(o["y"], p + ".y"),
             radius=_number(o["radius"], p + ".radius", 0.0, strict=True),

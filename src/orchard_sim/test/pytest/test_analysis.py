@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Speed-trial analysis: RMS over segments, report layout, floors."""
 import json
 import math

@@ -1,6 +1,6 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """The simulator's referee: collisions, leaving the lane, goal, cmd timeout."""
-import math
-
 import numpy as np
 import pytest
 

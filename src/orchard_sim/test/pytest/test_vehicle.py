@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Kinematic bicycle, steering actuator and footprint checks (the tractor
 model itself is tested in orchard_tractor)."""
 import dataclasses

@@ -1,14 +1,16 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """World file validation, scene generation and the lane frame."""
-import math
 import glob
+import math
 import os
 
 import numpy as np
 import pytest
 
 from conftest import PKG
-from orchard_sim.world import (Lane, WorldError, build_scene, load_world,
-                                   parse_world, trunk_positions)
+from orchard_sim.world import (Lane, WorldError, build_scene, load_world, parse_world,
+                               trunk_positions)
 
 
 def expect_error(raw, text):
