@@ -71,6 +71,17 @@ class Replay(unittest.TestCase):
             time.sleep(0.2)
         self.fail("row detector / AR filter not subscribed after %.0f s" % timeout)
 
+    def wait_for_publisher(self, topic, proc, timeout=30.0):
+        """Blocks until someone publishes topic (the player's /clock), or fails."""
+        master = rosgraph.Master(rospy.get_name())
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and proc.poll() is None:
+            pubs = dict(master.getSystemState()[0])
+            if pubs.get(topic):
+                return
+            time.sleep(0.05)
+        self.fail("no publisher of %s within %.0f s" % (topic, timeout))
+
     def publish_static_tf(self):
         """The bag's static transforms, latched, before any scan: the detector
         must know base_link <- laser from the first scan on."""
@@ -81,6 +92,12 @@ class Replay(unittest.TestCase):
         self.assertTrue(merged.transforms, "no /tf_static in %s" % self.bag)
         self.tf_pub = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
         self.tf_pub.publish(merged)
+        # the detector's tf listener takes the latched message when it connects
+        deadline = time.monotonic() + 30.0
+        while self.tf_pub.get_num_connections() == 0 and time.monotonic() < deadline:
+            time.sleep(0.05)
+        self.assertGreater(self.tf_pub.get_num_connections(), 0,
+                           "nobody subscribed to /tf_static within 30 s")
 
     def replay(self):
         """rosbag play --clock --pause, stepped one scan at a time: the next
@@ -91,12 +108,11 @@ class Replay(unittest.TestCase):
         self.publish_static_tf()
         with rosbag.Bag(self.bag) as bag:
             stamps = [m.header.stamp.to_nsec() for _, m, _ in bag.read_messages(topics=["/scan"])]
-        time.sleep(2.0)
         player = subprocess.Popen(["rosbag", "play", "--clock", "--pause", "-q", "-d", "1",
                                    "--topics", "/scan", "--bags", self.bag],
                                   stdin=subprocess.PIPE, stdout=subprocess.DEVNULL)
         try:
-            time.sleep(1.0)
+            self.wait_for_publisher("/clock", player)
             late = 0
             for i, stamp in enumerate(stamps):
                 player.stdin.write(b"s")

@@ -7,14 +7,16 @@ running simulation, saves a screenshot and checks that the row-line markers
 must hold at least ~min_pixels pixels of the marker colour, read from the
 markers themselves.
 
-Parameters: ~config (rviz file), ~output (png path), ~settle_s (s rviz runs
-before the capture), ~min_pixels, ~colour_tolerance (0..255 per channel).
+rviz is screenshotted every 2 s until the markers show, at most ~settle_s +
+60 s. Parameters: ~config (rviz file), ~output (png path), ~settle_s (s),
+~min_pixels, ~colour_tolerance (0..255 per channel).
 """
 import os
 import subprocess
 import sys
 import tempfile
 import threading
+import time
 import unittest
 
 import numpy as np
@@ -50,14 +52,46 @@ class RvizScreenshot(unittest.TestCase):
                 cls.seen.set()
                 return
 
-    def capture(self):
-        script = ("rviz -d '%s' > /dev/null 2>&1 & pid=$!; sleep %.1f; "
-                  "import -window root '%s'; kill $pid; wait $pid" %
-                  (self.config, self.settle_s, self.output))
+    def count(self, path, colour):
+        """Pixels of the marker colour in the 3D view of a screenshot."""
+        img = np.rint(mpimg.imread(path)[:, :, :3] * 255).astype(int)
+        # the 3D view: right of the left dock, between toolbar and time panel
+        view = img[70:700, 360:1270]
+        return int((np.abs(view - colour).max(axis=2) <= self.tol).sum())
+
+    def capture_until(self, colour):
+        """Runs rviz under Xvfb and screenshots it every 2 s until the markers
+        show (or ~settle_s + 60 s pass); returns (pixels, screenshot path)."""
+        shots = tempfile.mkdtemp(prefix="rviz_shots_")
+        stop = os.path.join(shots, "stop")
+        script = ("rviz -d '%s' > /dev/null 2>&1 & pid=$!; i=0; "
+                  "while [ ! -e '%s' ] && [ $i -lt %d ]; do sleep 2; i=$((i+1)); "
+                  "import -window root '%s/tmp.png' && mv '%s/tmp.png' '%s/shot_$i.png'; done; "
+                  "kill $pid; wait $pid" % (self.config, stop, int(self.settle_s + 60) // 2,
+                                            shots, shots, shots))
         env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1")
-        subprocess.run(["xvfb-run", "-a", "-s", "-screen 0 1280x800x24", "bash", "-c", script],
-                       env=env, check=False, timeout=self.settle_s + 60)
-        self.assertTrue(os.path.exists(self.output), "no screenshot written")
+        proc = subprocess.Popen(["xvfb-run", "-a", "-s", "-screen 0 1280x800x24", "bash", "-c",
+                                 script], env=env)
+        best, best_path, seen = 0, None, set()
+        try:
+            while proc.poll() is None:
+                for name in sorted(os.listdir(shots)):
+                    if not name.startswith("shot_") or name in seen:
+                        continue
+                    seen.add(name)
+                    path = os.path.join(shots, name)
+                    n = self.count(path, colour)
+                    if n >= best:
+                        best, best_path = n, path
+                if best >= self.min_pixels:
+                    break
+                time.sleep(0.5)   # poll for the next screenshot
+        finally:
+            open(stop, "w").close()
+            proc.wait(60)
+        if best_path:
+            os.replace(best_path, self.output)
+        return best, len(seen)
 
     def test_row_markers_in_screenshot(self):
         self.assertTrue(self.seen.wait(60.0), "no row markers (ns 'rows') within 60 s")
@@ -68,14 +102,10 @@ class RvizScreenshot(unittest.TestCase):
                                "row marker colour %s too close to %s" % (self.colour, other))
         if os.path.exists(self.output):
             os.remove(self.output)
-        self.capture()
-        img = np.rint(mpimg.imread(self.output)[:, :, :3] * 255).astype(int)
-        # the 3D view: right of the left dock, between toolbar and time panel
-        view = img[70:700, 360:1270]
-        near = (np.abs(view - colour).max(axis=2) <= self.tol)
-        count = int(near.sum())
-        print("row marker colour %s: %d pixels in the 3D view (need %d); screenshot %s"
-              % (self.colour, count, self.min_pixels, self.output))
+        count, shots = self.capture_until(colour)
+        self.assertTrue(os.path.exists(self.output), "no screenshot written")
+        print("row marker colour %s: %d pixels in the 3D view (need %d) after %d screenshots; "
+              "screenshot %s" % (self.colour, count, self.min_pixels, shots, self.output))
         self.assertGreaterEqual(count, self.min_pixels)
 
 
