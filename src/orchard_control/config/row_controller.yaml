@@ -14,6 +14,5 @@ confidence_full: 0.5    # confidence giving full speed
 min_speed_ratio: 0.5    # speed fraction at confidence 0
 lookahead_min: 2.5      # m, pure-pursuit look-ahead at standstill
 lookahead_gain: 1.0     # s, look-ahead added per m/s
-# The tractor values (wheelbase, max_steering_angle_deg, max_steering_rate_deg_s,
-# max_decel, front_overhang) come from ~tractor_config (tractor.yaml) when set,
-# else from the built-in copy of its defaults; set them here to override.
+# The wheelbase, the steering limits, max_decel and the front overhang come
+# from ~tractor_config (tractor.yaml, required) and nowhere else.

@@ -15,20 +15,27 @@ from orchard_control.ar import ArFilter, MODES
 from orchard_control.params import ParamError, as_bool, as_float, as_int
 
 
+#: The node's defaults (config/ar_filter.yaml states the same; a test checks it).
+DEFAULTS = {"window": 300, "max_order": 10, "refit_every": 10, "enabled": True, "mode": "blend",
+            "blend_gain": 0.5, "reset_after": 1.0}
+
+
 class ArFilterNode(object):
     """Moves messages and parameters; the filtering is orchard_control.ar."""
 
     def __init__(self):
-        self.enabled = as_bool("enabled", rospy.get_param("~enabled", True))
-        max_order = as_int("max_order", rospy.get_param("~max_order", 10), 1, 50)
-        window = as_int("window", rospy.get_param("~window", 300), 2 * max_order + 2, 100000)
-        refit_every = as_int("refit_every", rospy.get_param("~refit_every", 10), 1, window)
-        mode = rospy.get_param("~mode", "blend")
+        def param(name):
+            return rospy.get_param("~" + name, DEFAULTS[name])
+
+        self.enabled = as_bool("enabled", param("enabled"))
+        max_order = as_int("max_order", param("max_order"), 1, 50)
+        window = as_int("window", param("window"), 2 * max_order + 2, 100000)
+        refit_every = as_int("refit_every", param("refit_every"), 1, window)
+        mode = param("mode")
         if mode not in MODES:
             raise ParamError("mode", "must be one of %s, got %r" % ("|".join(MODES), mode))
-        gain = as_float("blend_gain", rospy.get_param("~blend_gain", 0.5), 0.0, 1.0)
-        self.reset_after = as_float("reset_after", rospy.get_param("~reset_after", 1.0), 0.0,
-                                    lo_open=True)
+        gain = as_float("blend_gain", param("blend_gain"), 0.0, 1.0)
+        self.reset_after = as_float("reset_after", param("reset_after"), 0.0, lo_open=True)
         self.filters = {
             name: ArFilter(window=window, max_order=max_order, refit_every=refit_every,
                            mode=mode, blend_gain=gain)

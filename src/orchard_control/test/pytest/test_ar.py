@@ -238,3 +238,14 @@ def test_lag_of_each_mode():
     print("lag in samples behind a 20 s sine:", lags)
     assert lags["forecast"] <= lags["predict"]
     assert 0 <= lags["forecast"] <= 3 and 0 <= lags["predict"] <= 4
+
+
+def test_node_defaults_are_the_package_defaults_file():
+    import os
+
+    import yaml
+    from orchard_control.ar_filter_node import DEFAULTS
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config",
+                        "ar_filter.yaml")
+    with open(path) as f:
+        assert yaml.safe_load(f) == DEFAULTS

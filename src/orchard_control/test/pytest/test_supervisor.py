@@ -330,3 +330,23 @@ def test_steering_rate_limited_and_no_steering_at_standstill():
 def test_bad_params(kwargs, name):
     with pytest.raises(ValueError, match=name):
         ControllerParams(**kwargs)
+
+
+def test_package_defaults_file_holds_the_core_defaults():
+    """config/row_controller.yaml (loaded first by every launch file) states
+    ControllerParams' own defaults, so the README (checked against the file)
+    states both."""
+    import os
+
+    import yaml
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config",
+                        "row_controller.yaml")
+    with open(path) as f:
+        loaded = yaml.safe_load(f)
+    core = ControllerParams()
+    steering = SteeringParams()
+    for name, value in loaded.items():
+        if name in ("lookahead_min", "lookahead_gain"):
+            assert getattr(steering, name) == pytest.approx(value), name
+        else:
+            assert getattr(core, name) == pytest.approx(value), name
