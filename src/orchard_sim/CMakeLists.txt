@@ -8,6 +8,7 @@ catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS scripts/${PROJECT_NAME} scripts/run_trials scripts/path_recorder
+  scripts/make_world
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY worlds
+install(DIRECTORY worlds families
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

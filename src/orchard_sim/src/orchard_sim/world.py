@@ -90,6 +90,7 @@ class WorldSpec:
     goal_along_lane: float
     clutter_density_per_m2: float = 0.0
     clutter_radius: float = 0.02
+    clutter_radius_max: float = 0.02  # weeds' radii are drawn in [radius, radius_max]
     clutter_clear_width: float = 0.0
     obstacles: List[ObstacleSpec] = field(default_factory=list)
     specified_segment: Optional[Tuple[float, float]] = None
@@ -208,10 +209,13 @@ def parse_world(raw, name=""):
                       goal_along_lane=_number(raw["goal_along_lane"], "goal_along_lane"),
                       name=name)
     if "clutter" in raw and raw["clutter"] is not None:
-        c = _mapping(raw["clutter"], "clutter", ("density_per_m2", "radius", "clear_width"))
+        c = _mapping(raw["clutter"], "clutter",
+                     ("density_per_m2", "radius", "radius_max", "clear_width"))
         world.clutter_density_per_m2 = _number(c.get("density_per_m2", 0.0),
                                                "clutter.density_per_m2", 0.0)
         world.clutter_radius = _number(c.get("radius", 0.02), "clutter.radius", 0.0)
+        world.clutter_radius_max = _number(c.get("radius_max", world.clutter_radius),
+                                           "clutter.radius_max", world.clutter_radius)
         world.clutter_clear_width = _number(c.get("clear_width", 0.0), "clutter.clear_width",
                                             0.0)
     obstacles = raw.get("obstacles", []) or []
@@ -421,7 +425,7 @@ def build_scene(world):
         s1 = max(lane.to_lane(*r0.end)[0], lane.to_lane(*r1.end)[0])
         n_lo, n_hi = sorted(lane.row_n)
         # Keep weeds clear of the trunks themselves: inside the lane only.
-        margin = max(r0.trunk_radius, r1.trunk_radius) + world.clutter_radius
+        margin = max(r0.trunk_radius, r1.trunk_radius) + world.clutter_radius_max
         n_lo, n_hi = n_lo + margin, n_hi - margin
         # Two strips along the rows, clear_width kept free around the midline
         # (the driven track); sampled as one interval with the middle cut out.
@@ -433,7 +437,11 @@ def build_scene(world):
         w = rng.uniform(0.0, 2.0 * strip, k)
         n = np.where(w < strip, n_lo + w, mid + half_clear + (w - strip))
         xy = lane.origin[None, :] + s[:, None] * lane.u[None, :] + n[:, None] * lane.nrm[None, :]
-        clutter = np.column_stack([xy, np.full(k, world.clutter_radius)])
+        if world.clutter_radius_max > world.clutter_radius:
+            radii = rng.uniform(world.clutter_radius, world.clutter_radius_max, k)
+        else:
+            radii = np.full(k, world.clutter_radius)
+        clutter = np.column_stack([xy, radii])
     obstacles = np.array([[o.x, o.y, o.radius] for o in world.obstacles]).reshape(-1, 3)
     appear = np.array([o.appear_at_s for o in world.obstacles], dtype=float)
     unreadable = np.array([o.surface == "unreadable" for o in world.obstacles], dtype=bool)
