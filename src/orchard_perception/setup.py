@@ -3,6 +3,6 @@ from setuptools import setup
 from catkin_pkg.python_setup import generate_distutils_setup
 
 setup(**generate_distutils_setup(
-    packages=["orchard_perception"],
+    packages=["orchard_perception", "orchard_perception.calibration"],
     package_dir={"": "src"},
 ))

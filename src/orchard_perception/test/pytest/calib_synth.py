@@ -3,7 +3,7 @@ import math
 
 import numpy as np
 
-from orchard_perception.calibration import simulate_observation
+from orchard_perception.calibration.solver import simulate_observation
 
 #: The paper's mount (a = -0.056, b = 2.57, delta = 2.8 deg) in REP 103 terms.
 PAPER_MOUNT = (2.57, -0.056, 2.8)

@@ -1,41 +1,11 @@
-"""calibrate_lms --observations: malformed input, the YAML it writes, the plot."""
-import os
-import subprocess
-import sys
-
+"""calibrate_lms: arguments, malformed input, exit status, the YAML it writes, the plot."""
 import pytest
 import yaml
 
 from calib_synth import noisy_observations
-from orchard_perception.calibration import (CSV_COLUMNS, DEFAULT_Z_M, main, solve,
-                                            write_observations_csv)
-
-SCRIPT = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "calibrate_lms")
-
-
-def run_script(*args):
-    """The installed entry point, in its own process."""
-    return subprocess.run([sys.executable, SCRIPT] + [str(a) for a in args],
-                          capture_output=True, text=True, timeout=60)
-
-
-class Completed:
-    def __init__(self, returncode, stdout, stderr):
-        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
-
-
-@pytest.fixture
-def run(capsys):
-    """main() in this process (argparse exits become the status)."""
-    def call(*args):
-        capsys.readouterr()
-        try:
-            status = main([str(a) for a in args])
-        except SystemExit as done:
-            status = done.code
-        out, err = capsys.readouterr()
-        return Completed(status, out, err)
-    return call
+from orchard_perception.calibration.cli import DEFAULT_Z_M
+from orchard_perception.calibration.observations import CSV_COLUMNS, write_observations_csv
+from orchard_perception.calibration.solver import solve
 
 
 @pytest.fixture
@@ -74,12 +44,12 @@ MALFORMED = {
 
 
 @pytest.mark.parametrize("case", sorted(MALFORMED))
-def test_malformed_csv_exit_2_one_line(tmp_path, run, case):
+def test_malformed_csv_exit_2_one_line(tmp_path, run_main, case):
     text, message = MALFORMED[case]
     path = tmp_path / "bad.csv"
     path.write_text(text)
     out = tmp_path / "calibration.yaml"
-    p = run("--observations", path, "--out", out)
+    p = run_main("--observations", path, "--out", out)
     assert p.returncode == 2, p.stderr
     lines = p.stderr.splitlines()
     assert len(lines) == 1, p.stderr
@@ -89,28 +59,28 @@ def test_malformed_csv_exit_2_one_line(tmp_path, run, case):
 
 
 @pytest.mark.parametrize("what", ["missing", "directory", "binary"])
-def test_unreadable_file_exit_2_one_line(tmp_path, run, what):
+def test_unreadable_file_exit_2_one_line(tmp_path, run_main, what):
     path = tmp_path / "obs.csv"
     if what == "directory":
         path.mkdir()
     elif what == "binary":
         path.write_bytes(b"\xff\xfe\x00\x81" * 50)
-    p = run("--observations", path, "--out", tmp_path / "c.yaml")
+    p = run_main("--observations", path, "--out", tmp_path / "c.yaml")
     assert p.returncode == 2
     assert len(p.stderr.splitlines()) == 1
     assert "calibrate_lms: error:" in p.stderr
 
 
-def test_degenerate_csv_exit_1_one_line(tmp_path, run):
+def test_degenerate_csv_exit_1_one_line(tmp_path, run_main):
     path = tmp_path / "same_heading.csv"
     write_observations_csv(str(path), noisy_observations(count=10, seed=3, spread_deg=0.0))
-    p = run("--observations", path, "--out", tmp_path / "c.yaml")
+    p = run_main("--observations", path, "--out", tmp_path / "c.yaml")
     assert p.returncode == 1
     assert len(p.stderr.splitlines()) == 1
     assert "condition number" in p.stderr
 
 
-def test_good_csv_writes_yaml_that_round_trips(tmp_path, good_csv):
+def test_good_csv_writes_yaml_that_round_trips(tmp_path, run_script, good_csv):
     path, obs = good_csv
     out = tmp_path / "calibration.yaml"
     png = tmp_path / "residuals.png"
@@ -142,23 +112,23 @@ def test_good_csv_writes_yaml_that_round_trips(tmp_path, good_csv):
     assert pose.x == mount["x"] and pose.z == mount["z"]
 
 
-def test_z_is_carried_over_or_given(tmp_path, run, good_csv):
+def test_z_is_carried_over_or_given(tmp_path, run_main, good_csv):
     path, _ = good_csv
     out = tmp_path / "calibration.yaml"
     out.write_text("laser_in_antenna: {x: 0.0, y: 0.0, z: -1.234, yaw_deg: 0.0}\n")
-    assert run("--observations", path, "--out", out).returncode == 0
+    assert run_main("--observations", path, "--out", out).returncode == 0
     assert yaml.safe_load(out.read_text())["laser_in_antenna"]["z"] == pytest.approx(-1.234)
-    assert run("--observations", path, "--out", out, "--z", "-0.9").returncode == 0
+    assert run_main("--observations", path, "--out", out, "--z", "-0.9").returncode == 0
     assert yaml.safe_load(out.read_text())["laser_in_antenna"]["z"] == pytest.approx(-0.9)
 
 
-def test_bag_needs_wall(tmp_path, run):
-    p = run("--bag", tmp_path / "x.bag", "--out", tmp_path / "c.yaml")
+def test_bag_needs_wall(tmp_path, run_main):
+    p = run_main("--bag", tmp_path / "x.bag", "--out", tmp_path / "c.yaml")
     assert p.returncode == 2
     assert "--wall" in p.stderr and len(p.stderr.splitlines()) == 1
 
 
-def test_script_malformed_exit_2_one_line(tmp_path):
+def test_script_malformed_exit_2_one_line(tmp_path, run_script):
     path = tmp_path / "bad.csv"
     path.write_text(MALFORMED["non_numeric"][0])
     p = run_script("--observations", path, "--out", tmp_path / "c.yaml")
@@ -167,7 +137,7 @@ def test_script_malformed_exit_2_one_line(tmp_path):
                                      "laser_wall_distance: 'abc' is not a number" % path]
 
 
-def test_bad_option_exit_2_one_line(tmp_path, run):
-    p = run("--observations", tmp_path / "x.csv")
+def test_bad_option_exit_2_one_line(tmp_path, run_main):
+    p = run_main("--observations", tmp_path / "x.csv")
     assert p.returncode == 2
     assert len(p.stderr.splitlines()) == 1 and "--out" in p.stderr

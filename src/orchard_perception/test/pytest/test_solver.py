@@ -1,12 +1,12 @@
-"""Solver: recovery of a known mount, sign conventions, outliers, degenerate input."""
+"""The solver: recovery of a known mount, sign conventions, outliers, degenerate input."""
 import math
 
 import numpy as np
 import pytest
 
 from calib_synth import PAPER_MOUNT, WALL, noisy_observations, poses_facing_wall
-from orchard_perception.calibration import (CalibrationError, observation_terms,
-                                            simulate_observation, solve)
+from orchard_perception.calibration.solver import (CalibrationError, observation_terms,
+                                                   simulate_observation, solve)
 
 
 def exact(count=12, wall=WALL, mount=PAPER_MOUNT, seed=1, **kwargs):

@@ -1,9 +1,13 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Wall observations from a recording: scans paired with antenna poses by time.
 
 The wall line in each scan comes from the C++ tool ``fit_wall_lines`` (the row
 detector's Hough line finder, refined by least squares); the antenna poses
 (geometry_msgs/PoseStamped in UTM) are read here with the rosbag Python API and
-interpolated at each scan's stamp.
+interpolated at each scan's stamp. rosbag and catkin are imported only by the
+functions that read the bag or look for the tool, so that importing this module
+(and the package) needs no ROS.
 """
 
 import bisect
@@ -14,14 +18,30 @@ import os
 import subprocess
 from typing import List, Optional, Sequence, Tuple
 
-from orchard_perception.calibration import Observation, ObservationFileError
+from .observations import Observation, ObservationFileError
 
 #: Name of the C++ wall line tool (devel/lib/orchard_perception or the install space).
 FIT_WALL_LINES = "fit_wall_lines"
+#: Default sensor_msgs/LaserScan topic.
+DEFAULT_SCAN_TOPIC = "scan"
+#: Default geometry_msgs/PoseStamped antenna pose topic (UTM).
+DEFAULT_POSE_TOPIC = "antenna_pose"
+#: Default largest gap (s) from a scan's stamp to the antenna poses around it.
+DEFAULT_MAX_TIME_OFFSET_S = 0.1
+#: Default largest range (m) of the returns used for the wall line.
+DEFAULT_LINE_MAX_RANGE_M = 15.0
+#: Longest run of fit_wall_lines (s) before it is given up.
+FIT_WALL_LINES_TIMEOUT_S = 600
+
+#: (stamp s, E m, N m, yaw rad) of one antenna pose.
+Pose = Tuple[float, float, float, float]
 
 
 def find_fit_wall_lines() -> Optional[str]:
-    """Path of the fit_wall_lines executable in the catkin workspaces, or None."""
+    """Path of the fit_wall_lines executable in the catkin workspaces.
+
+    :returns: the path, or None if catkin or the built tool cannot be found
+    """
     try:
         from catkin.find_in_workspaces import find_in_workspaces
     except ImportError:
@@ -32,14 +52,28 @@ def find_fit_wall_lines() -> Optional[str]:
 
 
 def yaw_from_quaternion(x: float, y: float, z: float, w: float) -> float:
-    """Rotation about z (rad) of a quaternion."""
+    """Rotation about z of a quaternion.
+
+    :param x: quaternion x
+    :param y: quaternion y
+    :param z: quaternion z
+    :param w: quaternion w
+    :returns: yaw (rad, CCW, in [-pi, pi])
+    """
     return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
-def read_poses(bag_path: str, topic: str) -> List[Tuple[float, float, float, float]]:
-    """(stamp s, E m, N m, yaw rad) of every PoseStamped on topic, in stamp order.
+def read_poses(bag_path: str, topic: str) -> List[Pose]:
+    """Every antenna pose on a topic of a bag, in stamp order.
 
     The header stamp is used; a zero stamp falls back to the bag's record time.
+
+    :param bag_path: the bag
+    :param topic: geometry_msgs/PoseStamped topic (position: UTM E, N in m;
+        orientation: vehicle heading)
+    :returns: ``(stamp s, E m, N m, yaw rad)`` per message
+    :raises ObservationFileError: if the bag cannot be read or the topic carries
+        another message type
     """
     import rosbag
     poses = []
@@ -61,10 +95,18 @@ def read_poses(bag_path: str, topic: str) -> List[Tuple[float, float, float, flo
 
 
 def run_fit_wall_lines(bag_path: str, scan_topic: str, tool: Optional[str] = None,
-                       max_range: float = 15.0):
-    """Wall line of each scan: list of (stamp s, E m, kappa deg) from fit_wall_lines.
+                       max_range: float = DEFAULT_LINE_MAX_RANGE_M
+                       ) -> List[Tuple[float, float, float]]:
+    """The wall line of each scan of a bag, from the fit_wall_lines tool.
 
-    Only returns within max_range (m) of the scanner are used for the line.
+    :param bag_path: the bag
+    :param scan_topic: sensor_msgs/LaserScan topic
+    :param tool: fit_wall_lines path (default: found in the catkin workspaces)
+    :param max_range: m, returns farther from the scanner are not used for the line
+    :returns: ``(stamp s, E m, kappa deg)`` per scan with a line: the scanner's
+        distance from the line and the line's direction in the scanner frame
+    :raises ObservationFileError: if the tool is missing, cannot run or fails (the
+        message ends with the last line it wrote to stderr)
     """
     tool = tool or find_fit_wall_lines()
     if not tool:
@@ -73,7 +115,7 @@ def run_fit_wall_lines(bag_path: str, scan_topic: str, tool: Optional[str] = Non
     try:
         proc = subprocess.run([tool, "--topic", scan_topic, "--max-range", repr(float(max_range)),
                                bag_path], capture_output=True,
-                              text=True, timeout=600)
+                              text=True, timeout=FIT_WALL_LINES_TIMEOUT_S)
     except OSError as err:
         raise ObservationFileError("cannot run %s: %s" % (tool, err)) from err
     if proc.returncode != 0:
@@ -85,13 +127,18 @@ def run_fit_wall_lines(bag_path: str, scan_topic: str, tool: Optional[str] = Non
     return lines
 
 
-def interpolate_pose(poses: Sequence[Tuple[float, float, float, float]], stamp: float,
-                     max_offset: float):
-    """Antenna (E, N, yaw rad) at stamp, or None.
+def interpolate_pose(poses: Sequence[Pose], stamp: float,
+                     max_offset: float) -> Optional[Tuple[float, float, float]]:
+    """The antenna pose at a stamp, interpolated between the poses around it.
 
     Linear between the poses just before and just after stamp (yaw along the
-    shorter arc); both must be within max_offset s of it. A pose at the stamp
+    shorter arc); both must be within max_offset of it. A pose at the stamp
     itself (within 1 us) is used as is.
+
+    :param poses: ``(stamp s, E m, N m, yaw rad)``, in stamp order
+    :param stamp: s
+    :param max_offset: s, largest gap from stamp to the pose before and after it
+    :returns: ``(E m, N m, yaw rad)``, or None if stamp is not bracketed closely enough
     """
     stamps = [p[0] for p in poses]
     k = bisect.bisect_left(stamps, stamp)
@@ -111,21 +158,22 @@ def interpolate_pose(poses: Sequence[Tuple[float, float, float, float]], stamp: 
 
 
 def observations_from_bag(bag_path: str, wall: Tuple[float, float, float, float],
-                          scan_topic: str = "scan", pose_topic: str = "antenna_pose",
-                          max_time_offset: float = 0.1,
+                          scan_topic: str = DEFAULT_SCAN_TOPIC,
+                          pose_topic: str = DEFAULT_POSE_TOPIC,
+                          max_time_offset: float = DEFAULT_MAX_TIME_OFFSET_S,
                           tool: Optional[str] = None,
-                          max_range: float = 15.0) -> List[Observation]:
+                          max_range: float = DEFAULT_LINE_MAX_RANGE_M) -> List[Observation]:
     """Observations of the surveyed wall from a recording.
 
-    @param bag_path the bag
-    @param wall (E0, N0, E1, N1), UTM m
-    @param scan_topic sensor_msgs/LaserScan topic
-    @param pose_topic geometry_msgs/PoseStamped antenna pose topic (UTM; yaw = heading)
-    @param max_time_offset s, largest gap from a scan to the poses around it
-    @param tool fit_wall_lines path (default: found in the catkin workspaces)
-    @param max_range m, returns farther from the scanner are not used for the wall line
-    @return one observation per scan that has a wall line and a pose
-    @raise ObservationFileError if the bag cannot be read or yields no observation
+    :param bag_path: the bag
+    :param wall: ``(E0, N0, E1, N1)``, the two surveyed wall points (UTM m)
+    :param scan_topic: sensor_msgs/LaserScan topic
+    :param pose_topic: geometry_msgs/PoseStamped antenna pose topic (UTM; yaw = heading)
+    :param max_time_offset: s, largest gap from a scan to the poses around it
+    :param tool: fit_wall_lines path (default: found in the catkin workspaces)
+    :param max_range: m, returns farther from the scanner are not used for the wall line
+    :returns: one observation per scan that has a wall line and a pose, in scan order
+    :raises ObservationFileError: if the bag cannot be read or yields no observation
     """
     if not os.path.isfile(bag_path):
         raise ObservationFileError("cannot read bag %s: no such file" % bag_path)
