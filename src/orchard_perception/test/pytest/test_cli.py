@@ -1,9 +1,12 @@
 """calibrate_lms: arguments, malformed input, exit status, the YAML it writes, the plot."""
+import argparse
+
 import pytest
 import yaml
 
 from calib_synth import noisy_observations
-from orchard_perception.calibration.cli import DEFAULT_Z_M
+from orchard_perception.calibration.cli import (DEFAULT_Z_M, build_arg_parser, existing_z,
+                                                format_result_yaml, parse_wall)
 from orchard_perception.calibration.observations import CSV_COLUMNS, write_observations_csv
 from orchard_perception.calibration.solver import solve
 
@@ -141,3 +144,74 @@ def test_bad_option_exit_2_one_line(tmp_path, run_main):
     p = run_main("--observations", tmp_path / "x.csv")
     assert p.returncode == 2
     assert len(p.stderr.splitlines()) == 1 and "--out" in p.stderr
+
+
+def test_defaults_and_help_come_from_the_modules(run_main):
+    from orchard_perception.calibration import bag, solver
+    args = build_arg_parser().parse_args(["--observations", "o.csv", "--out", "c.yaml"])
+    assert (args.scan_topic, args.pose_topic) == (bag.DEFAULT_SCAN_TOPIC, bag.DEFAULT_POSE_TOPIC)
+    assert args.max_time_offset == bag.DEFAULT_MAX_TIME_OFFSET_S
+    assert args.line_max_range == bag.DEFAULT_LINE_MAX_RANGE_M
+    assert args.reject_sigma == solver.DEFAULT_REJECT_SIGMA
+    assert args.max_condition == solver.DEFAULT_MAX_CONDITION
+    assert args.z is None
+    p = run_main("--help")
+    assert p.returncode == 0
+    text = " ".join(p.stdout.split())
+    for phrase in ["LaserScan topic (default: scan)", "(default: antenna_pose)",
+                   "poses around it (default 0.1 s)", "wall line (default 15 m)",
+                   "file, else -1.70)", "0 disables (default 3.5)",
+                   "normal matrix (default 1000)"]:
+        assert phrase in text
+
+
+def test_parse_wall():
+    assert parse_wall("1,2.5,-3,4e3") == (1.0, 2.5, -3.0, 4000.0)
+    for bad in ["1,2,3", "1,2,3,4,5", "1,2,x,4", "1,2,nan,4", ""]:
+        with pytest.raises(argparse.ArgumentTypeError, match="expected E0,N0,E1,N1"):
+            parse_wall(bad)
+
+
+def test_yaml_without_rejections():
+    r = solve(noisy_observations(count=12, seed=2), reject_sigma=0.0)
+    text = format_result_yaml(r, -1.25, "walk.csv")
+    assert "# Solved from walk.csv." in text.splitlines()
+    data = yaml.safe_load(text)
+    assert data["laser_in_antenna"] == {"x": round(r.x, 4), "y": round(r.y, 4), "z": -1.25,
+                                        "yaw_deg": round(r.yaw_deg, 3)}
+    assert data["standard_error"] == {"x": round(r.x_std, 4), "y": round(r.y_std, 4),
+                                      "yaw_deg": round(r.yaw_std_deg, 3)}
+    assert data["observations_used"] == 12 and data["observations_rejected"] == []
+    assert "Solved from" not in format_result_yaml(r, -1.25)
+
+
+def test_existing_z_only_from_a_finite_value(tmp_path):
+    path = tmp_path / "c.yaml"
+    assert existing_z(str(path)) is None
+    for text, want in [("laser_in_antenna: {x: 0, y: 0, z: -0.8, yaw_deg: 0}\n", -0.8),
+                       ("laser_in_antenna: {z: .nan}\n", None),
+                       ("laser_in_antenna: {x: 1}\n", None),
+                       ("laser_in_antenna: [\n", None),
+                       ("- 1\n", None)]:
+        path.write_text(text)
+        assert existing_z(str(path)) == want, text
+
+
+def test_options_reach_the_solver(tmp_path, run_main, good_csv):
+    path, _ = good_csv
+    out = tmp_path / "c.yaml"
+    assert run_main("--observations", path, "--out", out, "--reject-sigma", 0).returncode == 0
+    data = yaml.safe_load(out.read_text())
+    assert data["observations_used"] == 30 and data["observations_rejected"] == []
+    p = run_main("--observations", path, "--out", tmp_path / "d.yaml", "--max-condition", 1)
+    assert p.returncode == 1 and "limit 1)" in p.stderr and len(p.stderr.splitlines()) == 1
+
+
+def test_unwritable_output_exit_1_one_line(tmp_path, run_main, good_csv):
+    path, _ = good_csv
+    p = run_main("--observations", path, "--out", tmp_path / "no" / "c.yaml")
+    assert p.returncode == 1
+    assert p.stderr.splitlines() == [
+        "calibrate_lms: error: cannot write output: [Errno 2] No such file or directory: "
+        "'%s'" % (tmp_path / "no" / "c.yaml")]
+    assert p.stdout == ""

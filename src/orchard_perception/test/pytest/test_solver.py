@@ -5,8 +5,9 @@ import numpy as np
 import pytest
 
 from calib_synth import PAPER_MOUNT, WALL, noisy_observations, poses_facing_wall
-from orchard_perception.calibration.solver import (CalibrationError, observation_terms,
-                                                   simulate_observation, solve)
+from orchard_perception.calibration.solver import (MIN_DISTANCE_SCALE_M, CalibrationError,
+                                                   observation_terms, simulate_observation,
+                                                   solve, wrap_half_turn, wrap_pi)
 
 
 def exact(count=12, wall=WALL, mount=PAPER_MOUNT, seed=1, **kwargs):
@@ -152,3 +153,68 @@ def test_invalid_observations_are_named():
     obs[3].laser_wall_distance = 0.0
     with pytest.raises(CalibrationError, match="observation 3: laser_wall_distance"):
         solve(obs)
+
+
+def test_forward_model_satisfies_eq10_and_eq9():
+    # simulate_observation and observation_terms are each other's inverse:
+    # E - D = x sin(psi) + y cos(psi) (eq. 10 with a = y, b = x) and delta_i = yaw.
+    mount = (1.3, 0.42, -7.5)
+    obs = exact(count=9, mount=mount, side=-1.0, seed=4)
+    psi, d, e, delta_i = observation_terms(obs)
+    x, y, yaw_deg = mount
+    assert e - d == pytest.approx(x * np.sin(psi) + y * np.cos(psi), abs=1e-9)
+    assert np.degrees(delta_i) == pytest.approx(np.full(9, yaw_deg), abs=1e-9)
+
+
+def test_wraps():
+    assert float(wrap_pi(math.pi)) == pytest.approx(-math.pi)
+    assert wrap_pi(np.array([3.0 * math.pi / 2.0, -0.5])) == pytest.approx([-math.pi / 2.0, -0.5])
+    assert float(wrap_half_turn(math.pi / 2.0)) == pytest.approx(-math.pi / 2.0)
+    assert float(wrap_half_turn(math.radians(170.0))) == pytest.approx(math.radians(-10.0))
+
+
+def test_non_finite_value_and_antenna_on_the_wall_are_named():
+    obs = exact(count=5)
+    obs[1].antenna_n = float("nan")
+    with pytest.raises(CalibrationError, match="observation 1: a value is not finite"):
+        solve(obs)
+    obs = exact(count=5)
+    obs[4].antenna_e, obs[4].antenna_n = WALL[0], WALL[1]
+    with pytest.raises(CalibrationError, match="observation 4: the antenna is 0.000 m from the "
+                                               "wall line"):
+        solve(obs)
+
+
+def test_max_condition_is_the_limit():
+    # Headings over +-12 deg: well determined for a loose limit, refused just below it.
+    obs = exact(count=12, spread_deg=12.0)
+    cond = solve(obs, max_condition=1e6).condition
+    assert 10.0 < cond < 1e3
+    assert solve(obs, max_condition=cond * 1.001).x == pytest.approx(2.57, abs=1e-9)
+    with pytest.raises(CalibrationError, match="limit %.3g" % (cond * 0.999)):
+        solve(obs, max_condition=cond * 0.999)
+
+
+def test_rejection_limit_is_robust_sigma_of_all_residuals():
+    obs = noisy_observations(count=30, seed=11)
+    obs[4].laser_wall_distance += 0.40
+    r = solve(obs, reject_sigma=3.0)
+    limit = 3.0 * max(1.4826 * float(np.median(np.abs(r.residuals_m))), MIN_DISTANCE_SCALE_M)
+    (rej,) = r.rejected
+    assert rej.index == 4
+    assert rej.reason == "distance residual %+.3f m exceeds %.3f m (3.0 sigma)" % (
+        r.residuals_m[4], limit)
+    assert np.all(np.abs(r.residuals_m[r.used]) <= limit)
+
+
+def test_statistics_are_over_the_used_observations():
+    obs = noisy_observations(count=30, seed=11)
+    obs[9].laser_wall_distance -= 0.3
+    r = solve(obs)
+    assert r.used == [i for i in range(30) if i != 9]
+    assert r.residual_rms_m == pytest.approx(math.sqrt(np.mean(r.residuals_m[r.used] ** 2)))
+    assert r.angle_rms_deg == pytest.approx(
+        math.sqrt(np.mean(r.angle_residuals_deg[r.used] ** 2)))
+    assert r.yaw_std_deg == pytest.approx(
+        np.std(r.angle_residuals_deg[r.used], ddof=1) / math.sqrt(29))
+    assert r.psi == pytest.approx(observation_terms(obs)[0])

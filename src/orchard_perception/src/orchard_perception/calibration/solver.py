@@ -2,8 +2,8 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """The mount solver: the scanner's pose on the antenna from wall observations.
 
-Barawid et al. (2007), eqs. 5-16. numpy and the standard library only (no ROS):
-it runs wherever the observations are.
+Barawid et al. (2007), eqs. 5-16. numpy and the standard library only: nothing
+here or in what it imports needs ROS (test_layout.py checks it).
 
 Geometry and sign conventions
 =============================
