@@ -186,3 +186,35 @@ def test_public_api_of_the_former_module_is_still_importable():
     assert missing == []
     assert sorted(calibration.__all__) == sorted(set(calibration.__all__))
     assert set(names) <= set(calibration.__all__)
+
+
+@pytest.mark.parametrize("module", MODULES)
+def test_public_api_is_documented_and_typed(module):
+    # Every public function: type hints on each parameter and the return, and a
+    # reST field for each parameter and the result; every public class: a docstring.
+    import importlib
+    import inspect
+    mod = importlib.import_module(PACKAGE + "." + module)
+    assert mod.__doc__
+    problems = []
+    for name, obj in vars(mod).items():
+        if name.startswith("_") or getattr(obj, "__module__", None) != mod.__name__:
+            continue
+        if inspect.isclass(obj):
+            if not inspect.getdoc(obj):
+                problems.append("%s: no docstring" % name)
+            continue
+        if not inspect.isfunction(obj):
+            continue
+        doc = inspect.getdoc(obj) or ""
+        sig = inspect.signature(obj)
+        for p in sig.parameters.values():
+            if p.annotation is inspect.Parameter.empty:
+                problems.append("%s(%s): no type hint" % (name, p.name))
+            if ":param %s:" % p.name not in doc:
+                problems.append("%s(%s): no :param: field" % (name, p.name))
+        if sig.return_annotation is inspect.Signature.empty:
+            problems.append("%s: no return type hint" % name)
+        elif sig.return_annotation is not None and ":returns:" not in doc:
+            problems.append("%s: no :returns: field" % name)
+    assert problems == []

@@ -96,7 +96,7 @@ The residual of observation i is ``r_i = (E_i - D_i) - (a cos psi_i + b sin psi_
 
 import math
 from dataclasses import dataclass, field
-from typing import List, Sequence, Tuple
+from typing import List, Sequence, Tuple, Union
 
 import numpy as np
 
@@ -113,6 +113,9 @@ MIN_ANGLE_SCALE_DEG = 0.02
 MIN_WALL_LENGTH_M = 0.1
 #: Antenna closer than this to the wall line: side of the wall undefined.
 MIN_ANTENNA_WALL_DISTANCE_M = 0.05
+
+#: An angle or an array of angles.
+Angles = Union[float, np.ndarray]
 
 
 class CalibrationError(ValueError):
@@ -157,20 +160,20 @@ class CalibrationResult:
         return self.y, self.x, self.yaw_deg
 
 
-def wrap_half_turn(angle_rad):
+def wrap_half_turn(angle_rad: Angles) -> Angles:
     """Wrap a line direction, known modulo pi, to [-pi/2, pi/2).
 
     :param angle_rad: angle(s) (rad), a float or an array
-    :returns: the wrapped angle(s) (rad), as a numpy value of the same shape
+    :returns: the wrapped angle(s) (rad), a numpy scalar or array of the same shape
     """
     return (np.asarray(angle_rad) + math.pi / 2.0) % math.pi - math.pi / 2.0
 
 
-def wrap_pi(angle_rad):
+def wrap_pi(angle_rad: Angles) -> Angles:
     """Wrap an angle to [-pi, pi).
 
     :param angle_rad: angle(s) (rad), a float or an array
-    :returns: the wrapped angle(s) (rad), as a numpy value of the same shape
+    :returns: the wrapped angle(s) (rad), a numpy scalar or array of the same shape
     """
     return (np.asarray(angle_rad) + math.pi) % (2.0 * math.pi) - math.pi
 
