@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """calibrate_lms --bag: a synthetic recording of a wall from a known mount (bag_synth)."""
 import pytest
 import yaml

@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """The observation data and its CSV file (orchard_perception.calibration.observations)."""
 import dataclasses
 
