@@ -1,41 +1,14 @@
-"""calibrate_lms --observations: malformed input, the YAML it writes, the plot."""
-import os
-import subprocess
-import sys
+"""calibrate_lms: arguments, malformed input, exit status, the YAML it writes, the plot."""
+import argparse
 
 import pytest
 import yaml
 
 from calib_synth import noisy_observations
-from orchard_perception.calibration import (CSV_COLUMNS, DEFAULT_Z_M, main, solve,
-                                            write_observations_csv)
-
-SCRIPT = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "calibrate_lms")
-
-
-def run_script(*args):
-    """The installed entry point, in its own process."""
-    return subprocess.run([sys.executable, SCRIPT] + [str(a) for a in args],
-                          capture_output=True, text=True, timeout=60)
-
-
-class Completed:
-    def __init__(self, returncode, stdout, stderr):
-        self.returncode, self.stdout, self.stderr = returncode, stdout, stderr
-
-
-@pytest.fixture
-def run(capsys):
-    """main() in this process (argparse exits become the status)."""
-    def call(*args):
-        capsys.readouterr()
-        try:
-            status = main([str(a) for a in args])
-        except SystemExit as done:
-            status = done.code
-        out, err = capsys.readouterr()
-        return Completed(status, out, err)
-    return call
+from orchard_perception.calibration.cli import (DEFAULT_Z_M, build_arg_parser, existing_z,
+                                                format_result_yaml, parse_wall)
+from orchard_perception.calibration.observations import CSV_COLUMNS, write_observations_csv
+from orchard_perception.calibration.solver import solve
 
 
 @pytest.fixture
@@ -74,12 +47,12 @@ MALFORMED = {
 
 
 @pytest.mark.parametrize("case", sorted(MALFORMED))
-def test_malformed_csv_exit_2_one_line(tmp_path, run, case):
+def test_malformed_csv_exit_2_one_line(tmp_path, run_main, case):
     text, message = MALFORMED[case]
     path = tmp_path / "bad.csv"
     path.write_text(text)
     out = tmp_path / "calibration.yaml"
-    p = run("--observations", path, "--out", out)
+    p = run_main("--observations", path, "--out", out)
     assert p.returncode == 2, p.stderr
     lines = p.stderr.splitlines()
     assert len(lines) == 1, p.stderr
@@ -89,28 +62,28 @@ def test_malformed_csv_exit_2_one_line(tmp_path, run, case):
 
 
 @pytest.mark.parametrize("what", ["missing", "directory", "binary"])
-def test_unreadable_file_exit_2_one_line(tmp_path, run, what):
+def test_unreadable_file_exit_2_one_line(tmp_path, run_main, what):
     path = tmp_path / "obs.csv"
     if what == "directory":
         path.mkdir()
     elif what == "binary":
         path.write_bytes(b"\xff\xfe\x00\x81" * 50)
-    p = run("--observations", path, "--out", tmp_path / "c.yaml")
+    p = run_main("--observations", path, "--out", tmp_path / "c.yaml")
     assert p.returncode == 2
     assert len(p.stderr.splitlines()) == 1
     assert "calibrate_lms: error:" in p.stderr
 
 
-def test_degenerate_csv_exit_1_one_line(tmp_path, run):
+def test_degenerate_csv_exit_1_one_line(tmp_path, run_main):
     path = tmp_path / "same_heading.csv"
     write_observations_csv(str(path), noisy_observations(count=10, seed=3, spread_deg=0.0))
-    p = run("--observations", path, "--out", tmp_path / "c.yaml")
+    p = run_main("--observations", path, "--out", tmp_path / "c.yaml")
     assert p.returncode == 1
     assert len(p.stderr.splitlines()) == 1
     assert "condition number" in p.stderr
 
 
-def test_good_csv_writes_yaml_that_round_trips(tmp_path, good_csv):
+def test_good_csv_writes_yaml_that_round_trips(tmp_path, run_script, good_csv):
     path, obs = good_csv
     out = tmp_path / "calibration.yaml"
     png = tmp_path / "residuals.png"
@@ -142,23 +115,23 @@ def test_good_csv_writes_yaml_that_round_trips(tmp_path, good_csv):
     assert pose.x == mount["x"] and pose.z == mount["z"]
 
 
-def test_z_is_carried_over_or_given(tmp_path, run, good_csv):
+def test_z_is_carried_over_or_given(tmp_path, run_main, good_csv):
     path, _ = good_csv
     out = tmp_path / "calibration.yaml"
     out.write_text("laser_in_antenna: {x: 0.0, y: 0.0, z: -1.234, yaw_deg: 0.0}\n")
-    assert run("--observations", path, "--out", out).returncode == 0
+    assert run_main("--observations", path, "--out", out).returncode == 0
     assert yaml.safe_load(out.read_text())["laser_in_antenna"]["z"] == pytest.approx(-1.234)
-    assert run("--observations", path, "--out", out, "--z", "-0.9").returncode == 0
+    assert run_main("--observations", path, "--out", out, "--z", "-0.9").returncode == 0
     assert yaml.safe_load(out.read_text())["laser_in_antenna"]["z"] == pytest.approx(-0.9)
 
 
-def test_bag_needs_wall(tmp_path, run):
-    p = run("--bag", tmp_path / "x.bag", "--out", tmp_path / "c.yaml")
+def test_bag_needs_wall(tmp_path, run_main):
+    p = run_main("--bag", tmp_path / "x.bag", "--out", tmp_path / "c.yaml")
     assert p.returncode == 2
     assert "--wall" in p.stderr and len(p.stderr.splitlines()) == 1
 
 
-def test_script_malformed_exit_2_one_line(tmp_path):
+def test_script_malformed_exit_2_one_line(tmp_path, run_script):
     path = tmp_path / "bad.csv"
     path.write_text(MALFORMED["non_numeric"][0])
     p = run_script("--observations", path, "--out", tmp_path / "c.yaml")
@@ -167,7 +140,78 @@ def test_script_malformed_exit_2_one_line(tmp_path):
                                      "laser_wall_distance: 'abc' is not a number" % path]
 
 
-def test_bad_option_exit_2_one_line(tmp_path, run):
-    p = run("--observations", tmp_path / "x.csv")
+def test_bad_option_exit_2_one_line(tmp_path, run_main):
+    p = run_main("--observations", tmp_path / "x.csv")
     assert p.returncode == 2
     assert len(p.stderr.splitlines()) == 1 and "--out" in p.stderr
+
+
+def test_defaults_and_help_come_from_the_modules(run_main):
+    from orchard_perception.calibration import bag, solver
+    args = build_arg_parser().parse_args(["--observations", "o.csv", "--out", "c.yaml"])
+    assert (args.scan_topic, args.pose_topic) == (bag.DEFAULT_SCAN_TOPIC, bag.DEFAULT_POSE_TOPIC)
+    assert args.max_time_offset == bag.DEFAULT_MAX_TIME_OFFSET_S
+    assert args.line_max_range == bag.DEFAULT_LINE_MAX_RANGE_M
+    assert args.reject_sigma == solver.DEFAULT_REJECT_SIGMA
+    assert args.max_condition == solver.DEFAULT_MAX_CONDITION
+    assert args.z is None
+    p = run_main("--help")
+    assert p.returncode == 0
+    text = " ".join(p.stdout.split())
+    for phrase in ["LaserScan topic (default: scan)", "(default: antenna_pose)",
+                   "poses around it (default 0.1 s)", "wall line (default 15 m)",
+                   "file, else -1.70)", "0 disables (default 3.5)",
+                   "normal matrix (default 1000)"]:
+        assert phrase in text
+
+
+def test_parse_wall():
+    assert parse_wall("1,2.5,-3,4e3") == (1.0, 2.5, -3.0, 4000.0)
+    for bad in ["1,2,3", "1,2,3,4,5", "1,2,x,4", "1,2,nan,4", ""]:
+        with pytest.raises(argparse.ArgumentTypeError, match="expected E0,N0,E1,N1"):
+            parse_wall(bad)
+
+
+def test_yaml_without_rejections():
+    r = solve(noisy_observations(count=12, seed=2), reject_sigma=0.0)
+    text = format_result_yaml(r, -1.25, "walk.csv")
+    assert "# Solved from walk.csv." in text.splitlines()
+    data = yaml.safe_load(text)
+    assert data["laser_in_antenna"] == {"x": round(r.x, 4), "y": round(r.y, 4), "z": -1.25,
+                                        "yaw_deg": round(r.yaw_deg, 3)}
+    assert data["standard_error"] == {"x": round(r.x_std, 4), "y": round(r.y_std, 4),
+                                      "yaw_deg": round(r.yaw_std_deg, 3)}
+    assert data["observations_used"] == 12 and data["observations_rejected"] == []
+    assert "Solved from" not in format_result_yaml(r, -1.25)
+
+
+def test_existing_z_only_from_a_finite_value(tmp_path):
+    path = tmp_path / "c.yaml"
+    assert existing_z(str(path)) is None
+    for text, want in [("laser_in_antenna: {x: 0, y: 0, z: -0.8, yaw_deg: 0}\n", -0.8),
+                       ("laser_in_antenna: {z: .nan}\n", None),
+                       ("laser_in_antenna: {x: 1}\n", None),
+                       ("laser_in_antenna: [\n", None),
+                       ("- 1\n", None)]:
+        path.write_text(text)
+        assert existing_z(str(path)) == want, text
+
+
+def test_options_reach_the_solver(tmp_path, run_main, good_csv):
+    path, _ = good_csv
+    out = tmp_path / "c.yaml"
+    assert run_main("--observations", path, "--out", out, "--reject-sigma", 0).returncode == 0
+    data = yaml.safe_load(out.read_text())
+    assert data["observations_used"] == 30 and data["observations_rejected"] == []
+    p = run_main("--observations", path, "--out", tmp_path / "d.yaml", "--max-condition", 1)
+    assert p.returncode == 1 and "limit 1)" in p.stderr and len(p.stderr.splitlines()) == 1
+
+
+def test_unwritable_output_exit_1_one_line(tmp_path, run_main, good_csv):
+    path, _ = good_csv
+    p = run_main("--observations", path, "--out", tmp_path / "no" / "c.yaml")
+    assert p.returncode == 1
+    assert p.stderr.splitlines() == [
+        "calibrate_lms: error: cannot write output: [Errno 2] No such file or directory: "
+        "'%s'" % (tmp_path / "no" / "c.yaml")]
+    assert p.stdout == ""
