@@ -119,7 +119,7 @@ def test_module_dependencies_are_layered():
 
 def test_no_import_cycle_in_the_package():
     graph = import_graph()
-    assert "calibration" in graph and "mounts" in graph
+    assert "calibration" in graph and "calibration.cli" in graph
     done, active = set(), []
 
     def visit(m):

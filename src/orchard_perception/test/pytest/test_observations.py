@@ -104,4 +104,3 @@ def test_unreadable_file_names_it(tmp_path):
     with pytest.raises(ObservationFileError) as err:
         read_observations_csv(str(binary))
     assert str(binary) in str(err.value)
-
