@@ -4,6 +4,11 @@
 lane_width_m: [2.4, 5.0]          # between the two row lines
 row_length_m: [24.0, 40.0]        # first to last nominal trunk
 tree_spacing_m: [0.5, 3.0]
+swath:                            # the footprint the lanes are drawn for (orchard_bringup's tractor)
+  front_m: 3.2                    # base_link to the front bumper
+  rear_m: 0.6
+  half_width_m: 0.8
+  margin_m: 0.15                  # the start pose keeps the footprint this far off the row lines
 trunk_radius_m: [0.03, 0.20]
 canopy:
   radius_m: [0.0, 1.0]            # a second circle around each trunk at scan height
@@ -25,7 +30,7 @@ rows_end_at_goal_prob: 0.5        # else the rows go on past the goal by:
 rows_beyond_goal_m: [5.0, 10.0]
 start:
   before_trees_m: [0.0, 3.0]      # base_link before the first trees
-  lateral_m: [-0.4, 0.4]          # off the centreline
+  lateral_m: [-0.4, 0.4]          # off the centreline (less where the swath needs it)
   yaw_deg: [-8.0, 8.0]            # off the row direction
 scanner:
   resolution_deg: {choices: [1.0, 0.5, 0.25]}

@@ -22,9 +22,6 @@ __all__ = ["FamilyError", "Family", "load_family", "parse_family", "draw_world",
 
 #: Obstacle kinds a family may place in the lane: radius (m) of the circle.
 OBSTACLE_KINDS = {"person": 0.25, "post": 0.08, "bin": 0.35}
-#: Half width (m) of the tractor's swath the canopies must leave free
-#: (orchard_bringup's tractor: footprint.half_width 0.80 m).
-SWATH_HALF_WIDTH = 0.8
 #: Lanes start no nearer the first and the last trees than this (m) with a gap.
 GAP_KEEP_OUT_M = 4.0
 
@@ -47,6 +44,10 @@ _SPEC = (
     ("canopy.none_prob", "prob", 0.0, 1.0),
     ("canopy.hedgerow_prob", "prob", 0.0, 1.0),
     ("canopy.swath_clearance_m", "value", 0.0, 2.0),
+    ("swath.front_m", "value", 0.5, 10.0),
+    ("swath.rear_m", "value", 0.0, 5.0),
+    ("swath.half_width_m", "value", 0.3, 3.0),
+    ("swath.margin_m", "value", 0.0, 1.0),
     ("position_jitter_m", "range", 0.0, 0.5),
     ("missing_tree_prob", "range", 0.0, 0.5),
     ("gaps.count", "range", 0.0, 10.0),
@@ -68,7 +69,7 @@ _SPEC = (
     ("obstacles.along_m", "range", 0.0, 200.0),
     ("obstacles.lateral_m", "range", -2.0, 2.0),
 )
-_SECTIONS = ("canopy", "gaps", "weeds", "start", "scanner", "obstacles")
+_SECTIONS = ("swath", "canopy", "gaps", "weeds", "start", "scanner", "obstacles")
 
 
 class Family:
@@ -147,9 +148,10 @@ def parse_family(raw: Any, name: str = "") -> Family:
         if k not in OBSTACLE_KINDS:
             _fail("obstacles.kinds", "choices must be among %s, got %r"
                   % ("|".join(OBSTACLE_KINDS), k))
-    if values["lane_width_m"][0] < 2.0 * SWATH_HALF_WIDTH + 0.8 - 1e-9:
-        _fail("lane_width_m", "lanes narrower than %.1f m leave the tractor no room"
-              % (2.0 * SWATH_HALF_WIDTH + 0.8))
+    need = 2.0 * (values["swath.half_width_m"] + values["swath.margin_m"]) + 0.4
+    if values["lane_width_m"][0] < need - 1e-9:
+        _fail("lane_width_m", "lanes narrower than %.2f m leave the swath (2 x (half_width_m "
+              "+ margin_m) + 0.4) no room" % need)
     return Family(values, name)
 
 
@@ -268,7 +270,8 @@ def draw_world(fam: Family, seed: int,
     # canopy: none, free-standing crowns, or a hedgerow (crowns that touch)
     canopy = 0.0
     u = rng.random()
-    max_canopy = 0.5 * width - SWATH_HALF_WIDTH - fam["canopy.swath_clearance_m"]
+    half = fam["swath.half_width_m"]
+    max_canopy = 0.5 * width - half - fam["canopy.swath_clearance_m"]
     if u >= fam["canopy.none_prob"]:
         lo, hi = fam["canopy.radius_m"]
         if rng.random() < fam["canopy.hedgerow_prob"]:
@@ -307,6 +310,16 @@ def draw_world(fam: Family, seed: int,
     before = _uniform(rng, fam["start.before_trees_m"])
     lat = _uniform(rng, fam["start.lateral_m"])
     yaw = _uniform(rng, fam["start.yaw_deg"])
+    # the whole footprint starts inside the lane, margin_m off the row lines
+    # (trunks jitter towards it): in a narrow lane the offset shrinks
+    front, rear = fam["swath.front_m"], fam["swath.rear_m"]
+    cy, sy = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
+    reach = max(abs(fx * sy + fy * cy) for fx in (front, -rear) for fy in (half, -half))
+    room = 0.5 * width - fam["swath.margin_m"] - trunk - 2.0 * jitter - reach
+    if room < 0.0:
+        yaw, reach = 0.0, half
+        room = max(0.0, 0.5 * width - fam["swath.margin_m"] - trunk - 2.0 * jitter - half)
+    lat = max(-room, min(room, lat))
     sx = origin[0] - before * ux + lat * nx
     sy = origin[1] - before * uy + lat * ny
     world: Dict[str, Any] = {

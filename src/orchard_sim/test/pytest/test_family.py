@@ -13,8 +13,8 @@ import pytest
 import yaml
 
 from conftest import PKG
-from orchard_sim.family import (FamilyError, OBSTACLE_KINDS, SWATH_HALF_WIDTH, draw_world,
-                                load_family, parse_family)
+from orchard_sim.family import (FamilyError, OBSTACLE_KINDS, draw_world, load_family,
+                                parse_family)
 from orchard_sim.world import Lane, build_scene, load_world, parse_world
 
 DEFAULT = os.path.join(PKG, "families", "default.yaml")
@@ -86,10 +86,22 @@ def test_start_pose_within_the_family(drawn):
         assert abs(math.degrees(head)) <= 8.0 + 1e-3
 
 
-def test_canopies_leave_the_swath_free(drawn):
+def test_canopies_leave_the_swath_free(family, drawn):
+    half = family["swath.half_width_m"]
     for world, info in drawn:
         c = info["canopy_radius_m"]
-        assert c == 0.0 or 0.5 * info["lane_width_m"] - c >= SWATH_HALF_WIDTH + 0.2 - 1e-3
+        assert c == 0.0 or 0.5 * info["lane_width_m"] - c >= half + 0.2 - 1e-3
+
+
+def test_start_footprint_inside_the_lane(family, drawn, tmp_path):
+    from orchard_sim.sim import Simulator
+    from orchard_tractor import PlanarPose, load_tractor
+    tractor = load_tractor(os.path.join(PKG, "test", "data", "tractor.yaml"))
+    assert tractor.footprint.half_width == family["swath.half_width_m"]
+    for seed, (world, _) in zip(SEEDS, drawn):
+        sim = Simulator(parse_world(copy.deepcopy(world)), tractor, PlanarPose(2.87, 0, 0.7))
+        sim.step(0.005)
+        assert not sim.left_lane and not sim.collision, seed
 
 
 def test_facing_gaps_never_both_longer_than_the_limit(family, drawn):
@@ -118,7 +130,8 @@ def test_obstacle_when_asked(family):
     (lambda f: f.pop("lane_width_m"), "lane_width_m: required key is missing"),
     (lambda f: f.update(lane_width_m=[3.0, 2.5]), "lane_width_m: hi must be >= lo"),
     (lambda f: f.update(lane_width_m=[1.0, 3.0]), "lane_width_m: must lie within"),
-    (lambda f: f.update(lane_width_m=[2.2, 3.0]), "lane_width_m: lanes narrower than"),
+    (lambda f: f.update(lane_width_m=[2.25, 3.0]), "lane_width_m: lanes narrower than"),
+    (lambda f: f.pop("swath"), "swath: must be a mapping"),
     (lambda f: f.update(bogus=1), "bogus: unknown key"),
     (lambda f: f["canopy"].update(colour=1), "canopy.colour: unknown key"),
     (lambda f: f["scanner"].update(resolution_deg={"choices": [2.0]}),
