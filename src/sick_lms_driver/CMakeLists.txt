@@ -16,8 +16,10 @@ include_directories(include ${catkin_INCLUDE_DIRS})
 add_library(sick_lms_protocol
   src/protocol/commands.cpp
   src/protocol/crc.cpp
+  src/protocol/line_speed.cpp
   src/protocol/replies.cpp
   src/protocol/scan_assembler.cpp
+  src/protocol/scan_timing.cpp
   src/protocol/telegram.cpp
 )
 target_include_directories(sick_lms_protocol PUBLIC include)
@@ -37,6 +39,8 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_codec test/test_codec.cpp test/test_codec_corpus.cpp)
   target_link_libraries(test_codec sick_lms_protocol)
   target_compile_definitions(test_codec PRIVATE SICK_LMS_TEST_DATA="${PROJECT_SOURCE_DIR}/test/data")
+  catkin_add_gtest(test_scan_timing test/test_scan_timing.cpp)
+  target_link_libraries(test_scan_timing sick_lms_protocol)
 endif()
 # ---- end of protocol core section ----
 
@@ -77,7 +81,14 @@ install(PROGRAMS bench/run_bench fuzz/run.sh DESTINATION ${CATKIN_PACKAGE_BIN_DE
 
 # ---- driver: serial port, state machine, ROS wrapper, nodelet, node (driver section) ----
 # ROS-free: serial port + LmsDriver state machine on top of the protocol core.
-add_library(${PROJECT_NAME}_core src/lms_driver.cpp src/serial_port.cpp src/stamp_clock.cpp)
+add_library(${PROJECT_NAME}_core
+  src/arrival_clock.cpp
+  src/connect_sequence.cpp
+  src/lms_driver.cpp
+  src/lms_link.cpp
+  src/serial_port.cpp
+  src/stamp_clock.cpp
+)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
 target_compile_features(${PROJECT_NAME}_core PUBLIC cxx_std_17)
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
@@ -107,6 +118,12 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_serial_port ${PROJECT_NAME}_core util)
   catkin_add_gtest(test_stamp_clock test/test_stamp_clock.cpp)
   target_link_libraries(test_stamp_clock ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_arrival_clock test/test_arrival_clock.cpp)
+  target_link_libraries(test_arrival_clock ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_lms_link test/test_lms_link.cpp TIMEOUT 60)
+  target_link_libraries(test_lms_link ${PROJECT_NAME}_core util)
+  catkin_add_gtest(test_connect_sequence test/test_connect_sequence.cpp TIMEOUT 60)
+  target_link_libraries(test_connect_sequence ${PROJECT_NAME}_core sick_lms_emulator util)
 
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)

@@ -16,23 +16,6 @@ namespace sick_lms_driver
 {
 namespace
 {
-speed_t speedCode(int baud)
-{
-  switch (baud)
-  {
-    case 9600:
-      return B9600;
-    case 19200:
-      return B19200;
-    case 38400:
-      return B38400;
-    case 500000:
-      return B500000;
-    default:
-      return 0;
-  }
-}
-
 int remainingMs(SerialPort::Clock::time_point deadline)
 {
   auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - SerialPort::Clock::now()).count();
@@ -48,23 +31,6 @@ SerialPort::Clock::time_point deadlineAfter(double timeout_s)
          std::chrono::duration_cast<SerialPort::Clock::duration>(std::chrono::duration<double>(timeout_s));
 }
 }  // namespace
-
-int baudOfSpeedCode(speed_t code)
-{
-  switch (code)
-  {
-    case B9600:
-      return 9600;
-    case B19200:
-      return 19200;
-    case B38400:
-      return 38400;
-    case B500000:
-      return 500000;
-    default:
-      return 0;
-  }
-}
 
 const char* toString(IoStatus status)
 {
@@ -87,7 +53,7 @@ SerialPort::~SerialPort()
 
 bool SerialPort::isSupportedBaud(int baud)
 {
-  return speedCode(baud) != 0;
+  return isLmsBaud(baud);
 }
 
 void SerialPort::open(const std::string& path, int baud)
@@ -140,7 +106,7 @@ void SerialPort::close()
 
 void SerialPort::applyBaud(int baud)
 {
-  speed_t code = speedCode(baud);
+  speed_t code = speedCodeOfBaud(baud);
   if (code == 0)
     throw SerialError("unsupported baud rate " + std::to_string(baud), EINVAL);
   termios tio{};

@@ -3,7 +3,8 @@
  * SPDX-License-Identifier: BSD-3-Clause
  *
  * LmsDriver (no ROS) against the emulator core on a pty: baud detection and switch,
- * ranges of the built-in scene, rates, units write, faults, unplug/replug, shutdown.
+ * ranges of the built-in scene, rates, units write, faults, unplug/replug, shutdown,
+ * and a driver thread that allocates nothing per telegram while it streams.
  */
 #include "sick_lms_driver/emulator.h"
 #include "sick_lms_driver/lms_driver.h"
@@ -12,14 +13,39 @@
 
 #include <unistd.h>
 
+#include <array>
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <mutex>
+#include <new>
 #include <thread>
 #include <vector>
 
+#include "test_util.h"
+
+// Counts the heap allocations of each thread, so the driver thread's can be read
+// from its own scan callback.
+static thread_local uint64_t t_allocations = 0;
+void* operator new(std::size_t n)
+{
+  ++t_allocations;
+  if (void* p = std::malloc(n == 0 ? 1 : n))
+    return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept
+{
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept
+{
+  std::free(p);
+}
+
 using namespace sick_lms_driver;
+using sick_lms_driver::test::waitFor;
 
 namespace
 {
@@ -27,12 +53,7 @@ using Clock = std::chrono::steady_clock;
 
 double since(Clock::time_point t0)
 {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
-
-std::string linkPath(const char* tag)
-{
-  return "/tmp/sick_lms_test_" + std::to_string(getpid()) + "_" + tag;
+  return test::secondsSince(t0);
 }
 
 /// Collects scans from the driver thread.
@@ -67,18 +88,6 @@ struct Sink
     return n;
   }
 };
-
-bool waitFor(const std::function<bool()>& cond, double timeout_s)
-{
-  auto t0 = Clock::now();
-  while (since(t0) < timeout_s)
-  {
-    if (cond())
-      return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  return cond();
-}
 
 class DriverEmulatorTest : public ::testing::Test
 {
@@ -124,13 +133,13 @@ protected:
     EXPECT_GT(finite, s.ranges.size() / 6) << "the scene should return the trunks";
   }
 
-  std::string link_ = linkPath("drv");
+  std::string link_ = test::uniquePath("drv");
   std::unique_ptr<Lms2xxEmulator> emu_;
   std::unique_ptr<LmsDriver> driver_;
   Sink sink_;
 };
 
-TEST_F(DriverEmulatorTest, DetectsBaudSwitchesTo38400AndStreamsTheScene)
+TEST_F(DriverEmulatorTest, DetectsBaudSwitchesTo38400AndStreamsTheSceneAtTheLinkRate)
 {
   EmulatorOptions opt;  // powered-on unit at 9600 Bd
   startEmulator(opt);
@@ -168,7 +177,7 @@ TEST_F(DriverEmulatorTest, DetectsBaudSwitchesTo38400AndStreamsTheScene)
   auto a = Clock::now();
   std::this_thread::sleep_for(std::chrono::seconds(2));
   const double rate = sink_.countBetween(a, Clock::now()) / 2.0;
-  const double bound = LmsDriver::expectedRate(180, 1.0, 38400);
+  const double bound = expectedRate(180, 1.0, 38400);
   EXPECT_NEAR(bound, 10.32, 0.05);
   EXPECT_LE(rate, bound * 1.05);
   EXPECT_GE(rate, bound * 0.75);
@@ -187,7 +196,7 @@ TEST_F(DriverEmulatorTest, StreamsAt500kAtTheNativeRate)
   auto a = Clock::now();
   std::this_thread::sleep_for(std::chrono::seconds(1));
   const double rate = static_cast<double>(sink_.countBetween(a, Clock::now()));
-  EXPECT_NEAR(LmsDriver::expectedRate(180, 1.0, 500000), 75.08, 0.05);
+  EXPECT_NEAR(expectedRate(180, 1.0, 500000), 75.08, 0.05);
   EXPECT_GT(rate, 65.0);
   EXPECT_LT(rate, 80.0);
   std::printf("[ rate     ] 500000 Bd 180/1: %.1f Hz\n", rate);
@@ -220,7 +229,7 @@ TEST_F(DriverEmulatorTest, WritesMillimetreUnitsAndSetsThe100DegreeVariant)
   EXPECT_DOUBLE_EQ(st.resolution, 0.5);
 }
 
-TEST_F(DriverEmulatorTest, HalfDegreeFullScansAndQuarterDegreeInterlacedScans)
+TEST_F(DriverEmulatorTest, HalfDegreeFullScansAndQuarterDegreeInterlacedScansAtTheirRates)
 {
   EmulatorOptions opt;
   startEmulator(opt);
@@ -247,13 +256,13 @@ TEST_F(DriverEmulatorTest, HalfDegreeFullScansAndQuarterDegreeInterlacedScans)
     expectSceneRanges(s, 0.01);
     EXPECT_GT(rate, 75.08 / rotations * 0.8) << res;
     EXPECT_LT(rate, 75.08 / rotations * 1.1) << res;
-    EXPECT_EQ(LmsDriver::usesInterlaced(180, res), res == 0.25);
+    EXPECT_EQ(usesInterlaced(180, res), res == 0.25);
     std::printf("[ rate     ] 500000 Bd 180/%.2f: %.1f Hz\n", res, rate);
     driver_->stop();
   }
 }
 
-TEST_F(DriverEmulatorTest, CorruptCrcsAreCountedAndTheStreamHolds)
+TEST_F(DriverEmulatorTest, CorruptCrcsAreCountedAndTheRateHolds)
 {
   EmulatorOptions opt;
   opt.corrupt_every = 4;
@@ -288,7 +297,7 @@ TEST_F(DriverEmulatorTest, GarbageIsSkippedWithoutLosingTheStream)
   expectSceneRanges(sink_.last(), 0.01);
 }
 
-TEST_F(DriverEmulatorTest, ReconnectsWithinTwoSecondsOfReplug)
+TEST_F(DriverEmulatorTest, ReconnectTimingWithinTwoSecondsOfReplug)
 {
   EmulatorOptions opt;
   startEmulator(opt);
@@ -316,13 +325,13 @@ TEST_F(DriverEmulatorTest, ReconnectsWithinTwoSecondsOfReplug)
   std::printf("[ reconnect] loss noticed after %.3f s; scans again %.3f s after replug\n", noticed, back);
 }
 
-TEST_F(DriverEmulatorTest, StopIsPromptInEveryState)
+TEST_F(DriverEmulatorTest, StopTimingIsPromptInEveryState)
 {
   // No device at all: stop while the driver backs off and retries.
   LmsDriverConfig cfg;
   cfg.baud = 38400;
   startDriver(cfg);
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(waitFor([&] { return !driver_->status().last_error.empty(); }, 2.0)) << "no failed attempt";
   EXPECT_EQ(driver_->status().state == DriverState::kStreaming, false);
   auto t0 = Clock::now();
   driver_->stop();
@@ -346,7 +355,9 @@ TEST_F(DriverEmulatorTest, StopIsPromptInEveryState)
   startEmulator(opt);
   driver_.reset();
   startDriver(cfg);
-  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  // Probing: the first probes at other rates reach the unit as garbage.
+  ASSERT_TRUE(waitFor([&] { return emu_->stats().mismatched_bytes > 0; }, 2.0));
+  EXPECT_EQ(driver_->status().state, DriverState::kConnecting);
   t0 = Clock::now();
   driver_->stop();
   EXPECT_LT(since(t0), 1.0);
@@ -365,21 +376,34 @@ TEST_F(DriverEmulatorTest, FindsADeviceLeftAt500k)
   EXPECT_EQ(driver_->status().baud, 38400);
 }
 
-TEST(LmsDriverStatic, RatesAndValidation)
+TEST_F(DriverEmulatorTest, StreamingAllocatesNothingPerTelegram)
 {
-  EXPECT_EQ(LmsDriver::frameBytes(180, 1.0), 372);
-  EXPECT_EQ(LmsDriver::frameBytes(100, 0.25), 812);
-  EXPECT_NEAR(LmsDriver::expectedRate(180, 1.0, 38400), 10.32, 0.01);
-  EXPECT_NEAR(LmsDriver::expectedRate(180, 1.0, 500000), 75.08, 0.01);
-  EXPECT_NEAR(LmsDriver::expectedRate(180, 1.0, 9600), 2.58, 0.01);
-  EXPECT_NEAR(LmsDriver::expectedRate(100, 0.25, 500000), 18.77, 0.01);
-  EXPECT_NEAR(LmsDriver::expectedRate(180, 0.5, 500000), 37.54, 0.01);
-  EXPECT_TRUE(LmsDriver::usesInterlaced(180, 0.25));
-  EXPECT_FALSE(LmsDriver::usesInterlaced(180, 0.5));
-  EXPECT_EQ(LmsDriver::frameBytes(180, 0.5), 732);
-  EXPECT_NEAR(LmsDriver::expectedRate(180, 0.5, 38400), 5.25, 0.01);
-  EXPECT_NEAR(LmsDriver::expectedRate(180, 0.25, 500000), 18.77, 0.01);
-  EXPECT_FALSE(LmsDriver::usesInterlaced(100, 0.5));
+  EmulatorOptions opt;
+  startEmulator(opt);
+  LmsDriverConfig cfg;
+  cfg.baud = 500000;
+  cfg.port = link_;
+  // The callback runs on the driver thread: it records that thread's allocation count.
+  constexpr std::size_t kScans = 60;
+  std::array<uint64_t, kScans> counts{};
+  std::atomic<std::size_t> seen{ 0 };
+  driver_.reset(new LmsDriver(cfg, [&](const LmsScan&) {
+    const std::size_t i = seen.load();
+    if (i < kScans)
+    {
+      counts[i] = t_allocations;
+      seen.store(i + 1);
+    }
+  }));
+  driver_->start();
+  ASSERT_TRUE(waitFor([&] { return seen.load() >= kScans; }, 8.0)) << driver_->status().last_error;
+  // From the fifth scan on (the stream is settled) nothing is allocated between scans.
+  EXPECT_EQ(counts[kScans - 1] - counts[4], 0u) << "allocations over " << kScans - 5 << " scans";
+  EXPECT_EQ(driver_->status().reconnects, 0u);
+}
+
+TEST(LmsDriverStatic, Validation)
+{
   LmsDriverConfig c;
   EXPECT_EQ(LmsDriver::validate(c), "");
   c.baud = 57600;

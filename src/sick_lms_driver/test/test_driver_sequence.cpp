@@ -13,6 +13,7 @@
 #include "sick_lms_driver/lms_driver.h"
 #include "sick_lms_driver/serial_port.h"
 #include "sick_lms_driver/telegram.h"
+#include "test_util.h"
 
 #include <gtest/gtest.h>
 
@@ -29,6 +30,7 @@
 #include <vector>
 
 using namespace sick_lms_driver;
+using sick_lms_driver::test::waitFor;
 
 namespace
 {
@@ -70,19 +72,11 @@ public:
       log_.clear();
       fault_times_.clear();
     }
-    char name[128];
-    int slave = -1;
-    if (openpty(&master_, &slave, name, nullptr, nullptr) != 0)
+    // Non-blocking master: what the host does not read is lost, not queued forever.
+    if (!pty_.open())
       return false;
-    termios tio{};
-    tcgetattr(master_, &tio);
-    cfmakeraw(&tio);
-    tcsetattr(master_, TCSANOW, &tio);
-    ::close(slave);
-    // A line never blocks the sender: what the host does not read is lost, not queued forever.
-    fcntl(master_, F_SETFL, fcntl(master_, F_GETFL) | O_NONBLOCK);
     ::unlink(host_link_.c_str());
-    if (::symlink(name, host_link_.c_str()) != 0)
+    if (::symlink(pty_.slavePath().c_str(), host_link_.c_str()) != 0)
       return false;
     device_.open(device_link_, 9600);
     run_ = true;
@@ -96,9 +90,7 @@ public:
     if (thread_.joinable())
       thread_.join();
     device_.close();
-    if (master_ >= 0)
-      ::close(master_);
-    master_ = -1;
+    pty_.closeMaster();
     ::unlink(host_link_.c_str());
   }
 
@@ -129,12 +121,12 @@ private:
     while (run_)
     {
       syncBaud();
-      pollfd p[2] = { { master_, POLLIN, 0 }, { device_.fd(), POLLIN, 0 } };
+      pollfd p[2] = { { pty_.master(), POLLIN, 0 }, { device_.fd(), POLLIN, 0 } };
       if (poll(p, 2, 5) <= 0)
         continue;
       if (p[0].revents & POLLIN)
       {
-        ssize_t n = ::read(master_, buf.data(), buf.size());
+        ssize_t n = ::read(pty_.master(), buf.data(), buf.size());
         // The host may have changed rate just before writing these bytes.
         syncBaud();
         if (n > 0 && !muted_)
@@ -147,7 +139,7 @@ private:
       {
         std::size_t n = 0;
         if (device_.read(buf.data(), buf.size(), 0.0, &n) == IoStatus::kOk && n > 0 && !muted_)
-          (void)!::write(master_, buf.data(), n);
+          (void)!::write(pty_.master(), buf.data(), n);
       }
     }
   }
@@ -156,7 +148,7 @@ private:
   void syncBaud()
   {
     termios tio{};
-    if (tcgetattr(master_, &tio) == 0)
+    if (tcgetattr(pty_.master(), &tio) == 0)
     {
       int b = baudOfSpeedCode(cfgetospeed(&tio));
       if (b != 0 && b != device_.baud())
@@ -187,7 +179,7 @@ private:
       if (rule.nak)
       {
         uint8_t nak = kNak;
-        (void)!::write(master_, &nak, 1);
+        (void)!::write(pty_.master(), &nak, 1);
       }
       return;
     }
@@ -196,7 +188,7 @@ private:
 
   std::string device_link_, host_link_;
   std::vector<Rule> rules_;
-  int master_ = -1;
+  test::PtyPair pty_;
   SerialPort device_;
   std::atomic<bool> run_{ false };
   std::atomic<bool> muted_{ false };
@@ -232,13 +224,16 @@ protected:
     scans_ = 0;
     driver_.reset(new LmsDriver(cfg, [this](const LmsScan&) { ++scans_; }));
     driver_->start();
-    auto t0 = Clock::now();
-    while (scans_ < 3 && Clock::now() - t0 < std::chrono::seconds(8))
-      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    waitFor([this] { return scans_ >= 3; }, 8.0, 0.01);
     status_ = driver_->status();
     driver_->stop();
-    // The final 20h 25h needs a moment to cross the tap.
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    // The final 20h 25h crosses the tap after stop() returned.
+    waitFor(
+        [this] {
+          const std::vector<Request> r = tap_.requests();
+          return !r.empty() && r.back().cmd == kCmdSwitchMode && r.back().data == std::vector<uint8_t>{ kModeOnRequest };
+        },
+        1.0);
     requests_ = tap_.requests();
     tap_.stop();
     ASSERT_GE(scans_.load(), 3) << status_.last_error;
@@ -273,8 +268,8 @@ protected:
     return n;
   }
 
-  std::string device_link_ = "/tmp/sick_lms_seq_dev_" + std::to_string(getpid());
-  std::string host_link_ = "/tmp/sick_lms_seq_host_" + std::to_string(getpid());
+  std::string device_link_ = test::uniquePath("seq_dev");
+  std::string host_link_ = test::uniquePath("seq_host");
   std::unique_ptr<Lms2xxEmulator> emu_;
   Tap tap_{ device_link_, host_link_ };
   std::unique_ptr<LmsDriver> driver_;
@@ -393,12 +388,6 @@ TEST_F(SequenceTest, SilentLineIsDetectedAndRecovered)
   cfg.baud = 500000;
   driver_.reset(new LmsDriver(cfg, [this](const LmsScan&) { ++scans_; }));
   driver_->start();
-  auto waitFor = [](const std::function<bool()>& cond, double s) {
-    auto t0 = Clock::now();
-    while (!cond() && std::chrono::duration<double>(Clock::now() - t0).count() < s)
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    return cond();
-  };
   ASSERT_TRUE(waitFor([this] { return scans_ >= 3; }, 5.0)) << driver_->status().last_error;
   tap_.mute(true);
   const auto muted = Clock::now();
@@ -435,12 +424,6 @@ TEST_F(SequenceTest, FindsAUnitStillStreamingAtAnotherRate)
   LmsDriverConfig cfg;
   cfg.port = host_link_;
   cfg.baud = 500000;
-  auto waitFor = [](const std::function<bool()>& cond, double s) {
-    auto t0 = Clock::now();
-    while (!cond() && std::chrono::duration<double>(Clock::now() - t0).count() < s)
-      std::this_thread::sleep_for(std::chrono::milliseconds(5));
-    return cond();
-  };
   driver_.reset(new LmsDriver(cfg, [this](const LmsScan&) { ++scans_; }));
   driver_->start();
   ASSERT_TRUE(waitFor([this] { return scans_ >= 3; }, 5.0)) << driver_->status().last_error;
@@ -448,7 +431,8 @@ TEST_F(SequenceTest, FindsAUnitStillStreamingAtAnotherRate)
   tap_.mute(true);
   driver_->stop();
   tap_.mute(false);
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const uint64_t sent = emu_->stats().scans_sent;
+  ASSERT_TRUE(waitFor([&] { return emu_->stats().scans_sent > sent + 3; }, 2.0)) << "the unit stopped streaming";
   ASSERT_EQ(emu_->deviceBaud(), 500000u);
 
   // The next host wants 38400: its probes at 38400, 9600 and 19200 drown in noise.

@@ -17,15 +17,13 @@
 #include <cstdint>
 
 #include "sick_lms_driver/replies.h"
+#include "sick_lms_driver/scan_timing.h"
 
 namespace sick_lms_driver
 {
 
 /// \brief Largest assembled scan: 180 deg at 0.25 deg [values].
 constexpr std::size_t kMaxScanValues = 721;
-
-/// \brief One mirror rotation [s] (75.08 Hz).
-constexpr double kRotationPeriod = 0.01332;
 
 /// \brief A complete scan in metres (fixed storage).
 struct AssembledScan

@@ -11,7 +11,7 @@
 #include <stdexcept>
 #include <string>
 
-#include <termios.h>
+#include "sick_lms_driver/line_speed.h"
 
 namespace sick_lms_driver
 {
@@ -43,13 +43,6 @@ public:
 private:
   int errno_;
 };
-
-/**
- * @brief Line rate of a termios speed code.
- * @param code B9600, B19200, B38400 or B500000.
- * @return the rate in Bd, or 0 for any other code.
- */
-int baudOfSpeedCode(speed_t code);
 
 /**
  * A raw 8N1 serial port for the LMS 2xx (ROS-free).

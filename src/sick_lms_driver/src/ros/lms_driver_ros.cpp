@@ -84,7 +84,7 @@ LmsDriverRos::LmsDriverRos(ros::NodeHandle nh, ros::NodeHandle pnh)
 {
   readParameters(pnh_);
 
-  expected_rate_ = LmsDriver::expectedRate(config_.angle, config_.resolution, config_.baud);
+  expected_rate_ = expectedRate(config_.angle, config_.resolution, config_.baud);
   // The LMS sends whole scans only, so a slow link skips a whole number of rotations and
   // lands below the byte-rate bound; the band allows that but catches a halved rate.
   min_freq_ = expected_rate_ * (1.0 - tolerance_);
@@ -149,7 +149,7 @@ void LmsDriverRos::readParameters(ros::NodeHandle& pnh)
   const std::string problem = LmsDriver::validate(config_);
   if (!problem.empty())
     throw BadParameter("~" + problem);
-  if (config_.angle == 180 && LmsDriver::rotationsPerScan(config_.resolution) == 4 && config_.baud != 500000)
+  if (config_.angle == 180 && rotationsPerScan(config_.resolution) == 4 && config_.baud != 500000)
     ROS_WARN_STREAM("180 deg at 0.25 deg needs four consecutive rotations; below 500000 Bd the LMS drops "
                     "rotations and few scans complete");
 }

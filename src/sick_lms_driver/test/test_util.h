@@ -1,0 +1,327 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+/**
+ * @file test_util.h
+ * @brief Helpers shared by the sick_lms_driver tests (no ROS): waiting for a
+ * condition with a deadline, unique link paths, a raw pty pair, and a host
+ * client that talks to an LMS (or the emulator) through a tty path.
+ */
+#ifndef SICK_LMS_DRIVER_TEST_UTIL_H
+#define SICK_LMS_DRIVER_TEST_UTIL_H
+
+#include <fcntl.h>
+#include <poll.h>
+#include <pty.h>
+#include <termios.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <chrono>
+#include <cmath>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "sick_lms_driver/line_speed.h"
+#include "sick_lms_driver/telegram.h"
+
+namespace sick_lms_driver
+{
+namespace test
+{
+using Steady = std::chrono::steady_clock;
+
+/// Seconds on the steady clock since @p t0 [s].
+inline double secondsSince(Steady::time_point t0)
+{
+  return std::chrono::duration<double>(Steady::now() - t0).count();
+}
+
+/// The steady clock as seconds [s].
+inline double steadySeconds()
+{
+  return std::chrono::duration<double>(Steady::now().time_since_epoch()).count();
+}
+
+/**
+ * Polls @p cond every @p poll_s [s] until it holds or @p timeout_s [s] passed.
+ * @return the last value of @p cond
+ */
+inline bool waitFor(const std::function<bool()>& cond, double timeout_s, double poll_s = 0.005)
+{
+  const Steady::time_point t0 = Steady::now();
+  while (secondsSince(t0) < timeout_s)
+  {
+    if (cond())
+      return true;
+    std::this_thread::sleep_for(std::chrono::duration<double>(poll_s));
+  }
+  return cond();
+}
+
+/// A path under /tmp unique to this process and @p tag.
+inline std::string uniquePath(const std::string& tag)
+{
+  return "/tmp/sick_lms_test_" + std::to_string(getpid()) + "_" + tag;
+}
+
+/// Waits until @p path exists (@p present) or is gone, up to @p timeout_s [s].
+inline bool waitForPath(const std::string& path, bool present, double timeout_s)
+{
+  return waitFor([&] { return (::access(path.c_str(), F_OK) == 0) == present; }, timeout_s, 0.01);
+}
+
+/// Sets @p fd raw at @p baud [Bd] (both directions).
+inline bool setRaw(int fd, int baud)
+{
+  termios t{};
+  if (tcgetattr(fd, &t) != 0)
+    return false;
+  cfmakeraw(&t);
+  cfsetispeed(&t, speedCodeOfBaud(baud));
+  cfsetospeed(&t, speedCodeOfBaud(baud));
+  return tcsetattr(fd, TCSANOW, &t) == 0;
+}
+
+/**
+ * A pseudo-terminal pair: the test holds the master (raw, non-blocking) and a
+ * port under test opens slavePath(). The opener's slave fd is closed, so closing
+ * the master hangs the line up.
+ */
+class PtyPair
+{
+public:
+  PtyPair() = default;
+  ~PtyPair()
+  {
+    closeMaster();
+  }
+  PtyPair(const PtyPair&) = delete;
+  PtyPair& operator=(const PtyPair&) = delete;
+
+  /// Creates the pair; false on failure.
+  bool open()
+  {
+    closeMaster();
+    char name[128];
+    int slave = -1;
+    if (openpty(&master_, &slave, name, nullptr, nullptr) != 0)
+      return false;
+    slave_path_ = name;
+    termios tio{};
+    tcgetattr(master_, &tio);
+    cfmakeraw(&tio);
+    tcsetattr(master_, TCSANOW, &tio);
+    ::close(slave);
+    fcntl(master_, F_SETFL, fcntl(master_, F_GETFL) | O_NONBLOCK);
+    return true;
+  }
+
+  /// Closes the master end (a hang-up for the slave's opener).
+  void closeMaster()
+  {
+    if (master_ >= 0)
+      ::close(master_);
+    master_ = -1;
+  }
+
+  /// The master fd (-1 once closed).
+  int master() const
+  {
+    return master_;
+  }
+
+  /// Path of the slave end.
+  const std::string& slavePath() const
+  {
+    return slave_path_;
+  }
+
+  /// Writes @p bytes to the master; true if all went.
+  bool write(const std::vector<uint8_t>& bytes)
+  {
+    return ::write(master_, bytes.data(), bytes.size()) == static_cast<ssize_t>(bytes.size());
+  }
+
+  /// Reads from the master until @p want bytes arrived or @p timeout_s [s] passed.
+  std::vector<uint8_t> read(std::size_t want, double timeout_s)
+  {
+    std::vector<uint8_t> out;
+    const Steady::time_point t0 = Steady::now();
+    while (out.size() < want && secondsSince(t0) < timeout_s)
+    {
+      pollfd p{ master_, POLLIN, 0 };
+      if (::poll(&p, 1, 10) <= 0)
+        continue;
+      uint8_t b[1024];
+      const ssize_t r = ::read(master_, b, sizeof(b));
+      if (r > 0)
+        out.insert(out.end(), b, b + r);
+    }
+    return out;
+  }
+
+private:
+  int master_ = -1;
+  std::string slave_path_;
+};
+
+/// One decoder event seen by HostClient.
+struct Event
+{
+  DecodeEvent type;
+  std::vector<uint8_t> bytes;  ///< the telegram (kTelegram only)
+  double t;                    ///< steady seconds when its chunk was read [s]
+  /// The telegram as a view (CRC already checked).
+  TelegramView view() const
+  {
+    return TelegramView(bytes.data(), bytes.size(), true);
+  }
+  /// Command byte of the telegram (0 for ACK/NAK).
+  uint8_t code() const
+  {
+    return bytes.size() > 4 ? bytes[4] : 0;
+  }
+};
+
+/// The first telegram with @p code among @p events (null if none).
+inline const Event* findTelegram(const std::vector<Event>& events, uint8_t code)
+{
+  for (const auto& e : events)
+    if (e.type == DecodeEvent::kTelegram && e.code() == code)
+      return &e;
+  return nullptr;
+}
+
+/// A minimal host on a tty path: raw termios, whole-frame writes, a host decoder with ACK tracking.
+class HostClient
+{
+public:
+  ~HostClient()
+  {
+    close();
+  }
+
+  /// Opens @p path raw at @p baud [Bd].
+  bool open(const std::string& path, int baud)
+  {
+    close();
+    fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
+    if (fd_ < 0)
+      return false;
+    return setBaud(baud);
+  }
+
+  /// Closes the tty (no-op if closed).
+  void close()
+  {
+    if (fd_ >= 0)
+      ::close(fd_);
+    fd_ = -1;
+  }
+
+  /// Switches the host side to @p baud [Bd] and drops a partial frame.
+  bool setBaud(int baud)
+  {
+    decoder_.clear();
+    return setRaw(fd_, baud);
+  }
+
+  /// Discards unread input.
+  void flushInput()
+  {
+    tcflush(fd_, TCIFLUSH);
+    decoder_.clear();
+  }
+
+  /// Writes @p f whole and expects an ACK/NAK next; false if the write fell short.
+  bool send(const Frame& f)
+  {
+    decoder_.setRequestPending(true);
+    return ::write(fd_, f.data(), f.size) == static_cast<ssize_t>(f.size);
+  }
+
+  /**
+   * Reads until @p done returns true or @p timeout_s [s] passed.
+   * @return false on a read error or hang-up
+   */
+  bool readFor(double timeout_s, const std::function<bool(const Event&)>& done)
+  {
+    const double end = steadySeconds() + timeout_s;
+    uint8_t buf[4096];
+    bool finished = false;
+    while (!finished)
+    {
+      const double left = end - steadySeconds();
+      if (left <= 0)
+        return true;
+      pollfd p{ fd_, POLLIN, 0 };
+      const int r = ::poll(&p, 1, static_cast<int>(std::ceil(left * 1000)));
+      if (r <= 0)
+        continue;
+      if (p.revents & (POLLHUP | POLLERR))
+        return false;
+      const ssize_t n = ::read(fd_, buf, sizeof(buf));
+      if (n < 0 && errno == EAGAIN)
+        continue;
+      if (n <= 0)
+        return false;
+      const double t = steadySeconds();
+      decoder_.feedAll(buf, static_cast<std::size_t>(n), [&](DecodeEvent ev, const TelegramView& v) {
+        if (finished)
+          return;
+        Event e{ ev, {}, t };
+        if (ev == DecodeEvent::kTelegram)
+          e.bytes.assign(v.bytes(), v.bytes() + v.size());
+        finished = done(e);
+      });
+    }
+    return true;
+  }
+
+  /// Sends @p f and collects events until a telegram with @p code arrives or @p timeout_s [s] passed.
+  std::vector<Event> transact(const Frame& f, uint8_t code, double timeout_s = 1.0)
+  {
+    std::vector<Event> ev;
+    if (!send(f))
+      return ev;
+    readFor(timeout_s, [&](const Event& e) {
+      ev.push_back(e);
+      return e.type == DecodeEvent::kTelegram && e.code() == code;
+    });
+    return ev;
+  }
+
+  /// Sends @p f and returns the telegram with @p code (empty if none within @p timeout_s [s]).
+  std::vector<uint8_t> ask(const Frame& f, uint8_t code, double timeout_s = 1.0)
+  {
+    const std::vector<Event> ev = transact(f, code, timeout_s);
+    const Event* e = findTelegram(ev, code);
+    return e != nullptr ? e->bytes : std::vector<uint8_t>();
+  }
+
+  /// The decoder's counters.
+  const DecoderStats& stats() const
+  {
+    return decoder_.stats();
+  }
+
+  /// The tty fd (-1 if closed).
+  int fd() const
+  {
+    return fd_;
+  }
+
+private:
+  int fd_ = -1;
+  TelegramDecoder decoder_{ DecoderRole::kHost, 0 };
+};
+
+}  // namespace test
+}  // namespace sick_lms_driver
+
+#endif  // SICK_LMS_DRIVER_TEST_UTIL_H
