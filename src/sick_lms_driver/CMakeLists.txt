@@ -45,7 +45,13 @@ endif()
 # ---- end of protocol core section ----
 
 # ---- device emulator: ROS-free core library, executable with a thin ROS wrapper ----
-add_library(sick_lms_emulator src/emulator/emulator.cpp src/emulator/orchard_scene.cpp)
+add_library(sick_lms_emulator
+  src/emulator/emulator.cpp
+  src/emulator/emulator_device.cpp
+  src/emulator/orchard_scene.cpp
+  src/emulator/pty_link.cpp
+  src/emulator/wire_pacer.cpp
+)
 target_include_directories(sick_lms_emulator PUBLIC include)
 target_compile_options(sick_lms_emulator PRIVATE -Wall -Wextra)
 target_link_libraries(sick_lms_emulator sick_lms_protocol Threads::Threads)
@@ -64,6 +70,8 @@ install(TARGETS lms2xx_emulator sick_lms_emulator
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_emulator test/test_emulator.cpp TIMEOUT 90)
   target_link_libraries(test_emulator sick_lms_emulator sick_lms_protocol)
+  catkin_add_gtest(test_emulator_device test/test_emulator_device.cpp)
+  target_link_libraries(test_emulator_device sick_lms_emulator sick_lms_protocol)
 
   catkin_add_gtest(test_emulator_cli test/test_emulator_cli.cpp TIMEOUT 60)
   target_link_libraries(test_emulator_cli sick_lms_protocol)

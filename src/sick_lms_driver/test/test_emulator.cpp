@@ -1,5 +1,10 @@
-// Emulator tests over a real pseudo-terminal, with a small host client built
-// on the protocol core.
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * Lms2xxEmulator over a real pseudo-terminal, with the shared host client
+ * (test_util.h) built on the protocol core.
+ */
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -18,144 +23,25 @@
 #include "sick_lms_driver/emulator.h"
 #include "sick_lms_driver/replies.h"
 #include "sick_lms_driver/scan_assembler.h"
+#include "sick_lms_driver/scan_timing.h"
 #include "sick_lms_driver/telegram.h"
+#include "test_util.h"
 
 using namespace sick_lms_driver;
 
 namespace
 {
 
+using test::Event;
+using test::findTelegram;
+using Client = test::HostClient;
+
 double now()
 {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return test::steadySeconds();
 }
 
-speed_t toSpeed(uint32_t baud)
-{
-  switch (baud)
-  {
-    case 9600: return B9600;
-    case 19200: return B19200;
-    case 38400: return B38400;
-    default: return B500000;
-  }
-}
-
-struct Event
-{
-  DecodeEvent type;
-  std::vector<uint8_t> bytes;
-  double t;
-  TelegramView view() const { return TelegramView(bytes.data(), bytes.size(), true); }
-  uint8_t code() const { return bytes.size() > 4 ? bytes[4] : 0; }
-};
-
-/// Minimal host side: raw termios, whole-frame writes, decoder with ACK tracking.
-class Client
-{
-public:
-  bool open(const std::string& path, uint32_t baud)
-  {
-    fd_ = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
-    if (fd_ < 0)
-      return false;
-    return setBaud(baud);
-  }
-  ~Client() { close(); }
-  void close()
-  {
-    if (fd_ >= 0)
-      ::close(fd_);
-    fd_ = -1;
-  }
-  bool setBaud(uint32_t baud)
-  {
-    termios t{};
-    if (tcgetattr(fd_, &t) != 0)
-      return false;
-    cfmakeraw(&t);
-    cfsetispeed(&t, toSpeed(baud));
-    cfsetospeed(&t, toSpeed(baud));
-    decoder_.clear();
-    return tcsetattr(fd_, TCSANOW, &t) == 0;
-  }
-  void flushInput()
-  {
-    tcflush(fd_, TCIFLUSH);
-    decoder_.clear();
-  }
-  void send(const Frame& f)
-  {
-    decoder_.setRequestPending(true);
-    ASSERT_EQ(::write(fd_, f.data(), f.size), static_cast<ssize_t>(f.size));
-  }
-  void sendRaw(const std::vector<uint8_t>& b)
-  {
-    decoder_.setRequestPending(true);
-    ASSERT_EQ(::write(fd_, b.data(), b.size()), static_cast<ssize_t>(b.size()));
-  }
-  /// Reads until \p done returns true or \p timeout [s] passes; returns false on read error/hang-up.
-  bool readFor(double timeout, const std::function<bool(const Event&)>& done)
-  {
-    const double end = now() + timeout;
-    uint8_t buf[4096];
-    bool finished = false;
-    while (!finished)
-    {
-      const double left = end - now();
-      if (left <= 0)
-        return true;
-      pollfd p{ fd_, POLLIN, 0 };
-      const int r = ::poll(&p, 1, static_cast<int>(std::ceil(left * 1000)));
-      if (r <= 0)
-        continue;
-      if (p.revents & (POLLHUP | POLLERR))
-        return false;
-      const ssize_t n = ::read(fd_, buf, sizeof(buf));
-      if (n < 0 && errno == EAGAIN)
-        continue;
-      if (n <= 0)
-        return false;
-      const double t = now();
-      decoder_.feedAll(buf, static_cast<std::size_t>(n), [&](DecodeEvent ev, const TelegramView& v) {
-        if (finished)
-          return;
-        Event e{ ev, {}, t };
-        if (ev == DecodeEvent::kTelegram)
-          e.bytes.assign(v.bytes(), v.bytes() + v.size());
-        finished = done(e);
-      });
-    }
-    return true;
-  }
-  /// Sends a request and collects events until a telegram with \p code (or timeout).
-  std::vector<Event> transact(const Frame& f, uint8_t code, double timeout = 1.0)
-  {
-    std::vector<Event> ev;
-    send(f);
-    readFor(timeout, [&](const Event& e) {
-      ev.push_back(e);
-      return e.type == DecodeEvent::kTelegram && e.code() == code;
-    });
-    return ev;
-  }
-  const DecoderStats& stats() const { return decoder_.stats(); }
-  int fd() const { return fd_; }
-
-private:
-  int fd_ = -1;
-  TelegramDecoder decoder_{ DecoderRole::kHost, 0 };
-};
-
-std::string linkPath(const char* name) { return "/tmp/lms2xx_emu_test_" + std::to_string(getpid()) + "_" + name; }
-
-const Event* findTelegram(const std::vector<Event>& ev, uint8_t code)
-{
-  for (const auto& e : ev)
-    if (e.type == DecodeEvent::kTelegram && e.code() == code)
-      return &e;
-  return nullptr;
-}
+std::string linkPath(const char* name) { return test::uniquePath(std::string("emu_") + name); }
 
 /// Switch emulator and client to \p baud.
 void switchBaud(Client& c, uint32_t baud)
@@ -309,11 +195,6 @@ TEST_F(EmulatorTest, NakOnBadCrcSilenceOnWrongAddressIncorrectCommand)
 TEST_F(EmulatorTest, BaudChangeAnsweredAtOldRateAndMismatchGarbles)
 {
   startEmulator("baud");
-  // Host already at the new rate before the answer: the A0h is garbled.
-  {
-    EmulatorOptions o;
-    (void)o;
-  }
   auto ev = client_.transact(makeBaudSwitch(38400), kReplySwitchMode);
   ASSERT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
   EXPECT_EQ(emu_->deviceBaud(), 38400u);
@@ -347,7 +228,7 @@ TEST_F(EmulatorTest, StreamingRateAt38400)
   ASSERT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
   std::vector<ScanData> scans;
   const double rate = measureRate(client_, 2.0, &scans);
-  const double expected = 1.0 / Lms2xxEmulator::streamPeriod(181, 1, 38400);
+  const double expected = 1.0 / streamPeriod(181, 1, 38400);
   EXPECT_NEAR(expected, 10.32, 0.05);
   EXPECT_NEAR(rate, expected, 0.1 * expected);
   ASSERT_FALSE(scans.empty());
@@ -379,7 +260,7 @@ TEST_F(EmulatorTest, StreamingRateAt500k)
   ev = client_.transact(makeStartContinuous(), kReplySwitchMode);
   ASSERT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
   double rate = measureRate(client_, 1.5);
-  double expected = 1.0 / Lms2xxEmulator::streamPeriod(181, 1, 500000);
+  double expected = 1.0 / streamPeriod(181, 1, 500000);
   EXPECT_NEAR(expected, 75.08, 0.1);
   EXPECT_NEAR(rate, expected, 0.1 * expected);
   // 0.5 deg: 361 values, two rotations per scan.
@@ -389,7 +270,7 @@ TEST_F(EmulatorTest, StreamingRateAt500k)
   ASSERT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
   std::vector<ScanData> scans;
   rate = measureRate(client_, 1.0, &scans);
-  expected = 1.0 / Lms2xxEmulator::streamPeriod(361, 2, 500000);
+  expected = 1.0 / streamPeriod(361, 2, 500000);
   EXPECT_NEAR(expected, 37.54, 0.1);
   EXPECT_NEAR(rate, expected, 0.1 * expected);
   ASSERT_FALSE(scans.empty());
@@ -516,8 +397,7 @@ TEST_F(EmulatorTest, UnplugClosesAndRelinks)
   EXPECT_FALSE(ok);
   EXPECT_LT(now() - t0, 0.5);
   client_.close();
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_NE(::access(link_.c_str(), F_OK), 0);  // gone while unplugged
+  EXPECT_TRUE(test::waitForPath(link_, false, 0.3));  // gone while unplugged
   // Back after the unplug time.
   const double deadline = now() + 2.0;
   bool reopened = false;

@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 /// \file emulator.h
 /// \brief ROS-free SICK LMS 2xx device emulator on a pseudo-terminal.
 ///
@@ -9,95 +13,26 @@
 /// and the baud rate. The rate the host set on the slave is read back from
 /// the master (ptys share termios); on a mismatch with the emulated device's
 /// rate the bytes in both directions are garbled, as on a real line.
+///
+/// Parts: DeviceModel (commands, state, scan stream; emulator_device.h), its
+/// WirePacer (byte times, garbling; wire_pacer.h), PtyLink (the pty and its
+/// link; pty_link.h). Lms2xxEmulator runs them in one thread.
 #ifndef SICK_LMS_DRIVER_EMULATOR_H
 #define SICK_LMS_DRIVER_EMULATOR_H
 
 #include <atomic>
-#include <cstddef>
-#include <cstdint>
-#include <functional>
 #include <memory>
-#include <mutex>
-#include <random>
 #include <string>
 #include <thread>
-#include <vector>
 
-#include "sick_lms_driver/replies.h"
-#include "sick_lms_driver/telegram.h"
+#include "sick_lms_driver/emulator_device.h"
+#include "sick_lms_driver/emulator_options.h"
+#include "sick_lms_driver/pty_link.h"
 
 namespace sick_lms_driver
 {
 
-/// \brief Supplies the ranges the emulated scanner measures.
-class RangeSource
-{
-public:
-  virtual ~RangeSource() = default;
-  /// \brief Fill \p n ranges at angles angle_min + i * increment (laser frame,
-  /// 0 ahead, CCW positive). Called from the emulator thread.
-  /// \param angle_min  angle of the first ray [rad]
-  /// \param increment  angle between rays [rad]
-  /// \param n          number of rays
-  /// \param ranges     out: ranges [m]; +Inf (or > 81.83 m) = no return
-  virtual void fill(double angle_min, double increment, std::size_t n, float* ranges) = 0;
-};
-
-/// \brief Built-in scene: two rows of round trunks either side of the lane.
-///
-/// Scanner at the lane centre facing along the rows (+x). Rows at
-/// y = +-row_half_width, trunks every tree_spacing starting at x = tree_offset,
-/// radius trunk_radius. Exact ray/circle intersection.
-class OrchardScene : public RangeSource
-{
-public:
-  double row_half_width = 1.5;  ///< lateral distance of each row from the scanner [m]
-  double tree_spacing = 1.0;    ///< distance between trunks along a row [m]
-  double tree_offset = 0.5;     ///< x of the first trunk ahead and behind (x = offset + k*spacing) [m]
-  double trunk_radius = 0.08;   ///< trunk radius [m]
-  double max_range = 80.0;      ///< beyond this: no return [m]
-  int trees_per_side = 100;     ///< trunks modelled per row ahead and behind
-
-  /// \brief Ray-cast one ray.
-  /// \param angle  ray angle [rad]
-  /// \return range to the first trunk [m], +Inf if none within max_range
-  float rayCast(double angle) const;
-
-  void fill(double angle_min, double increment, std::size_t n, float* ranges) override;
-};
-
-/// \brief Emulator settings (see lms2xx_emulator --help).
-struct EmulatorOptions
-{
-  std::string link;                         ///< path of the slave symlink (required)
-  std::string type = "LMS291;S05;V02.10 ";  ///< BAh/90h type string
-  uint32_t baud = 9600;                     ///< rate the device starts at [Bd]
-  uint8_t address = 0;                      ///< unit address
-  uint32_t corrupt_every = 0;               ///< corrupt the CRC of every Nth B0h telegram (0 off)
-  double drop_bytes = 0.0;                  ///< probability of dropping each sent byte [0..1]
-  uint32_t garbage_every = 0;               ///< inject a burst of garbage (with stray 06/15) before every Nth telegram (0 off)
-  double unplug_at = -1.0;                  ///< unplug this long after start [s] (< 0 off)
-  double unplug_for = 1.0;                  ///< duration of that unplug [s]
-  uint32_t seed = 1;                        ///< random seed (faults, noise)
-  bool send_power_on = false;               ///< send 90h at start-up (a freshly powered unit)
-};
-
-/// \brief Emulator counters (thread-safe snapshot via Lms2xxEmulator::stats()).
-struct EmulatorStats
-{
-  uint64_t requests = 0;          ///< valid request telegrams received
-  uint64_t naks = 0;              ///< NAKs sent (bad CRC)
-  uint64_t incorrect = 0;         ///< 92h sent
-  uint64_t scans_sent = 0;        ///< B0h telegrams written
-  uint64_t scans_corrupted = 0;   ///< B0h telegrams sent with a bad CRC
-  uint64_t bytes_dropped = 0;     ///< bytes dropped by --drop-bytes
-  uint64_t garbage_bursts = 0;    ///< garbage bursts injected
-  uint64_t unplugs = 0;           ///< unplug cycles done
-  uint64_t mismatched_bytes = 0;  ///< bytes received while host and device rates differ
-  uint64_t baud_switches = 0;     ///< successful 20h 4xh
-};
-
-/// \brief The emulated LMS 2xx.
+/// \brief The emulated LMS 2xx on a pty, in its own thread.
 class Lms2xxEmulator
 {
 public:
@@ -109,7 +44,7 @@ public:
 
   /// \brief Create the pty, link it and start the device thread.
   /// \param error  out: reason on failure
-  /// \return false on failure (pty or symlink could not be created)
+  /// \return false on failure (no link path, unsupported rate, pty or symlink not created)
   bool start(std::string* error = nullptr);
 
   /// \brief Stop the thread, close the pty and remove the link. Idempotent.
@@ -124,33 +59,27 @@ public:
   void unplug(double seconds);
 
   /// \return a snapshot of the counters
-  EmulatorStats stats() const;
+  EmulatorStats stats() const { return counters_.snapshot(); }
 
   /// \return the rate the emulated device currently uses [Bd]
-  uint32_t deviceBaud() const { return device_baud_.load(); }
+  uint32_t deviceBaud() const { return device_.baud(); }
 
   /// \return the path of the pty slave currently linked (empty when unplugged)
-  std::string slaveName() const;
+  std::string slaveName() const { return link_.slaveName(); }
 
   /// \return true while the device thread runs
   bool running() const { return running_.load(); }
 
-  /// \brief Frame bytes of a B0h telegram with \p values values (no indices).
-  static std::size_t scanFrameBytes(std::size_t values) { return kFrameOverhead + 4 + 2 * values; }
-
-  /// \brief Full-scan period limited by the link: max(native scan period,
-  /// frame transmission time), whole rotations only.
-  /// \param values     values per telegram
-  /// \param rotations  rotations per full scan (1, 2 or 4)
-  /// \param baud       line rate [Bd]
-  /// \return seconds between consecutive telegrams [s]
-  static double streamPeriod(std::size_t values, int rotations, uint32_t baud);
-
 private:
-  struct Impl;
-  std::unique_ptr<Impl> impl_;
-  std::atomic<uint32_t> device_baud_{9600};
-  std::atomic<bool> running_{false};
+  void run();
+
+  EmulatorOptions opt_;
+  EmulatorCounters counters_;
+  DeviceModel device_;
+  PtyLink link_;
+  std::thread thread_;
+  std::atomic<bool> stop_flag_{ false };
+  std::atomic<bool> running_{ false };
 };
 
 }  // namespace sick_lms_driver

@@ -1,7 +1,11 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 #include <cmath>
 #include <limits>
 
-#include "sick_lms_driver/emulator.h"
+#include "sick_lms_driver/emulator_options.h"
 
 namespace sick_lms_driver
 {
