@@ -91,6 +91,7 @@ install(PROGRAMS bench/run_bench fuzz/run.sh DESTINATION ${CATKIN_PACKAGE_BIN_DE
 # ROS-free: serial port + LmsDriver state machine on top of the protocol core.
 add_library(${PROJECT_NAME}_core
   src/arrival_clock.cpp
+  src/bad_parameter.cpp
   src/connect_sequence.cpp
   src/lms_driver.cpp
   src/lms_link.cpp
@@ -111,7 +112,7 @@ add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
 
 add_executable(lms_driver_node src/ros/lms_driver_node.cpp)
 target_include_directories(lms_driver_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(lms_driver_node ${catkin_LIBRARIES})
+target_link_libraries(lms_driver_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
 install(TARGETS lms_driver_node ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -138,6 +139,7 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch)
   add_rostest_gtest(test_driver_bad_param test/driver_bad_param.test test/test_driver_bad_param.cpp)
   target_compile_definitions(test_driver_bad_param PRIVATE LMS_DRIVER_NODE="$<TARGET_FILE:lms_driver_node>")
+  target_link_libraries(test_driver_bad_param sick_lms_emulator)
   add_dependencies(test_driver_bad_param lms_driver_node ${PROJECT_NAME}_nodelet)
 
   # Node against lms2xx_emulator on simulated time; the client publishes /clock.

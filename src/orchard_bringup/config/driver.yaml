@@ -1,4 +1,4 @@
-# sick_lms_driver/LmsDriverNodelet (REP 138 names). The port and the baud rate
+# sick_lms_driver/LmsDriverNodelet (REP 138 names). ~serial_port and ~serial_baud
 # come from the launch arguments (tractor.launch port:= baud:=).
 frame_id: laser        # frame of the published LaserScan
 angle: 180             # deg, field of view: 100 | 180

@@ -9,8 +9,8 @@
   <arg name="time_offset" default="0.0"/>
 
   <node pkg="sick_lms_driver" type="lms_driver_node" name="lms_driver" output="screen" required="true">
-    <param name="port" value="$(arg port)"/>
-    <param name="baud" value="$(arg baud)"/>
+    <param name="serial_port" value="$(arg port)"/>
+    <param name="serial_baud" value="$(arg baud)"/>
     <param name="frame_id" value="$(arg frame_id)"/>
     <param name="angle" value="$(arg angle)"/>
     <param name="resolution" value="$(arg resolution)"/>

@@ -46,20 +46,20 @@ const char* toString(DriverState state)
 std::string validateConfig(const LmsDriverConfig& c)
 {
   if (c.port.empty())
-    return "port: empty";
+    return "port: must not be empty";
   if (!isLmsBaud(c.baud))
-    return "baud: " + std::to_string(c.baud) + " is not one of 9600, 19200, 38400, 500000";
+    return "baud: must be one of 9600|19200|38400|500000, got " + std::to_string(c.baud);
   if (c.angle != 100 && c.angle != 180)
-    return "angle: " + std::to_string(c.angle) + " is not 100 or 180";
+    return "angle: must be 100 or 180, got " + std::to_string(c.angle);
   if (!sameResolution(c.resolution, 1.0) && !sameResolution(c.resolution, 0.5) &&
       !sameResolution(c.resolution, 0.25))
   {
     std::ostringstream s;
-    s << "resolution: " << c.resolution << " is not 1.0, 0.5 or 0.25";
+    s << "resolution: must be 1.0, 0.5 or 0.25, got " << c.resolution;
     return s.str();
   }
   if (c.address < 0 || c.address > 127)
-    return "address: " + std::to_string(c.address) + " is not in 0..127";
+    return "address: must be in 0..127, got " + std::to_string(c.address);
   if (!(c.ack_timeout > 0.0) || !(c.reply_timeout > 0.0) || !(c.mode_timeout > 0.0) || !(c.config_timeout > 0.0))
     return "timeouts: must be > 0";
   if (c.retries < 1)

@@ -2,33 +2,52 @@
  * Copyright (c) 2026, orchard_nav maintainers
  * SPDX-License-Identifier: BSD-3-Clause
  *
- * rostest: lms_driver_node given a bad parameter exits non-zero at start-up with
- * exactly one line of output, and that line names the parameter.
+ * rostest: lms_driver_node given a bad parameter exits with status 2 at start-up with
+ * exactly one line of output, "<node>: parameter ~<name>: <problem>" at FATAL level.
+ * The deprecated names ~port and ~baud still work (against the emulator), with one
+ * WARN line naming the new name; given both, the new name wins.
  */
 #include <gtest/gtest.h>
 
+#include <fcntl.h>
+#include <poll.h>
+#include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
 
+#include "sick_lms_driver/emulator.h"
+#include "test_util.h"
+
 namespace
 {
-struct Run
+struct NodeRun
 {
   int exit_code = -1;
   std::vector<std::string> lines;
 };
 
-Run runNode(const std::string& args)
+std::string joined(const NodeRun& r)
+{
+  std::ostringstream s;
+  for (const auto& l : r.lines)
+    s << "  | " << l << "\n";
+  return s.str();
+}
+
+std::string g_last_name;
+
+NodeRun runNodeNamed(const std::string& args)
 {
   // ROS_MASTER_URI comes from rostest; a unique name keeps runs apart.
   static int n = 0;
-  const std::string cmd = std::string(LMS_DRIVER_NODE) + " __name:=bad_param_" + std::to_string(n++) + " " + args +
-                          " 2>&1";
-  Run r;
+  g_last_name = "bad_param_" + std::to_string(n++);
+  const std::string cmd = std::string(LMS_DRIVER_NODE) + " __name:=" + g_last_name + " " + args + " 2>&1";
+  NodeRun r;
   FILE* p = popen(cmd.c_str(), "r");
   if (p == nullptr)
     return r;
@@ -41,35 +60,39 @@ Run runNode(const std::string& args)
     if (!line.empty())
       r.lines.push_back(line);
   }
-  int st = pclose(p);
+  const int st = pclose(p);
   r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
   return r;
 }
 
-std::string joined(const Run& r)
-{
-  std::ostringstream s;
-  for (const auto& l : r.lines)
-    s << "  | " << l << "\n";
-  return s.str();
-}
-
+/// The node exits 2 with one FATAL line "<node>: parameter ~<param>: <problem>".
 void expectOneLineNaming(const std::string& args, const std::string& param)
 {
-  Run r = runNode(args);
-  EXPECT_NE(r.exit_code, 0) << args;
+  NodeRun r = runNodeNamed(args);
+  EXPECT_EQ(r.exit_code, 2) << args << "\n" << joined(r);
   ASSERT_EQ(r.lines.size(), 1u) << args << "\n" << joined(r);
-  EXPECT_NE(r.lines[0].find("~" + param), std::string::npos) << r.lines[0];
+  EXPECT_NE(r.lines[0].find("[FATAL]"), std::string::npos) << r.lines[0];
+  EXPECT_NE(r.lines[0].find(g_last_name + ": parameter ~" + param + ": "), std::string::npos) << r.lines[0];
 }
 
 TEST(BadParameter, BaudNotAnLmsRate)
 {
-  expectOneLineNaming("_baud:=57600 _port:=/dev/null", "baud");
+  expectOneLineNaming("_serial_baud:=57600 _serial_port:=/dev/null", "serial_baud");
+  NodeRun r = runNodeNamed("_serial_baud:=1234");
+  ASSERT_EQ(r.lines.size(), 1u) << joined(r);
+  EXPECT_NE(r.lines[0].find("parameter ~serial_baud: must be one of 9600|19200|38400|500000, got 1234"),
+            std::string::npos)
+      << r.lines[0];
 }
 
 TEST(BadParameter, BaudOfWrongType)
 {
-  expectOneLineNaming("_baud:=fast", "baud");
+  expectOneLineNaming("_serial_baud:=fast", "serial_baud");
+}
+
+TEST(BadParameter, EmptyPort)
+{
+  expectOneLineNaming("_serial_port:=''", "serial_port");
 }
 
 TEST(BadParameter, Angle)
@@ -96,6 +119,127 @@ TEST(BadParameter, TimeOffsetNotANumber)
 {
   expectOneLineNaming("_time_offset:=soon", "time_offset");
   expectOneLineNaming("_time_offset:=-2.5", "time_offset");
+}
+
+TEST(BadParameter, DeprecatedNameWithABadValueIsNamedAsGiven)
+{
+  NodeRun r = runNodeNamed("_baud:=57600");
+  EXPECT_EQ(r.exit_code, 2) << joined(r);
+  ASSERT_EQ(r.lines.size(), 2u) << joined(r);
+  EXPECT_NE(r.lines[0].find("[ WARN]"), std::string::npos) << r.lines[0];
+  EXPECT_NE(r.lines[0].find("parameter ~baud is deprecated, use ~serial_baud"), std::string::npos) << r.lines[0];
+  EXPECT_NE(r.lines[1].find(g_last_name + ": parameter ~baud: "), std::string::npos) << r.lines[1];
+}
+
+/// A node started in the background with its output on a pipe.
+class NodeProcess
+{
+public:
+  explicit NodeProcess(const std::string& args)
+  {
+    int fds[2];
+    if (pipe(fds) != 0)
+      return;
+    name_ = "old_names_" + std::to_string(getpid());
+    pid_ = fork();
+    if (pid_ == 0)
+    {
+      dup2(fds[1], STDOUT_FILENO);
+      dup2(fds[1], STDERR_FILENO);
+      ::close(fds[0]);
+      ::close(fds[1]);
+      const std::string cmd = std::string("exec ") + LMS_DRIVER_NODE + " __name:=" + name_ + " " + args;
+      execl("/bin/sh", "sh", "-c", cmd.c_str(), static_cast<char*>(nullptr));
+      _exit(127);
+    }
+    ::close(fds[1]);
+    out_ = fds[0];
+    fcntl(out_, F_SETFL, fcntl(out_, F_GETFL) | O_NONBLOCK);
+  }
+  ~NodeProcess()
+  {
+    if (pid_ > 0)
+    {
+      kill(pid_, SIGINT);
+      int st = 0;
+      if (!sick_lms_driver::test::waitFor([&] { return waitpid(pid_, &st, WNOHANG) == pid_; }, 5.0, 0.02))
+      {
+        kill(pid_, SIGKILL);
+        waitpid(pid_, &st, 0);
+      }
+    }
+    if (out_ >= 0)
+      ::close(out_);
+  }
+  /// Output lines so far.
+  const std::vector<std::string>& lines()
+  {
+    char buf[1024];
+    ssize_t n;
+    while ((n = ::read(out_, buf, sizeof(buf))) > 0)
+      partial_.append(buf, static_cast<std::size_t>(n));
+    std::size_t nl;
+    while ((nl = partial_.find('\n')) != std::string::npos)
+    {
+      lines_.push_back(partial_.substr(0, nl));
+      partial_.erase(0, nl + 1);
+    }
+    return lines_;
+  }
+  bool running() const
+  {
+    return pid_ > 0 && waitpid(pid_, nullptr, WNOHANG) == 0;
+  }
+
+private:
+  pid_t pid_ = -1;
+  int out_ = -1;
+  std::string name_;
+  std::string partial_;
+  std::vector<std::string> lines_;
+};
+
+bool anyLineHas(const std::vector<std::string>& lines, const std::string& text)
+{
+  for (const auto& l : lines)
+    if (l.find(text) != std::string::npos)
+      return true;
+  return false;
+}
+
+TEST(DeprecatedNames, PortAndBaudStillWorkAndWarn)
+{
+  sick_lms_driver::EmulatorOptions opt;
+  opt.link = sick_lms_driver::test::uniquePath("old_names");
+  sick_lms_driver::Lms2xxEmulator emu(opt);
+  std::string err;
+  ASSERT_TRUE(emu.start(&err)) << err;
+  NodeProcess node("_port:=" + opt.link + " _baud:=19200");
+  // The driver found the unit on the old ~port and switched it to the old ~baud.
+  EXPECT_TRUE(sick_lms_driver::test::waitFor([&] { return emu.deviceBaud() == 19200u; }, 10.0))
+      << "device at " << emu.deviceBaud() << " Bd";
+  EXPECT_TRUE(sick_lms_driver::test::waitFor([&] { return emu.stats().scans_sent > 3; }, 5.0));
+  EXPECT_TRUE(node.running());
+  const std::vector<std::string>& lines = node.lines();
+  EXPECT_TRUE(anyLineHas(lines, "parameter ~port is deprecated, use ~serial_port")) << lines.size() << " lines";
+  EXPECT_TRUE(anyLineHas(lines, "parameter ~baud is deprecated, use ~serial_baud"));
+  emu.stop();
+}
+
+TEST(DeprecatedNames, TheNewNameWinsAndTheWarningSaysSo)
+{
+  sick_lms_driver::EmulatorOptions opt;
+  opt.link = sick_lms_driver::test::uniquePath("new_wins");
+  sick_lms_driver::Lms2xxEmulator emu(opt);
+  std::string err;
+  ASSERT_TRUE(emu.start(&err)) << err;
+  NodeProcess node("_port:=/nonexistent/ttyLMS _serial_port:=" + opt.link + " _baud:=9600 _serial_baud:=38400");
+  EXPECT_TRUE(sick_lms_driver::test::waitFor([&] { return emu.deviceBaud() == 38400u; }, 10.0))
+      << "device at " << emu.deviceBaud() << " Bd";
+  const std::vector<std::string>& lines = node.lines();
+  EXPECT_TRUE(anyLineHas(lines, "parameter ~port is deprecated and ignored: ~serial_port is set and wins"));
+  EXPECT_TRUE(anyLineHas(lines, "parameter ~baud is deprecated and ignored: ~serial_baud is set and wins"));
+  emu.stop();
 }
 
 }  // namespace

@@ -178,6 +178,16 @@ TEST(DriverAgainstEmulator, Check)
     EXPECT_GT(last, first) << "CRC counter did not rise";
     EXPECT_GT(last, 0.0);
     EXPECT_EQ(numeric(g_obs.status.back().second, "Reconnects"), 0.0);
+    // REP 138 keys.
+    const auto& st = g_obs.status.back().second;
+    EXPECT_FALSE(value(st, "Serial Port").empty());
+    EXPECT_EQ(numeric(st, "Serial Baud"), 500000.0);
+    EXPECT_EQ(value(st, "Vendor Name"), "SICK");
+    EXPECT_EQ(value(st, "Product Name"), "LMS291");
+    EXPECT_EQ(value(st, "Firmware Version"), "V02.10 ");
+    EXPECT_EQ(numeric(st, "User Time Offset"), 0.0);
+    EXPECT_GT(numeric(st, "Computed Latency"), 0.0);
+    EXPECT_LT(numeric(st, "Computed Latency"), 1.0);
     std::printf("[ crc      ] rate %.1f Hz with corrupted CRCs; CRC errors %.0f -> %.0f\n", rate, first, last);
     return;
   }

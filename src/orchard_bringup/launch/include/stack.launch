@@ -17,8 +17,8 @@
 
   <group ns="lms_driver">
     <rosparam command="load" file="$(arg config_dir)/driver.yaml"/>
-    <param name="port" value="$(arg port)"/>
-    <param name="baud" value="$(arg baud)"/>
+    <param name="serial_port" value="$(arg port)"/>
+    <param name="serial_baud" value="$(arg baud)"/>
     <param name="time_offset" value="$(arg time_offset)"/>
   </group>
   <!-- on sim time the driver drops (and counts) scans until /clock runs -->

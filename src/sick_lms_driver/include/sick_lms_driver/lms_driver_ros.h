@@ -16,27 +16,22 @@
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 
+#include "sick_lms_driver/bad_parameter.h"
 #include "sick_lms_driver/lms_driver.h"
 #include "sick_lms_driver/stamp_clock.h"
 
 namespace sick_lms_driver
 {
-/// Thrown by LmsDriverRos for a parameter that cannot be used; what() starts with "~name".
-class BadParameter : public std::invalid_argument
-{
-public:
-  using std::invalid_argument::invalid_argument;
-};
-
 /**
  * ROS wrapper of LmsDriver: reads the ~parameters, publishes `scan`
  * (sensor_msgs/LaserScan) and /diagnostics. Holds no protocol logic.
  *
- * Parameters (private): ~port (string, /dev/ttyUSB0), ~baud (int, 38400 Bd),
+ * Parameters (private): ~serial_port (string, /dev/ttyUSB0), ~serial_baud (int, 38400 Bd),
  * ~frame_id (string, laser), ~time_offset (double, 0.0 s of ROS time, subtracted
  * from the first-byte arrival time), ~angle (int, 180 deg), ~resolution (double,
  * 1.0 deg), ~units (string, cm), ~address (int, 0), ~diagnostic_tolerance (double,
- * 0.25: the accepted fraction below the expected rate).
+ * 0.25: the accepted fraction below the expected rate). The names before REP 138,
+ * ~port and ~baud, are still read, with a deprecation warning; the new name wins.
  *
  * Stamping: header.stamp = ros::Time::now() - (rate * age + ~time_offset), where age
  * is the first byte's age on the steady clock at the callback and rate is the ROS
@@ -61,6 +56,7 @@ public:
 
 private:
   void readParameters(ros::NodeHandle& pnh);
+  std::string chooseName(ros::NodeHandle& pnh, const std::string& name, const std::string& old_name);
   void scanCallback(const LmsScan& scan);
   void statusTask(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void diagnosticsTimer(const ros::TimerEvent&);
@@ -88,6 +84,11 @@ private:
   /// The ROS clock's rate used for the newest scan [ROS s per steady s]; NaN while unknown.
   std::atomic<double> clock_rate_{std::numeric_limits<double>::quiet_NaN()};
   std::atomic<uint64_t> clock_jumps_{0};
+  /// Steady-clock age of the newest published scan's first byte at its callback [s]; NaN before one.
+  std::atomic<double> computed_latency_{std::numeric_limits<double>::quiet_NaN()};
+  /// The parameter names the serial port and rate were read from (new or deprecated).
+  std::string port_param_ = "serial_port";
+  std::string baud_param_ = "serial_baud";
   std::string hardware_id_;
   std::unique_ptr<LmsDriver> driver_;
 };

@@ -8,6 +8,8 @@
 #include <nodelet/loader.h>
 #include <ros/ros.h>
 
+#include "sick_lms_driver/bad_parameter.h"
+
 // Node entry point: loads sick_lms_driver/LmsDriverNodelet into this process.
 int main(int argc, char** argv)
 {
@@ -24,14 +26,17 @@ int main(int argc, char** argv)
   {
     loaded = loader.load(name, "sick_lms_driver/LmsDriverNodelet", remap, nargv);
   }
-  catch (const std::exception&)
+  catch (const std::exception& e)
   {
-    // The nodelet already logged the one-line reason.
-    loaded = false;
+    ROS_FATAL("%s: cannot load sick_lms_driver/LmsDriverNodelet: %s", name.c_str(), e.what());
+    return 1;
   }
   const auto names = loader.listLoadedNodelets();
   if (!loaded || std::find(names.begin(), names.end(), name) == names.end())
-    return 1;
+  {
+    // The nodelet already logged the one-line reason of a bad parameter.
+    return sick_lms_driver::badParameterNoted() ? sick_lms_driver::kExitBadParameter : 1;
+  }
   ros::spin();
   return 0;
 }

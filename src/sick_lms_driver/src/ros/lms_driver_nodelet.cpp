@@ -3,6 +3,7 @@
  * SPDX-License-Identifier: BSD-3-Clause
  */
 #include <memory>
+#include <string>
 
 #include <nodelet/nodelet.h>
 #include <pluginlib/class_list_macros.hpp>
@@ -24,8 +25,11 @@ private:
     }
     catch (const BadParameter& e)
     {
-      NODELET_FATAL("bad parameter %s", e.what());
-      // Fail the load: a node that loaded this nodelet exits non-zero.
+      // One line, "<node name>: parameter ~<name>: <problem>".
+      const std::string& name = getName();
+      ROS_FATAL("%s: %s", name.c_str() + (name.rfind('/', 0) == 0 ? 1 : 0), e.what());
+      noteBadParameter();
+      // Fail the load: a node that loaded this nodelet exits with status 2.
       throw;
     }
   }

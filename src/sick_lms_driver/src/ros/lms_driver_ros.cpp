@@ -37,7 +37,7 @@ void readString(ros::NodeHandle& pnh, const std::string& name, std::string* valu
   if (!pnh.getParam(name, v))
     return;
   if (v.getType() != XmlRpc::XmlRpcValue::TypeString)
-    throw BadParameter("~" + name + ": must be a string, got " + typeName(v.getType()));
+    throw BadParameter(name, "must be a string, got " + typeName(v.getType()));
   *value = static_cast<std::string>(v);
 }
 
@@ -47,7 +47,7 @@ void readInt(ros::NodeHandle& pnh, const std::string& name, int* value)
   if (!pnh.getParam(name, v))
     return;
   if (v.getType() != XmlRpc::XmlRpcValue::TypeInt)
-    throw BadParameter("~" + name + ": must be an int, got " + typeName(v.getType()));
+    throw BadParameter(name, "must be an int, got " + typeName(v.getType()));
   *value = static_cast<int>(v);
 }
 
@@ -61,9 +61,9 @@ void readDouble(ros::NodeHandle& pnh, const std::string& name, double* value)
   else if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble)
     *value = static_cast<double>(v);
   else
-    throw BadParameter("~" + name + ": must be a number, got " + typeName(v.getType()));
+    throw BadParameter(name, "must be a number, got " + typeName(v.getType()));
   if (!std::isfinite(*value))
-    throw BadParameter("~" + name + ": must be finite");
+    throw BadParameter(name, "must be finite");
 }
 
 std::string unitsName(Units u)
@@ -119,16 +119,33 @@ LmsDriverRos::~LmsDriverRos()
     driver_->stop();
 }
 
+std::string LmsDriverRos::chooseName(ros::NodeHandle& pnh, const std::string& name, const std::string& old_name)
+{
+  if (!pnh.hasParam(old_name))
+    return name;
+  if (pnh.hasParam(name))
+  {
+    ROS_WARN("%s: parameter ~%s is deprecated and ignored: ~%s is set and wins", ros::this_node::getName().c_str(),
+             old_name.c_str(), name.c_str());
+    return name;
+  }
+  ROS_WARN("%s: parameter ~%s is deprecated, use ~%s", ros::this_node::getName().c_str(), old_name.c_str(),
+           name.c_str());
+  return old_name;
+}
+
 void LmsDriverRos::readParameters(ros::NodeHandle& pnh)
 {
-  readString(pnh, "port", &config_.port);
-  readInt(pnh, "baud", &config_.baud);
+  port_param_ = chooseName(pnh, "serial_port", "port");
+  baud_param_ = chooseName(pnh, "serial_baud", "baud");
+  readString(pnh, port_param_, &config_.port);
+  readInt(pnh, baud_param_, &config_.baud);
   readString(pnh, "frame_id", &frame_id_);
   readDouble(pnh, "time_offset", &time_offset_);
   // A device latency is milliseconds; a second or more is a unit or sign mistake
   // that would stamp every scan far from its acquisition time.
   if (std::fabs(time_offset_) >= 1.0)
-    throw BadParameter("~time_offset: must be within (-1, 1) s, got " + std::to_string(time_offset_));
+    throw BadParameter("time_offset", "must be within (-1, 1) s, got " + std::to_string(time_offset_));
   readInt(pnh, "angle", &config_.angle);
   readDouble(pnh, "resolution", &config_.resolution);
   std::string units = "cm";
@@ -137,18 +154,28 @@ void LmsDriverRos::readParameters(ros::NodeHandle& pnh)
   readDouble(pnh, "diagnostic_tolerance", &tolerance_);
 
   if (frame_id_.empty())
-    throw BadParameter("~frame_id: empty");
+    throw BadParameter("frame_id", "must not be empty");
   if (units == "cm")
     config_.units = Units::kCm;
   else if (units == "mm")
     config_.units = Units::kMm;
   else
-    throw BadParameter("~units: '" + units + "' is not cm or mm");
+    throw BadParameter("units", "must be cm or mm, got '" + units + "'");
   if (!(tolerance_ >= 0.0 && tolerance_ < 1.0))
-    throw BadParameter("~diagnostic_tolerance: must be in [0, 1)");
+    throw BadParameter("diagnostic_tolerance", "must be in [0, 1), got " + std::to_string(tolerance_));
   const std::string problem = LmsDriver::validate(config_);
   if (!problem.empty())
-    throw BadParameter("~" + problem);
+  {
+    // validate() names the setting; the parameter may carry another name.
+    const std::size_t colon = problem.find(':');
+    std::string field = problem.substr(0, colon);
+    const std::string what = colon == std::string::npos ? problem : problem.substr(colon + 2);
+    if (field == "port")
+      field = port_param_;
+    else if (field == "baud")
+      field = baud_param_;
+    throw BadParameter(field, what);
+  }
   if (config_.angle == 180 && rotationsPerScan(config_.resolution) == 4 && config_.baud != 500000)
     ROS_WARN_STREAM("180 deg at 0.25 deg needs four consecutive rotations; below 500000 Bd the LMS drops "
                     "rotations and few scans complete");
@@ -158,9 +185,10 @@ void LmsDriverRos::scanCallback(const LmsScan& scan)
 {
   // One clock per comparison: the first byte's age on the steady clock is converted to
   // ROS seconds (on sim time at the ROS clock's measured rate) before it meets ROS time.
-  const SerialPort::Clock::time_point steady_now = SerialPort::Clock::now();
+  const ArrivalClock::Clock::time_point steady_now = ArrivalClock::Clock::now();
   const ros::Time now = ros::Time::now();
   const double steady_age = std::chrono::duration<double>(steady_now - scan.first_byte_time).count();
+  computed_latency_ = steady_age;
   const double steady_s = std::chrono::duration<double>(steady_now.time_since_epoch()).count();
   double back = 0.0;
   const StampClock::Result result = stamp_clock_.stamp(steady_s, now.toSec(), steady_age, time_offset_, &back);
@@ -234,10 +262,17 @@ void LmsDriverRos::statusTask(diagnostic_updater::DiagnosticStatusWrapper& stat)
     stat.summary(DiagnosticStatus::OK, "streaming");
   }
   stat.add("State", toString(s.state));
-  stat.add("Port", config_.port);
+  // REP 138 keys first, then the driver's own.
+  stat.add("Serial Port", config_.port);
+  stat.add("Serial Baud", s.baud);
+  stat.add("Vendor Name", "SICK");
+  // The type string reads "LMS291;S05;V02.10 ": product, then options and firmware.
+  stat.add("Product Name", s.type.empty() ? std::string("unknown") : s.type.substr(0, s.type.find(';')));
+  stat.add("Firmware Version", s.software_version);
+  stat.add("User Time Offset", time_offset_);
+  const double latency = computed_latency_.load();
+  stat.add("Computed Latency", std::isnan(latency) ? std::string("unknown") : std::to_string(latency));
   stat.add("Type", s.type);
-  stat.add("Software version", s.software_version);
-  stat.add("Baud", s.baud);
   stat.add("Desired baud", config_.baud);
   std::ostringstream variant;
   variant << s.angle << " deg / " << s.resolution << " deg";
@@ -262,7 +297,6 @@ void LmsDriverRos::statusTask(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("Connection losses", s.connection_losses);
   stat.add("Expected rate (Hz)", expected_rate_);
   stat.add("Seconds since last scan", s.seconds_since_scan);
-  stat.add("Time offset (s)", time_offset_);
   stat.add("Last error", s.last_error);
 }
 
