@@ -48,6 +48,17 @@ Outcome ConnectSequence::connect()
   return configure();
 }
 
+void ConnectSequence::takeStatus(int baud, const StatusReply& s)
+{
+  facts_.baud = baud;
+  facts_.software_version = s.software_version;
+  facts_.angle = s.scan_angle_deg;
+  facts_.resolution = s.resolution_centideg / 100.0;
+  facts_.units = s.units;
+  facts_.permanent_baud = s.permanent_baud;
+  measuring_mode_ = s.measuring_mode;
+}
+
 Outcome ConnectSequence::probeAt(int baud)
 {
   Outcome o = link_.setBaud(baud);
@@ -67,13 +78,7 @@ Outcome ConnectSequence::probeAt(int baud)
   StatusReply s;
   if (!decodeStatus(r.view(), &s))
     return Outcome::kRejected;
-  facts_.baud = baud;
-  facts_.software_version = s.software_version;
-  facts_.angle = s.scan_angle_deg;
-  facts_.resolution = s.resolution_centideg / 100.0;
-  facts_.units = s.units;
-  facts_.permanent_baud = s.permanent_baud;
-  measuring_mode_ = s.measuring_mode;
+  takeStatus(baud, s);
   observer_.onFacts(facts_);
   return Outcome::kOk;
 }
@@ -162,19 +167,13 @@ Outcome ConnectSequence::configure()
   StatusReply st;
   if (o != Outcome::kOk || !decodeStatus(r.view(), &st))
     return fail("status (31h)", o);
-  measuring_mode_ = st.measuring_mode;
 
   o = link_.request(makeTypeRequest(adr), kReplyType, config_.reply_timeout, &r, config_.retries);
   std::string type;
   if (o != Outcome::kOk || !decodeTypeString(r.view(), &type))
     return fail("type (3Ah)", o);
-  facts_.baud = config_.baud;
   facts_.type = type;
-  facts_.software_version = st.software_version;
-  facts_.angle = st.scan_angle_deg;
-  facts_.resolution = st.resolution_centideg / 100.0;
-  facts_.units = st.units;
-  facts_.permanent_baud = st.permanent_baud;
+  takeStatus(config_.baud, st);
   observer_.onFacts(facts_);
 
   const bool interlaced = usesInterlaced(config_.angle, config_.resolution);

@@ -27,20 +27,9 @@ constexpr double kReadSlice = 0.1;  // longest single wait while streaming, so s
 
 const char* toString(DriverState state)
 {
-  switch (state)
-  {
-    case DriverState::kStopped:
-      return "stopped";
-    case DriverState::kDisconnected:
-      return "disconnected";
-    case DriverState::kConnecting:
-      return "connecting";
-    case DriverState::kConfiguring:
-      return "configuring";
-    case DriverState::kStreaming:
-      return "streaming";
-  }
-  return "?";
+  static const char* const kNames[] = { "stopped", "disconnected", "connecting", "configuring", "streaming" };
+  const auto i = static_cast<std::size_t>(state);
+  return i < sizeof(kNames) / sizeof(kNames[0]) ? kNames[i] : "?";
 }
 
 std::string validateConfig(const LmsDriverConfig& c)
@@ -199,13 +188,7 @@ void LmsDriver::onError(const std::string& error)
 void LmsDriver::onFacts(const DeviceFacts& f)
 {
   std::lock_guard<std::mutex> lock(status_mutex_);
-  status_.baud = f.baud;
-  status_.type = f.type;
-  status_.software_version = f.software_version;
-  status_.angle = f.angle;
-  status_.resolution = f.resolution;
-  status_.units = f.units;
-  status_.permanent_baud = f.permanent_baud;
+  static_cast<DeviceFacts&>(status_) = f;
 }
 
 void LmsDriver::onConfiguring()

@@ -38,22 +38,9 @@ constexpr uint64_t kNoiseBytes = kMaxFrameBytes + 64;
 
 const char* toString(Outcome outcome)
 {
-  switch (outcome)
-  {
-    case Outcome::kOk:
-      return "ok";
-    case Outcome::kTimeout:
-      return "timeout";
-    case Outcome::kNak:
-      return "NAK";
-    case Outcome::kRejected:
-      return "rejected";
-    case Outcome::kDeviceLost:
-      return "device lost";
-    case Outcome::kStopping:
-      return "stopping";
-  }
-  return "?";
+  static const char* const kNames[] = { "ok", "timeout", "NAK", "rejected", "device lost", "stopping" };
+  const auto i = static_cast<std::size_t>(outcome);
+  return i < sizeof(kNames) / sizeof(kNames[0]) ? kNames[i] : "?";
 }
 
 void StopSignal::request()

@@ -34,16 +34,9 @@ SerialPort::Clock::time_point deadlineAfter(double timeout_s)
 
 const char* toString(IoStatus status)
 {
-  switch (status)
-  {
-    case IoStatus::kOk:
-      return "ok";
-    case IoStatus::kTimeout:
-      return "timeout";
-    case IoStatus::kDeviceLost:
-      return "device lost";
-  }
-  return "?";
+  static const char* const kNames[] = { "ok", "timeout", "device lost" };
+  const auto i = static_cast<std::size_t>(status);
+  return i < sizeof(kNames) / sizeof(kNames[0]) ? kNames[i] : "?";
 }
 
 SerialPort::~SerialPort()

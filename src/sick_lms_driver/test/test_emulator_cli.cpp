@@ -1,5 +1,10 @@
-// The lms2xx_emulator executable in standalone mode (no ROS master): command
-// line, link life cycle, fault flags, signals.
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * The lms2xx_emulator executable in standalone mode (no ROS master): command
+ * line, link life cycle, fault flags, signals.
+ */
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
@@ -19,15 +24,18 @@
 #include "sick_lms_driver/commands.h"
 #include "sick_lms_driver/replies.h"
 #include "sick_lms_driver/telegram.h"
+#include "test_util.h"
 
 using namespace sick_lms_driver;
 
 namespace
 {
 
+using test::HostClient;
+
 double now()
 {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  return test::steadySeconds();
 }
 
 pid_t spawn(const std::vector<std::string>& args)
@@ -65,58 +73,7 @@ int waitExit(pid_t pid, double timeout)
   return -1;
 }
 
-bool waitForLink(const std::string& path, double timeout)
-{
-  const double end = now() + timeout;
-  while (now() < end)
-  {
-    if (access(path.c_str(), F_OK) == 0)
-      return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return false;
-}
-
-int openRaw(const std::string& path, speed_t speed)
-{
-  const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
-  if (fd < 0)
-    return -1;
-  termios t{};
-  tcgetattr(fd, &t);
-  cfmakeraw(&t);
-  cfsetispeed(&t, speed);
-  cfsetospeed(&t, speed);
-  tcsetattr(fd, TCSANOW, &t);
-  return fd;
-}
-
-/// Sends \p f and returns the first telegram with \p code within \p timeout (empty if none).
-std::vector<uint8_t> ask(int fd, const Frame& f, uint8_t code, double timeout, TelegramDecoder* dec)
-{
-  dec->setRequestPending(true);
-  if (::write(fd, f.data(), f.size) != static_cast<ssize_t>(f.size))
-    return {};
-  std::vector<uint8_t> found;
-  const double end = now() + timeout;
-  uint8_t buf[2048];
-  while (found.empty() && now() < end)
-  {
-    pollfd p{ fd, POLLIN, 0 };
-    if (::poll(&p, 1, 20) <= 0)
-      continue;
-    const ssize_t n = ::read(fd, buf, sizeof(buf));
-    if (n <= 0)
-      continue;
-    dec->feedAll(buf, static_cast<std::size_t>(n), [&](DecodeEvent ev, const TelegramView& t) {
-      if (found.empty() && ev == DecodeEvent::kTelegram && t.command() == code)
-        found.assign(t.bytes(), t.bytes() + t.size());
-    });
-  }
-  return found;
-}
-
-std::string link(const char* name) { return "/tmp/lms2xx_cli_test_" + std::to_string(getpid()) + "_" + name; }
+std::string link(const char* name) { return test::uniquePath(std::string("cli_") + name); }
 
 }  // namespace
 
@@ -137,19 +94,18 @@ TEST(EmulatorCli, RunsWithoutMasterAndRemovesLinkOnSignal)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   ASSERT_EQ(std::string(target).rfind("/dev/pts/", 0), 0u) << target;
-  const int fd = openRaw(path, B38400);
-  ASSERT_GE(fd, 0);
-  TelegramDecoder dec(DecoderRole::kHost);
-  const auto ba = ask(fd, makeTypeRequest(), kReplyType, 1.0, &dec);
+  HostClient host;
+  ASSERT_TRUE(host.open(path, 38400));
+  const auto ba = host.ask(makeTypeRequest(), kReplyType);
   ASSERT_FALSE(ba.empty());
   std::string type;
   ASSERT_TRUE(decodeTypeString(TelegramView(ba.data(), ba.size(), true), &type));
   EXPECT_EQ(type, "LMS291;S05;V09.99 ");
-  const auto b1 = ask(fd, makeStatusRequest(), kReplyStatus, 1.0, &dec);
+  const auto b1 = host.ask(makeStatusRequest(), kReplyStatus);
   StatusReply st;
   ASSERT_TRUE(decodeStatus(TelegramView(b1.data(), b1.size(), true), &st));
   EXPECT_EQ(st.baud, 38400u);
-  ::close(fd);
+  host.close();
   kill(pid, SIGTERM);
   EXPECT_EQ(waitExit(pid, 3.0), 0);
   EXPECT_NE(access(path.c_str(), F_OK), 0);
@@ -171,51 +127,28 @@ TEST(EmulatorCli, UnplugAtReLinksAndCorruptEveryCounts)
   const std::string path = link("unplug");
   const pid_t pid = spawn({ "--link", path, "--baud", "500000", "--unplug-at", "0.8", "--unplug-for", "0.5",
                             "--corrupt-every", "2" });
-  ASSERT_TRUE(waitForLink(path, 5.0));
-  int fd = openRaw(path, B500000);
-  ASSERT_GE(fd, 0);
-  TelegramDecoder dec(DecoderRole::kHost);
-  ASSERT_FALSE(ask(fd, makeVariant(180, 100), kReplyVariant, 1.0, &dec).empty());
+  ASSERT_TRUE(test::waitForPath(path, true, 5.0));
+  HostClient host;
+  ASSERT_TRUE(host.open(path, 500000));
+  ASSERT_FALSE(host.ask(makeVariant(180, 100), kReplyVariant).empty());
   // Stream until the unplug: every second telegram has a bad CRC.
-  ASSERT_FALSE(ask(fd, makeStartContinuous(), kReplySwitchMode, 1.0, &dec).empty());
-  bool hung_up = false;
+  ASSERT_FALSE(host.ask(makeStartContinuous(), kReplySwitchMode).empty());
   uint64_t scans = 0;
-  uint8_t buf[4096];
-  const double end = now() + 3.0;
-  while (!hung_up && now() < end)
-  {
-    pollfd p{ fd, POLLIN, 0 };
-    if (::poll(&p, 1, 20) <= 0)
-      continue;
-    if (p.revents & (POLLHUP | POLLERR))
-    {
-      hung_up = true;
-      break;
-    }
-    const ssize_t n = ::read(fd, buf, sizeof(buf));
-    if (n <= 0)
-    {
-      hung_up = n == 0 || errno != EAGAIN;
-      continue;
-    }
-    dec.feedAll(buf, static_cast<std::size_t>(n), [&](DecodeEvent ev, const TelegramView& t) {
-      if (ev == DecodeEvent::kTelegram && t.command() == kReplyValues)
-        ++scans;
-    });
-  }
-  EXPECT_TRUE(hung_up);
+  const bool line_ok = host.readFor(3.0, [&scans](const test::Event& e) {
+    scans += (e.type == DecodeEvent::kTelegram && e.code() == kReplyValues) ? 1 : 0;
+    return false;
+  });
+  EXPECT_FALSE(line_ok) << "no hang-up within 3 s";
   EXPECT_GT(scans, 5u);
-  EXPECT_NEAR(static_cast<double>(dec.stats().crc_errors), static_cast<double>(scans), scans * 0.3 + 2);
-  ::close(fd);
+  EXPECT_NEAR(static_cast<double>(host.stats().crc_errors), static_cast<double>(scans), scans * 0.3 + 2);
+  host.close();
   // Link removed during the unplug, back afterwards; the unit still streams at 500k.
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  EXPECT_NE(access(path.c_str(), F_OK), 0);
-  ASSERT_TRUE(waitForLink(path, 2.0));
-  fd = openRaw(path, B500000);
-  ASSERT_GE(fd, 0);
-  TelegramDecoder dec2(DecoderRole::kHost);
-  ASSERT_FALSE(ask(fd, makeStopContinuous(), kReplySwitchMode, 1.0, &dec2).empty());
-  ::close(fd);
+  EXPECT_TRUE(test::waitForPath(path, false, 0.5));
+  ASSERT_TRUE(test::waitForPath(path, true, 2.0));
+  HostClient again;
+  ASSERT_TRUE(again.open(path, 500000));
+  ASSERT_FALSE(again.ask(makeStopContinuous(), kReplySwitchMode).empty());
+  again.close();
   kill(pid, SIGINT);
   EXPECT_EQ(waitExit(pid, 3.0), 0);
 }

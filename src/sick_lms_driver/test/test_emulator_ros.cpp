@@ -1,5 +1,10 @@
-// lms2xx_emulator as a ROS node: the built-in scene before any sim/scan, then
-// the ranges of sim/scan, ~baud, and ~unplug closing and re-linking the pty.
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ *
+ * lms2xx_emulator as a ROS node: the built-in scene before any sim/scan, then
+ * the ranges of sim/scan, ~baud, and ~unplug closing and re-linking the pty.
+ */
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
@@ -18,6 +23,7 @@
 #include "sick_lms_driver/emulator.h"
 #include "sick_lms_driver/replies.h"
 #include "sick_lms_driver/telegram.h"
+#include "test_util.h"
 
 using namespace sick_lms_driver;
 
@@ -26,57 +32,19 @@ namespace
 
 std::string g_link;
 
-int openRaw(const std::string& path)
-{
-  const int fd = ::open(path.c_str(), O_RDWR | O_NOCTTY | O_NONBLOCK);
-  if (fd < 0)
-    return -1;
-  termios t{};
-  tcgetattr(fd, &t);
-  cfmakeraw(&t);
-  cfsetispeed(&t, B38400);
-  cfsetospeed(&t, B38400);
-  tcsetattr(fd, TCSANOW, &t);
-  return fd;
-}
-
 bool waitForLink(bool present, double timeout)
 {
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout);
-  while (ros::WallTime::now() < end)
-  {
-    if ((::access(g_link.c_str(), F_OK) == 0) == present)
-      return true;
-    ros::WallDuration(0.01).sleep();
-  }
-  return false;
+  return test::waitForPath(g_link, present, timeout);
 }
 
 /// One full scan (30h 01h) decoded to counts; empty on timeout.
-std::vector<uint16_t> requestScan(int fd)
+std::vector<uint16_t> requestScan(test::HostClient& host)
 {
-  TelegramDecoder dec(DecoderRole::kHost);
-  const Frame f = makeRequestValues(kValuesFullScan);
-  if (::write(fd, f.data(), f.size) != static_cast<ssize_t>(f.size))
+  const std::vector<uint8_t> b0 = host.ask(makeRequestValues(kValuesFullScan), kReplyValues, 2.0);
+  ScanData s;
+  if (b0.empty() || !decodeScan(TelegramView(b0.data(), b0.size(), true), 0, &s))
     return {};
-  std::vector<uint16_t> out;
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(2.0);
-  uint8_t buf[2048];
-  while (out.empty() && ros::WallTime::now() < end)
-  {
-    pollfd p{ fd, POLLIN, 0 };
-    if (::poll(&p, 1, 20) <= 0)
-      continue;
-    const ssize_t n = ::read(fd, buf, sizeof(buf));
-    if (n <= 0)
-      continue;
-    dec.feedAll(buf, static_cast<std::size_t>(n), [&](DecodeEvent ev, const TelegramView& t) {
-      ScanData s;
-      if (ev == DecodeEvent::kTelegram && decodeScan(t, 0, &s))
-        out.assign(s.counts.begin(), s.counts.begin() + s.size);
-    });
-  }
-  return out;
+  return std::vector<uint16_t>(s.counts.begin(), s.counts.begin() + s.size);
 }
 
 }  // namespace
@@ -87,11 +55,11 @@ TEST(EmulatorRos, SceneThenSimScanThenUnplug)
   ros::Publisher scan_pub = nh.advertise<sensor_msgs::LaserScan>("sim/scan", 1, true);
   ros::Publisher unplug_pub = nh.advertise<std_msgs::Float64>("emulator/unplug", 1);
   ASSERT_TRUE(waitForLink(true, 15.0)) << g_link;
-  int fd = openRaw(g_link);
-  ASSERT_GE(fd, 0);
+  test::HostClient host;
+  ASSERT_TRUE(host.open(g_link, 38400));
 
   // ~baud = 38400 and the built-in scene while nothing was published.
-  std::vector<uint16_t> counts = requestScan(fd);
+  std::vector<uint16_t> counts = requestScan(host);
   ASSERT_EQ(counts.size(), 361u);
   OrchardScene scene;
   for (std::size_t i = 0; i < counts.size(); ++i)
@@ -118,7 +86,7 @@ TEST(EmulatorRos, SceneThenSimScanThenUnplug)
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
   while (!seen && ros::WallTime::now() < end)
   {
-    counts = requestScan(fd);
+    counts = requestScan(host);
     seen = counts.size() == 361u && counts[0] == 600;
     ros::WallDuration(0.05).sleep();
   }
@@ -128,7 +96,7 @@ TEST(EmulatorRos, SceneThenSimScanThenUnplug)
   EXPECT_EQ(counts[360], 400);
 
   // ~unplug: the link goes away and comes back.
-  ::close(fd);
+  host.close();
   std_msgs::Float64 u;
   u.data = 1.0;
   const ros::WallTime sub_end = ros::WallTime::now() + ros::WallDuration(10.0);
@@ -137,10 +105,9 @@ TEST(EmulatorRos, SceneThenSimScanThenUnplug)
   unplug_pub.publish(u);
   EXPECT_TRUE(waitForLink(false, 3.0));
   EXPECT_TRUE(waitForLink(true, 3.0));
-  fd = openRaw(g_link);
-  ASSERT_GE(fd, 0);
-  EXPECT_EQ(requestScan(fd).size(), 361u);
-  ::close(fd);
+  ASSERT_TRUE(host.open(g_link, 38400));
+  EXPECT_EQ(requestScan(host).size(), 361u);
+  host.close();
 }
 
 int main(int argc, char** argv)

@@ -78,6 +78,7 @@ private:
   Outcome switchBaud(int baud);
   Outcome configure();
   Outcome fail(const std::string& what, Outcome o);
+  void takeStatus(int baud, const StatusReply& status);
 
   const LmsDriverConfig& config_;
   LmsLink& link_;

@@ -135,6 +135,7 @@ private:
   void powerOnAfter(double now) override;
 
   void reply(const std::vector<uint8_t>& payload, double now, uint32_t baud_after = 0, bool power_on_after = false);
+  void replyBlock(uint8_t code, const uint8_t* data, std::size_t n, double now);
   void incorrect(double now);
   std::vector<uint8_t> statusBlock() const;
   void handleRequest(const TelegramView& t, double now);

@@ -50,8 +50,10 @@ struct LmsScan
   uint8_t status = 0;                             ///< device status byte of the telegram
 };
 
-/// Counters and device facts for diagnostics. A snapshot; counters are monotonic.
-struct LmsDriverStatus
+/// Counters and device facts for diagnostics. A snapshot; counters are monotonic. The device
+/// facts (baud: current line rate, 0 while disconnected; type, software_version, angle,
+/// resolution, units, permanent_baud) are those of DeviceFacts.
+struct LmsDriverStatus : DeviceFacts
 {
   DriverState state = DriverState::kStopped;
   uint64_t scans = 0;             ///< scans delivered to the callback
@@ -64,13 +66,6 @@ struct LmsDriverStatus
   uint64_t connection_losses = 0; ///< losses (EIO/EOF/hang-up, or stalls)
   bool status_valid = false;      ///< a status byte has been seen
   uint8_t device_status = 0;      ///< last status byte (bit 7 pollution, bit 6 implausible, bits 0-2 level)
-  std::string type;               ///< BAh type string, e.g. "LMS291;S05..."
-  std::string software_version;   ///< from B1h
-  int baud = 0;                   ///< current line rate [Bd] (0 while disconnected)
-  int angle = 0;                  ///< device scanning angle [deg]
-  double resolution = 0.0;        ///< device resolution [deg]
-  Units units = Units::kCm;       ///< device units
-  bool permanent_baud = false;    ///< the B1h permanent-baud flag (66h; never set by this driver)
   std::string last_error;         ///< why the last connection attempt or stream ended
   double seconds_since_scan = -1.0;  ///< age of the newest scan [s] (-1: none yet)
 };

@@ -134,11 +134,17 @@ void DeviceModel::incorrect(double now)
   counters_.update([](EmulatorStats& s) { ++s.incorrect; });
 }
 
+void DeviceModel::replyBlock(uint8_t code, const uint8_t* data, std::size_t n, double now)
+{
+  std::vector<uint8_t> p(1 + n);
+  p[0] = code;
+  std::copy(data, data + n, p.begin() + 1);
+  reply(p, now);
+}
+
 void DeviceModel::sendPowerOn(double now)
 {
-  std::vector<uint8_t> p{ kReplyPowerOn };
-  p.insert(p.end(), opt_.type.begin(), opt_.type.end());
-  reply(p, now);
+  replyBlock(kReplyPowerOn, reinterpret_cast<const uint8_t*>(opt_.type.data()), opt_.type.size(), now);
 }
 
 void DeviceModel::powerOnAfter(double now)
@@ -416,11 +422,7 @@ void DeviceModel::handleRequest(const TelegramView& t, double now)
     case kCmdType:
       if (n != 0)
         return incorrect(now);
-      {
-        std::vector<uint8_t> p{ kReplyType };
-        p.insert(p.end(), opt_.type.begin(), opt_.type.end());
-        return reply(p, now);
-      }
+      return replyBlock(kReplyType, reinterpret_cast<const uint8_t*>(opt_.type.data()), opt_.type.size(), now);
     case kCmdVariant:
     {
       if (n != 4)
@@ -450,11 +452,7 @@ void DeviceModel::handleRequest(const TelegramView& t, double now)
     case kCmdReadConfig:
       if (n != 0)
         return incorrect(now);
-      {
-        std::vector<uint8_t> p{ kReplyConfig };
-        p.insert(p.end(), config_.raw.begin(), config_.raw.end());
-        return reply(p, now);
-      }
+      return replyBlock(kReplyConfig, config_.raw.data(), config_.raw.size(), now);
     case kCmdWriteConfig:
     {
       if (n != kConfigSize)

@@ -31,24 +31,28 @@ std::string typeName(XmlRpc::XmlRpcValue::Type t)
 }
 
 // Typed parameter reads that refuse a wrong type instead of silently using the default.
+// Returns false if the parameter is not set.
+bool fetch(ros::NodeHandle& pnh, const std::string& name, XmlRpc::XmlRpcValue::Type want, XmlRpc::XmlRpcValue* v)
+{
+  if (!pnh.getParam(name, *v))
+    return false;
+  if (v->getType() != want)
+    throw BadParameter(name, "must be " + typeName(want) + ", got " + typeName(v->getType()));
+  return true;
+}
+
 void readString(ros::NodeHandle& pnh, const std::string& name, std::string* value)
 {
   XmlRpc::XmlRpcValue v;
-  if (!pnh.getParam(name, v))
-    return;
-  if (v.getType() != XmlRpc::XmlRpcValue::TypeString)
-    throw BadParameter(name, "must be a string, got " + typeName(v.getType()));
-  *value = static_cast<std::string>(v);
+  if (fetch(pnh, name, XmlRpc::XmlRpcValue::TypeString, &v))
+    *value = static_cast<std::string>(v);
 }
 
 void readInt(ros::NodeHandle& pnh, const std::string& name, int* value)
 {
   XmlRpc::XmlRpcValue v;
-  if (!pnh.getParam(name, v))
-    return;
-  if (v.getType() != XmlRpc::XmlRpcValue::TypeInt)
-    throw BadParameter(name, "must be an int, got " + typeName(v.getType()));
-  *value = static_cast<int>(v);
+  if (fetch(pnh, name, XmlRpc::XmlRpcValue::TypeInt, &v))
+    *value = static_cast<int>(v);
 }
 
 void readDouble(ros::NodeHandle& pnh, const std::string& name, double* value)
