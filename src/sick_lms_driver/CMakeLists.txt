@@ -16,8 +16,10 @@ include_directories(include ${catkin_INCLUDE_DIRS})
 add_library(sick_lms_protocol
   src/protocol/commands.cpp
   src/protocol/crc.cpp
+  src/protocol/line_speed.cpp
   src/protocol/replies.cpp
   src/protocol/scan_assembler.cpp
+  src/protocol/scan_timing.cpp
   src/protocol/telegram.cpp
 )
 target_include_directories(sick_lms_protocol PUBLIC include)
@@ -37,11 +39,19 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_codec test/test_codec.cpp test/test_codec_corpus.cpp)
   target_link_libraries(test_codec sick_lms_protocol)
   target_compile_definitions(test_codec PRIVATE SICK_LMS_TEST_DATA="${PROJECT_SOURCE_DIR}/test/data")
+  catkin_add_gtest(test_scan_timing test/test_scan_timing.cpp)
+  target_link_libraries(test_scan_timing sick_lms_protocol)
 endif()
 # ---- end of protocol core section ----
 
 # ---- device emulator: ROS-free core library, executable with a thin ROS wrapper ----
-add_library(sick_lms_emulator src/emulator/emulator.cpp src/emulator/orchard_scene.cpp)
+add_library(sick_lms_emulator
+  src/emulator/emulator.cpp
+  src/emulator/emulator_device.cpp
+  src/emulator/orchard_scene.cpp
+  src/emulator/pty_link.cpp
+  src/emulator/wire_pacer.cpp
+)
 target_include_directories(sick_lms_emulator PUBLIC include)
 target_compile_options(sick_lms_emulator PRIVATE -Wall -Wextra)
 target_link_libraries(sick_lms_emulator sick_lms_protocol Threads::Threads)
@@ -60,6 +70,8 @@ install(TARGETS lms2xx_emulator sick_lms_emulator
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_emulator test/test_emulator.cpp TIMEOUT 90)
   target_link_libraries(test_emulator sick_lms_emulator sick_lms_protocol)
+  catkin_add_gtest(test_emulator_device test/test_emulator_device.cpp)
+  target_link_libraries(test_emulator_device sick_lms_emulator sick_lms_protocol)
 
   catkin_add_gtest(test_emulator_cli test/test_emulator_cli.cpp TIMEOUT 60)
   target_link_libraries(test_emulator_cli sick_lms_protocol)
@@ -77,7 +89,15 @@ install(PROGRAMS bench/run_bench fuzz/run.sh DESTINATION ${CATKIN_PACKAGE_BIN_DE
 
 # ---- driver: serial port, state machine, ROS wrapper, nodelet, node (driver section) ----
 # ROS-free: serial port + LmsDriver state machine on top of the protocol core.
-add_library(${PROJECT_NAME}_core src/lms_driver.cpp src/serial_port.cpp src/stamp_clock.cpp)
+add_library(${PROJECT_NAME}_core
+  src/arrival_clock.cpp
+  src/bad_parameter.cpp
+  src/connect_sequence.cpp
+  src/lms_driver.cpp
+  src/lms_link.cpp
+  src/serial_port.cpp
+  src/stamp_clock.cpp
+)
 target_include_directories(${PROJECT_NAME}_core PUBLIC include)
 target_compile_features(${PROJECT_NAME}_core PUBLIC cxx_std_17)
 target_compile_options(${PROJECT_NAME}_core PRIVATE -Wall -Wextra)
@@ -92,7 +112,7 @@ add_dependencies(${PROJECT_NAME}_nodelet ${catkin_EXPORTED_TARGETS})
 
 add_executable(lms_driver_node src/ros/lms_driver_node.cpp)
 target_include_directories(lms_driver_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(lms_driver_node ${catkin_LIBRARIES})
+target_link_libraries(lms_driver_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
 install(TARGETS lms_driver_node ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
@@ -107,12 +127,19 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_serial_port ${PROJECT_NAME}_core util)
   catkin_add_gtest(test_stamp_clock test/test_stamp_clock.cpp)
   target_link_libraries(test_stamp_clock ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_arrival_clock test/test_arrival_clock.cpp)
+  target_link_libraries(test_arrival_clock ${PROJECT_NAME}_core)
+  catkin_add_gtest(test_lms_link test/test_lms_link.cpp TIMEOUT 60)
+  target_link_libraries(test_lms_link ${PROJECT_NAME}_core util)
+  catkin_add_gtest(test_connect_sequence test/test_connect_sequence.cpp TIMEOUT 60)
+  target_link_libraries(test_connect_sequence ${PROJECT_NAME}_core sick_lms_emulator util)
 
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
   roslaunch_add_file_check(launch)
   add_rostest_gtest(test_driver_bad_param test/driver_bad_param.test test/test_driver_bad_param.cpp)
   target_compile_definitions(test_driver_bad_param PRIVATE LMS_DRIVER_NODE="$<TARGET_FILE:lms_driver_node>")
+  target_link_libraries(test_driver_bad_param sick_lms_emulator)
   add_dependencies(test_driver_bad_param lms_driver_node ${PROJECT_NAME}_nodelet)
 
   # Node against lms2xx_emulator on simulated time; the client publishes /clock.
