@@ -14,8 +14,10 @@ were evaluated along the rows.
 
 import math
 from dataclasses import dataclass, field
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
+import numpy.typing as npt
 
 #: The paper's Tables 1-2 (Barawid et al. 2007): speed -> (lateral raw m,
 #: AR4 complete m, AR4 specified m, heading raw deg, AR4 complete deg,
@@ -40,8 +42,14 @@ class Series:
     heading: np.ndarray = field(default_factory=lambda: np.zeros(0))
 
     @staticmethod
-    def of(t, lateral, heading):
-        """Build from sequences; sorted by time."""
+    def of(t: npt.ArrayLike, lateral: npt.ArrayLike, heading: npt.ArrayLike) -> "Series":
+        """Build from sequences; sorted by time.
+
+        :param t: stamps (s).
+        :param lateral: lateral errors (m), one per stamp.
+        :param heading: heading errors (rad), one per stamp.
+        :returns: the Series, samples in stamp order (stable for equal stamps).
+        """
         t = np.asarray(t, dtype=float)
         order = np.argsort(t, kind="stable")
         return Series(t[order], np.asarray(lateral, dtype=float)[order],
@@ -50,7 +58,8 @@ class Series:
 
 @dataclass
 class RunRecord:
-    """What the runner recorded of one run."""
+    """What the runner recorded of one run: speed (m/s), the true and measured
+    error series, outcome flags, duration (s sim), AR order, scan stamps (s)."""
     speed_mps: float
     truth: Series                 # true errors of base_link (sim/ground_truth)
     truth_along: np.ndarray       # along-lane distance (m) at truth.t
@@ -66,38 +75,63 @@ class RunRecord:
     outcome: str = ""
 
 
-def rms(x):
-    """Root mean square of the finite values; NaN when there are none."""
+def rms(x: npt.ArrayLike) -> float:
+    """Root mean square of the finite values.
+
+    :param x: values (any unit).
+    :returns: the RMS in the unit of x; NaN when no value is finite.
+    """
     x = np.asarray(x, dtype=float)
     x = x[np.isfinite(x)]
     return float(np.sqrt(np.mean(x * x))) if len(x) else float("nan")
 
 
-def along_at(record, t):
-    """Along-lane distance (m) of base_link at stamps t (linear interpolation)."""
+def along_at(record: RunRecord, t: npt.ArrayLike) -> np.ndarray:
+    """Along-lane distance of base_link at stamps t (linear interpolation).
+
+    :param record: the run, whose ground truth is interpolated.
+    :param t: stamps (s).
+    :returns: distances (m), shaped like t; NaN outside the ground truth's stamps.
+    """
     if len(record.truth.t) == 0:
         return np.full(np.shape(t), np.nan)
     return np.interp(t, record.truth.t, record.truth_along, left=np.nan, right=np.nan)
 
 
-def segment_mask(along, segment):
-    """Samples whose along-lane distance lies in [a, b]."""
+def segment_mask(along: npt.ArrayLike, segment: Tuple[float, float]) -> np.ndarray:
+    """Samples whose along-lane distance lies in [a, b].
+
+    :param along: along-lane distances (m); NaN is outside every segment.
+    :param segment: (a, b) along the lane (m).
+    :returns: boolean mask shaped like along.
+    """
     a, b = segment
     along = np.asarray(along, dtype=float)
     with np.errstate(invalid="ignore"):
         return (along >= a) & (along <= b)
 
 
-def series_stats(series, along, segment):
-    """RMS of a series over a segment: {lateral_rms_m, heading_rms_deg}."""
+def series_stats(series: Series, along: npt.ArrayLike,
+                 segment: Tuple[float, float]) -> Dict[str, Any]:
+    """RMS of a series over a segment.
+
+    :param series: the errors.
+    :param along: along-lane distance (m) of each sample of series.
+    :param segment: (a, b) along the lane (m).
+    :returns: {lateral_rms_m (m), heading_rms_deg (deg), samples (count)}.
+    """
     m = segment_mask(along, segment)
     return {"lateral_rms_m": rms(series.lateral[m]),
             "heading_rms_deg": math.degrees(rms(series.heading[m])),
             "samples": int(m.sum())}
 
 
-def rate_hz(stamps):
-    """Mean rate (Hz) of a series of stamps (s); 0 with fewer than two."""
+def rate_hz(stamps: npt.ArrayLike) -> float:
+    """Mean rate of a series of stamps.
+
+    :param stamps: stamps (s), in any order.
+    :returns: the mean rate (Hz); 0 with fewer than two distinct stamps.
+    """
     stamps = np.sort(np.asarray(stamps, dtype=float))
     if len(stamps) < 2 or stamps[-1] <= stamps[0]:
         return 0.0
@@ -117,12 +151,16 @@ def _clean(d):
     return out
 
 
-def run_metrics(record, goal_along_lane, specified_segment):
+def run_metrics(record: RunRecord, goal_along_lane: float,
+                specified_segment: Optional[Sequence[float]]
+                ) -> Tuple[Dict[str, Any], Dict[str, Any]]:
     """The report.json entry of one run (plus the sample counts under "detail").
 
-    @param record: RunRecord. @param goal_along_lane: m.
-    @param specified_segment: (a, b) m along the lane, or None (then the
+    :param record: the run.
+    :param goal_along_lane: end of the complete run along the lane (m).
+    :param specified_segment: (a, b) along the lane (m), or None (then the
         specified statistics are over the complete run).
+    :returns: (run entry, detail dict); RMS in m and deg, NaN written as None.
     """
     complete = (0.0, goal_along_lane)
     specified = tuple(specified_segment) if specified_segment else complete
@@ -165,19 +203,27 @@ def _f(v, digits=2):
         else ("%.*f" % (digits, v))
 
 
-def paper_row(speed):
-    """The paper's row for a speed (closest tabulated speed within 0.02 m/s)."""
+def paper_row(speed: float) -> Optional[Tuple[float, ...]]:
+    """The paper's row for a speed (closest tabulated speed within 0.02 m/s).
+
+    :param speed: m/s.
+    :returns: the PAPER_TABLE row (m and deg), or None when no speed is that close.
+    """
     for s, row in PAPER_TABLE.items():
         if abs(s - speed) < 0.02:
             return row
     return None
 
 
-def report_markdown(report, details=None, notes=()):
+def report_markdown(report: Mapping[str, Any],
+                    details: Optional[Sequence[Mapping[str, Any]]] = None,
+                    notes: Sequence[str] = ()) -> str:
     """report.md text: the paper's Tables 1-2 layout with ours beside them.
 
-    @param report: the report.json dict. @param details: per-run detail
-        dicts from run_metrics (optional). @param notes: extra lines at the end.
+    :param report: the report.json dict.
+    :param details: per-run detail dicts from run_metrics (optional).
+    :param notes: extra lines at the end.
+    :returns: the Markdown text (m, deg, m/s, Hz as the column heads say).
     """
     runs = report["runs"]
     details = details or [{} for _ in runs]
@@ -236,11 +282,14 @@ def report_markdown(report, details=None, notes=()):
     return "\n".join(lines)
 
 
-def check_floors(report, floors):
+def check_floors(report: Mapping[str, Any],
+                 floors: Mapping[float, Tuple[float, float]]) -> List[str]:
     """Accuracy floors on the ground truth.
 
-    @param floors: {speed: (lateral_rms_max m, heading_rms_max deg)}.
-    @return: list of human-readable failures (empty when all hold).
+    :param report: the report.json dict.
+    :param floors: {speed m/s: (lateral_rms_max m, heading_rms_max deg)}.
+    :returns: list of human-readable failures (empty when all hold); a run
+        not completed or with a collision is a failure at any speed.
     """
     failures = []
     for r in report["runs"]:

@@ -10,9 +10,10 @@ from nav_msgs.msg import Odometry, Path
 
 
 class PathRecorder:
-    """Appends ground-truth poses to a nav_msgs/Path."""
+    """Appends ground-truth poses to a nav_msgs/Path (one per ~min_spacing m,
+    at most ~max_poses); exits 2 on a bad parameter."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.min_spacing = rospy.get_param("~min_spacing", 0.1)
         self.max_poses = rospy.get_param("~max_poses", 5000)
         if not self.min_spacing >= 0.0:
@@ -28,6 +29,7 @@ class PathRecorder:
         self.sub = rospy.Subscriber("sim/ground_truth", Odometry, self.on_odom, queue_size=10)
 
     def on_odom(self, odom):
+        """Append the pose of a sim/ground_truth message (m, map) and publish the path."""
         p = odom.pose.pose.position
         poses = self.path.poses
         if poses:
@@ -45,7 +47,7 @@ class PathRecorder:
         self.pub.publish(self.path)
 
 
-def main():
+def main() -> None:
     """Node ``path_recorder``: the driven path for rviz.
 
     Subscribed Topics

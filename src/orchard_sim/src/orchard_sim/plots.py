@@ -3,20 +3,23 @@
 """Speed-trial plots (matplotlib, Agg backend: no display needed)."""
 
 import math
+from typing import Sequence
 
 import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .analysis import along_at  # noqa: E402
+from .analysis import RunRecord, along_at  # noqa: E402
+from .world import Lane, Scene  # noqa: E402
 
 
-def plot_errors(records, path):
-    """The paper's Fig. 10 per speed: raw vs AR lateral and heading error over
-    along-lane distance, with the simulator's ground truth.
+def plot_errors(records: Sequence[RunRecord], path: str) -> None:
+    """The paper's Fig. 10 per speed: raw vs AR lateral (m) and heading (deg)
+    error over along-lane distance (m), with the simulator's ground truth.
 
-    @param records: list of RunRecord. @param path: PNG file to write.
+    :param records: the runs, one row of plots each.
+    :param path: PNG file to write.
     """
     n = max(1, len(records))
     fig, axes = plt.subplots(n, 2, figsize=(12, 2.2 * n + 0.8), sharex=True, squeeze=False)
@@ -42,11 +45,15 @@ def plot_errors(records, path):
     plt.close(fig)
 
 
-def plot_paths(scene, lane, records, goal, path):
-    """Driven paths of base_link over the orchard map.
+def plot_paths(scene: Scene, lane: Lane, records: Sequence[RunRecord], goal: float,
+               path: str) -> None:
+    """Driven paths of base_link over the orchard map (m).
 
-    @param scene: world.Scene. @param lane: world.Lane. @param records:
-    RunRecords. @param goal: goal_along_lane (m). @param path: PNG file.
+    :param scene: the world's circles.
+    :param lane: the world's lane frame.
+    :param records: the runs, one path each.
+    :param goal: goal_along_lane (m).
+    :param path: PNG file to write.
     """
     fig, ax = plt.subplots(figsize=(14, 3.8))
     for circles, colour, label in ((scene.canopies, "#b5d99c", "canopy"),

@@ -2,26 +2,36 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """Vectorised 2D ray-cast of an LMS 2xx scan against circles."""
 
+from typing import Tuple
+
 import numpy as np
 
 from orchard_tractor import PlanarPose
 
 
-def beam_angles(resolution_deg, fov_deg=180.0):
-    """Beam angles (rad) of one scan, from -fov/2 (right) to +fov/2 (left)."""
+def beam_angles(resolution_deg: float, fov_deg: float = 180.0) -> np.ndarray:
+    """Beam angles of one scan, from -fov/2 (right) to +fov/2 (left).
+
+    :param resolution_deg: angle between beams (deg).
+    :param fov_deg: field of view (deg).
+    :returns: (B,) angles (rad), increasing.
+    """
     n = int(round(fov_deg / resolution_deg)) + 1
     return np.radians(-0.5 * fov_deg + resolution_deg * np.arange(n))
 
 
-def cast(ox, oy, oyaw, angles, circles, max_range):
+def cast(ox: float, oy: float, oyaw: float, angles: np.ndarray, circles: np.ndarray,
+         max_range: float) -> np.ndarray:
     """First intersection of each beam with the circles.
 
-    @param ox, oy: scanner origin (m, map). @param oyaw: scanner heading (rad).
-    @param angles: (B,) beam angles in the scanner frame (rad), evenly spaced
+    :param ox: scanner origin x (m, map).
+    :param oy: scanner origin y (m, map).
+    :param oyaw: scanner heading (rad, map).
+    :param angles: (B,) beam angles in the scanner frame (rad), evenly spaced
         and increasing.
-    @param circles: (N, 3) x, y, radius (m, map).
-    @param max_range: beyond this (m) a beam has no return.
-    @return: (B,) ranges (m); +inf where nothing is hit within max_range.
+    :param circles: (N, 3) x, y, radius (m, map).
+    :param max_range: beyond this (m) a beam has no return.
+    :returns: (B,) ranges (m); +inf where nothing is hit within max_range.
         A beam starting inside a circle returns 0.
     """
     ranges = np.full(angles.shape, np.inf)
@@ -67,8 +77,14 @@ def cast(ox, oy, oyaw, angles, circles, max_range):
     return ranges
 
 
-def add_noise(ranges, noise_std, rng):
-    """Gaussian range noise (m) on the finite ranges; no-returns stay +inf."""
+def add_noise(ranges: np.ndarray, noise_std: float, rng: np.random.Generator) -> np.ndarray:
+    """Gaussian range noise on the finite ranges; no-returns stay +inf.
+
+    :param ranges: (B,) ranges (m); not modified.
+    :param noise_std: standard deviation of the noise (m); <= 0: no noise.
+    :param rng: the random generator drawn from.
+    :returns: the noisy ranges (m), clipped at 0; ranges itself when noise_std <= 0.
+    """
     if noise_std <= 0.0:
         return ranges
     out = ranges.copy()
@@ -77,11 +93,15 @@ def add_noise(ranges, noise_std, rng):
     return out
 
 
-def scan_origin(x, y, yaw, mount):
-    """Scanner pose (x, y m, yaw rad) in the map.
+def scan_origin(x: float, y: float, yaw: float,
+                mount: PlanarPose) -> Tuple[float, float, float]:
+    """Scanner pose in the map.
 
-    :param x, y, yaw: base_link in the map (m, rad).
-    :param mount: base_link -> laser (orchard_tractor.PlanarPose).
+    :param x: base_link x in the map (m).
+    :param y: base_link y in the map (m).
+    :param yaw: base_link heading in the map (rad).
+    :param mount: base_link -> laser.
+    :returns: (x m, y m, yaw rad) of the laser in the map.
     """
     p = PlanarPose(x, y, 0.0, yaw).compose(mount)
     return p.x, p.y, p.yaw

@@ -17,6 +17,7 @@ import struct
 import sys
 import threading
 import time
+from typing import Any, Dict, Optional, Sequence
 
 import rosgraph
 import rospy
@@ -30,9 +31,9 @@ TAIL_S = 0.3
 
 
 class Recorder:
-    """Collects the samples of one run."""
+    """Collects the samples of one run (stamps in s, sim time; m, rad, m/s)."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.lock = threading.Lock()
         self.truth = []       # [t, x, y, yaw, v]
         self.raw = []         # [t, valid, lateral, heading]
@@ -85,8 +86,13 @@ class Recorder:
                     except ValueError:
                         pass
 
-    def dump(self):
-        """Everything recorded, as a JSON-ready dict."""
+    def dump(self) -> Dict[str, Any]:
+        """Everything recorded, as a JSON-ready dict.
+
+        :returns: {truth: [[t s, x m, y m, yaw rad, v m/s]], raw and ar:
+            [[t s, valid, lateral m, heading rad]], scan: [t s], status: the
+            last sim/status, ar_order: {variable: order}}.
+        """
         with self.lock:
             return {"truth": list(self.truth), "raw": list(self.raw), "ar": list(self.ar),
                     "scan": list(self.scan), "status": dict(self.status),
@@ -104,7 +110,13 @@ def _nan_safe(v):
     return v
 
 
-def main(argv=None):
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """Record one run and write it as JSON (see the module docstring).
+
+    :param argv: command-line arguments (default: sys.argv[1:]).
+    :returns: exit status: 0 after writing the file, 2 when no ROS master
+        answers within 30 s (wall time).
+    """
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", required=True, help="JSON file to write")
     ap.add_argument("--timeout", type=float, required=True, help="sim seconds")

@@ -4,12 +4,15 @@
 
 import math
 from dataclasses import dataclass
+from typing import Any, Dict, Tuple
 
 import numpy as np
 
+from orchard_tractor import PlanarPose, TractorModel
+
 from . import raycast
 from .vehicle import Bicycle, footprint_hits
-from .world import Lane, build_scene
+from .world import Lane, WorldSpec, build_scene
 
 #: A cmd_vel older than this (s, sim time) no longer drives the tractor.
 CMD_TIMEOUT_S = 0.5
@@ -17,7 +20,8 @@ CMD_TIMEOUT_S = 0.5
 
 @dataclass
 class Status:
-    """Outcome flags and progress of a run."""
+    """Outcome flags and progress of a run: sim time (s), along-lane distance
+    (m), true lateral (m) and heading (rad) errors, speed (m/s)."""
     t: float
     along_lane_m: float
     lateral_error_m: float
@@ -28,8 +32,12 @@ class Status:
     cmd_stale: bool
     speed_mps: float
 
-    def as_dict(self):
-        """JSON-ready dict."""
+    def as_dict(self) -> Dict[str, Any]:
+        """JSON-ready dict of the fields (t rounded to 0.1 ms).
+
+        :returns: {t s, along_lane_m, lateral_error_m, heading_error_rad,
+            collision, left_lane, goal_reached, cmd_stale, speed_mps}.
+        """
         return {"t": round(self.t, 4), "along_lane_m": self.along_lane_m,
                 "lateral_error_m": self.lateral_error_m,
                 "heading_error_rad": self.heading_error_rad,
@@ -46,12 +54,12 @@ class Simulator:
     collision the tractor is frozen where it hit.
     """
 
-    def __init__(self, world, tractor_cfg, mount):
+    def __init__(self, world: WorldSpec, tractor_cfg: TractorModel,
+                 mount: PlanarPose) -> None:
         """
-        :param world: WorldSpec.
-        :param tractor_cfg: orchard_tractor.TractorModel.
-        :param mount: base_link -> laser (orchard_tractor.PlanarPose, from
-            orchard_tractor.laser_on_base).
+        :param world: the world to drive in.
+        :param tractor_cfg: the tractor's geometry and limits.
+        :param mount: base_link -> laser (from orchard_tractor.laser_on_base).
         """
         self.world = world
         self.cfg = tractor_cfg
@@ -72,17 +80,24 @@ class Simulator:
         self.left_lane = False
         self.goal_reached = False
 
-    def command(self, v, omega):
-        """A cmd_vel: v (m/s), omega (rad/s), received at the current sim time."""
+    def command(self, v: float, omega: float) -> None:
+        """A cmd_vel, received at the current sim time.
+
+        :param v: speed (m/s).
+        :param omega: yaw rate (rad/s).
+        """
         self.tractor.command_twist(v, omega)
         self.last_cmd_t = self.t
 
-    def cmd_stale(self):
-        """True when no fresh cmd_vel drives the tractor."""
+    def cmd_stale(self) -> bool:
+        """:returns: True when no cmd_vel younger than CMD_TIMEOUT_S (s) drives the tractor."""
         return self.last_cmd_t is None or self.t - self.last_cmd_t > CMD_TIMEOUT_S
 
-    def step(self, dt):
-        """Advance dt seconds (sim time)."""
+    def step(self, dt: float) -> None:
+        """Advance the tractor and the referee.
+
+        :param dt: time step (s, sim time).
+        """
         if self.cmd_stale():
             self.tractor.command(0.0, self.tractor.steer_cmd)
         if not self.collision:
@@ -111,8 +126,11 @@ class Simulator:
         if s >= self.world.goal_along_lane:
             self.goal_reached = True
 
-    def scan(self):
-        """One scan (ranges, m, +inf = no return) from the current pose."""
+    def scan(self) -> np.ndarray:
+        """One scan from the current pose.
+
+        :returns: (B,) ranges (m), +inf = no return, NaN = unreadable obstacle.
+        """
         tr = self.tractor
         ox, oy, oyaw = raycast.scan_origin(tr.x, tr.y, tr.yaw, self.mount)
         max_range = self.world.scanner.max_range
@@ -126,13 +144,13 @@ class Simulator:
             r[np.isfinite(ru) & (ru <= clean + 1e-9)] = np.nan
         return r
 
-    def truth(self):
-        """(lateral_error m, heading_error rad, along_lane m) of base_link now."""
+    def truth(self) -> Tuple[float, float, float]:
+        """:returns: (lateral_error m, heading_error rad, along_lane m) of base_link now."""
         tr = self.tractor
         return self.lane.truth(tr.x, tr.y, tr.yaw)
 
-    def status(self):
-        """Current Status."""
+    def status(self) -> Status:
+        """:returns: the current Status."""
         lat, head, s = self.truth()
         return Status(t=self.t, along_lane_m=float(s), lateral_error_m=float(lat),
                       heading_error_rad=float(head), collision=self.collision,

@@ -43,9 +43,12 @@ def _quat_z(yaw):
 
 
 class SimNode:
-    """Owns the Simulator, its parameters, publishers and the clock loop."""
+    """Owns the Simulator, its parameters, publishers and the clock loop.
 
-    def __init__(self):
+    :raises ValueError: ``~name: problem`` for the first bad parameter.
+    """
+
+    def __init__(self) -> None:
         world_path = _required_path("world")
         tractor_path = _required_path("tractor_config")
         calib_path = _required_path("calibration")
@@ -171,8 +174,8 @@ class SimNode:
         d["stamp"] = self._stamp().to_sec()
         self.status_pub.publish(String(data=json.dumps(d)))
 
-    def spin(self):
-        """Run the clock loop until shutdown."""
+    def spin(self) -> None:
+        """Run the clock loop until shutdown, time_scale sim seconds per wall second."""
         wall0 = time.monotonic()
         next_scan = next_truth = next_status = 0.0
         last_flags = None
@@ -223,7 +226,7 @@ class SimNode:
                 self.wall_late_s = -lag
 
 
-def main():
+def main() -> None:
     """Node ``orchard_sim``: the orchard, the tractor and the LMS ray-cast.
 
     Subscribed Topics

@@ -16,11 +16,12 @@ import socket
 import subprocess
 import sys
 import time
+from typing import Any, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
 from . import analysis, plots
-from .world import Lane, WorldError, build_scene, load_world
+from .world import Lane, WorldError, WorldSpec, build_scene, load_world
 
 DEFAULT_SPEEDS = "0.36,0.48,0.62,0.86,1.23,1.43"
 #: The accuracy floors of the default world (ground truth): speed ->
@@ -28,8 +29,8 @@ DEFAULT_SPEEDS = "0.36,0.48,0.62,0.86,1.23,1.43"
 FLOORS = {0.36: (0.05, 1.0), 1.43: (0.10, 2.0)}
 
 
-def free_port():
-    """A TCP port nobody listens on right now."""
+def free_port() -> int:
+    """:returns: a TCP port on 127.0.0.1 nobody listens on right now."""
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
@@ -99,8 +100,14 @@ def _default_signals():
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
-def record_from_json(data, speed, lane):
-    """RunRecord from the recorder's JSON (truth errors computed here)."""
+def record_from_json(data: Dict[str, Any], speed: float, lane: Lane) -> analysis.RunRecord:
+    """RunRecord from the recorder's JSON (truth errors computed here).
+
+    :param data: the recorder's JSON dict (see recorder.Recorder.dump).
+    :param speed: the run's commanded speed (m/s).
+    :param lane: the world's lane frame, for the true errors.
+    :returns: the run; estimates only where valid and finite.
+    """
     tr = np.array(data["truth"], dtype=float).reshape(-1, 5)
     lat, head, along = [], [], []
     for t, x, y, yaw, _v in tr:
@@ -133,8 +140,22 @@ def record_from_json(data, speed, lane):
         outcome=data.get("reason", ""))
 
 
-def run_one(world_path, speed, out_dir, time_scale, baud, timeout_s, launch, extra):
-    """Run the stack at one speed; returns the recorder's JSON dict."""
+def run_one(world_path: str, speed: float, out_dir: str, time_scale: float, baud: int,
+            timeout_s: float, launch: Tuple[str, str], extra: Sequence[str]) -> Dict[str, Any]:
+    """Run the stack at one speed.
+
+    :param world_path: world YAML file.
+    :param speed: commanded speed (m/s).
+    :param out_dir: output directory (logs/, runs/ are written under it).
+    :param time_scale: sim seconds per wall second.
+    :param baud: emulated serial rate (baud).
+    :param timeout_s: the recorder's timeout (s, sim time).
+    :param launch: (package, launch file).
+    :param extra: extra NAME:=VALUE launch arguments.
+    :returns: the recorder's JSON dict.
+    :raises RuntimeError: the recorder failed or the stack exited before the run.
+    :raises subprocess.TimeoutExpired: the recorder outlived its wall timeout.
+    """
     tag = "%.2f" % speed
     log_dir = os.path.join(out_dir, "logs", tag)
     os.makedirs(log_dir, exist_ok=True)
@@ -171,8 +192,13 @@ def run_one(world_path, speed, out_dir, time_scale, baud, timeout_s, launch, ext
     return data
 
 
-def parse_speeds(text):
-    """'0.36,0.48' -> [0.36, 0.48]; each > 0."""
+def parse_speeds(text: str) -> List[float]:
+    """'0.36,0.48' -> [0.36, 0.48]; each > 0.
+
+    :param text: comma-separated speeds (m/s).
+    :returns: the speeds (m/s).
+    :raises argparse.ArgumentTypeError: a value is not a number or not > 0.
+    """
     try:
         speeds = [float(s) for s in text.split(",") if s.strip()]
     except ValueError:
@@ -182,10 +208,16 @@ def parse_speeds(text):
     return speeds
 
 
-def write_report(world_path, world, records, out_dir, notes=()):
-    """report.json, report.md and the plots from the recorded runs.
+def write_report(world_path: str, world: WorldSpec, records: Sequence[analysis.RunRecord],
+                 out_dir: str, notes: Sequence[str] = ()) -> Dict[str, Any]:
+    """report.json, details.json, report.md and the plots from the recorded runs.
 
-    @return: the report dict.
+    :param world_path: world YAML file (named in the report).
+    :param world: the validated world.
+    :param records: the runs.
+    :param out_dir: directory the files are written to.
+    :param notes: extra lines at the end of report.md.
+    :returns: the report dict.
     """
     runs, details = [], []
     for rec in records:
@@ -208,14 +240,17 @@ def write_report(world_path, world, records, out_dir, notes=()):
     return report
 
 
-def main(argv=None):
-    """``rosrun orchard_bringup run_trials --world FILE --speeds LIST --out DIR``.
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """``rosrun orchard_sim run_trials --world FILE --speeds LIST --out DIR``.
 
     Runs the stack once per speed through sim.launch (each run with its own
     ROS master on a free port) and writes DIR/report.json, DIR/report.md,
     DIR/errors_over_distance.png and DIR/paths.png. Exit status 0 when every
     run completed (and, with --check-floors, met the accuracy floors), 1
     otherwise, 2 on bad arguments.
+
+    :param argv: command-line arguments (default: sys.argv[1:]).
+    :returns: the exit status.
     """
     ap = argparse.ArgumentParser(prog="run_trials", description="Speed trials in the "
                                  "orchard simulator (the paper's Tables 1-2).")

@@ -9,10 +9,11 @@ from the :class:`orchard_tractor.TractorModel` (``tractor.yaml``).
 """
 
 import math
+from typing import List, Tuple
 
 import numpy as np
 
-from orchard_tractor import corners
+from orchard_tractor import TractorModel, corners
 
 
 def _clamp(v, lo, hi):
@@ -20,11 +21,17 @@ def _clamp(v, lo, hi):
     return lo if v < lo else hi if v > hi else v
 
 
-def steering_from_twist(v, omega, wheelbase, max_angle):
-    """Front-wheel angle (rad) that turns at omega (rad/s) when driving at v (m/s).
+def steering_from_twist(v: float, omega: float, wheelbase: float, max_angle: float) -> float:
+    """Front-wheel angle that turns at omega when driving at v.
 
     atan(omega * L / v), clamped to +-max_angle. At standstill the curvature
     is undefined; the wheels are then held straight.
+
+    :param v: speed (m/s).
+    :param omega: yaw rate (rad/s).
+    :param wheelbase: L (m).
+    :param max_angle: steering limit (rad).
+    :returns: the front-wheel angle (rad); 0 when abs(v) < 1 mm/s.
     """
     if abs(v) < 1e-3:
         return 0.0
@@ -37,7 +44,8 @@ class Bicycle:
     State: x, y (m, map), yaw (rad), v (m/s), steer (rad, front wheel).
     """
 
-    def __init__(self, config, x=0.0, y=0.0, yaw=0.0):
+    def __init__(self, config: TractorModel, x: float = 0.0, y: float = 0.0,
+                 yaw: float = 0.0) -> None:
         self.cfg = config
         self.x, self.y, self.yaw = float(x), float(y), float(yaw)
         self.v = 0.0
@@ -45,19 +53,30 @@ class Bicycle:
         self.v_cmd = 0.0
         self.steer_cmd = 0.0
 
-    def command(self, v, steer):
-        """Set the commanded speed (m/s) and front-wheel angle (rad); both clamped."""
+    def command(self, v: float, steer: float) -> None:
+        """Set the commanded speed and front-wheel angle, both clamped to the limits.
+
+        :param v: speed (m/s).
+        :param steer: front-wheel angle (rad).
+        """
         self.v_cmd = _clamp(float(v), -self.cfg.max_speed, self.cfg.max_speed)
         self.steer_cmd = _clamp(float(steer), -self.cfg.max_steering_angle,
                                 self.cfg.max_steering_angle)
 
-    def command_twist(self, v, omega):
-        """Set the command from a cmd_vel twist: v (m/s), omega (rad/s)."""
+    def command_twist(self, v: float, omega: float) -> None:
+        """Set the command from a cmd_vel twist.
+
+        :param v: speed (m/s).
+        :param omega: yaw rate (rad/s), turned into a front-wheel angle.
+        """
         self.command(v, steering_from_twist(v, omega, self.cfg.wheelbase,
                                             self.cfg.max_steering_angle))
 
-    def step(self, dt):
-        """Advance dt seconds."""
+    def step(self, dt: float) -> None:
+        """Advance the actuators and the pose.
+
+        :param dt: time step (s), > 0.
+        """
         c = self.cfg
         # Steering actuator: first-order lag towards the command, slew-limited.
         if c.steering_lag_s > 0.0:
@@ -88,22 +107,27 @@ class Bicycle:
         self.yaw = math.atan2(math.sin(self.yaw + dyaw), math.cos(self.yaw + dyaw))
 
     @property
-    def yaw_rate(self):
+    def yaw_rate(self) -> float:
         """Current yaw rate (rad/s)."""
         return self.v * math.tan(self.steer) / self.cfg.wheelbase
 
-    def footprint(self):
-        """Corners [(x, y)] * 4 of the footprint rectangle in the map (m)."""
+    def footprint(self) -> List[Tuple[float, float]]:
+        """:returns: the 4 corners (x, y) of the footprint rectangle in the map (m)."""
         cy, sy = math.cos(self.yaw), math.sin(self.yaw)
         return [(self.x + cy * fx - sy * fy, self.y + sy * fx + cy * fy)
                 for fx, fy in corners(self.cfg.footprint)]
 
 
-def footprint_hits(cfg, x, y, yaw, circles):
-    """Which circles (N, 3: x, y, r in the map) touch the footprint rectangle
-    of the TractorModel cfg with base_link at (x, y, yaw).
+def footprint_hits(cfg: TractorModel, x: float, y: float, yaw: float,
+                   circles: np.ndarray) -> np.ndarray:
+    """Which circles touch the footprint rectangle of the tractor.
 
-    @return: boolean array (N,).
+    :param cfg: the tractor, whose footprint is tested.
+    :param x: base_link x in the map (m).
+    :param y: base_link y in the map (m).
+    :param yaw: base_link heading in the map (rad).
+    :param circles: (N, 3) x, y, r in the map (m).
+    :returns: boolean array (N,).
     """
     if len(circles) == 0:
         return np.zeros(0, dtype=bool)

@@ -11,9 +11,10 @@ guesses: an unknown key, a missing key or a value out of range raises
 
 import math
 from dataclasses import dataclass, field
-from typing import List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
+import numpy.typing as npt
 import yaml
 
 #: Maximum range (m) of each LMS 2xx range mode: 8183 counts in mm or cm.
@@ -38,13 +39,13 @@ class RowSpec:
     missing: List[Tuple[float, float]] = field(default_factory=list)
 
     @property
-    def length(self):
+    def length(self) -> float:
         """Distance (m) from the first to the last nominal trunk."""
         return math.hypot(self.end[0] - self.start[0], self.end[1] - self.start[1])
 
     @property
-    def direction(self):
-        """Unit vector (map) from start to end."""
+    def direction(self) -> np.ndarray:
+        """Unit vector (2,) (map) from start to end."""
         d = np.subtract(self.end, self.start)
         return d / np.linalg.norm(d)
 
@@ -77,14 +78,14 @@ class ScannerSpec:
     range_mode: str = "80m"
 
     @property
-    def max_range(self):
+    def max_range(self) -> float:
         """Largest range (m) the scanner reports; beyond it: no return."""
         return RANGE_MODES[self.range_mode]
 
 
 @dataclass
 class WorldSpec:
-    """A validated world file."""
+    """A validated world file (map frame: m; start_pose yaw in deg)."""
     rows: List[RowSpec]
     start_pose: Tuple[float, float, float]
     goal_along_lane: float
@@ -179,13 +180,13 @@ def _parse_row(raw, path):
     return row
 
 
-def parse_world(raw, name=""):
+def parse_world(raw: Optional[Dict[str, Any]], name: str = "") -> WorldSpec:
     """Validate a world given as parsed YAML.
 
-    @param raw: the mapping read from the world file.
-    @param name: label of the world (usually the file name).
-    @return: a WorldSpec.
-    @raise WorldError: naming the first offending key.
+    :param raw: the mapping read from the world file.
+    :param name: label of the world (usually the file name).
+    :returns: a WorldSpec.
+    :raises WorldError: naming the first offending key.
     """
     if raw is None:
         _fail("world", "file is empty")
@@ -253,12 +254,12 @@ def parse_world(raw, name=""):
     return world
 
 
-def load_world(path):
+def load_world(path: str) -> WorldSpec:
     """Read and validate a world file.
 
-    @param path: file name of the YAML world.
-    @return: a WorldSpec.
-    @raise WorldError: the file is unreadable, not YAML or not a valid world.
+    :param path: file name of the YAML world.
+    :returns: a WorldSpec.
+    :raises WorldError: the file is unreadable, not YAML or not a valid world.
     """
     try:
         with open(path) as f:
@@ -282,7 +283,7 @@ class Lane:
     the midline (n = 0).
     """
 
-    def __init__(self, world):
+    def __init__(self, world: WorldSpec) -> None:
         r0 = world.rows[0]
         if len(world.rows) >= 2:
             r1 = world.rows[1]
@@ -302,17 +303,24 @@ class Lane:
         else:
             self.width = abs(self.row_n[0] - self.row_n[1])
 
-    def to_lane(self, x, y):
-        """Map point (m) -> (s, n) lane coordinates (m); arrays broadcast."""
+    def to_lane(self, x: npt.ArrayLike, y: npt.ArrayLike) -> Tuple[Any, Any]:
+        """Map point -> lane coordinates; arrays broadcast.
+
+        :param x: map x (m).
+        :param y: map y (m).
+        :returns: (s, n) lane coordinates (m), scalars or arrays like x and y.
+        """
         dx = np.asarray(x) - self.origin[0]
         dy = np.asarray(y) - self.origin[1]
         return dx * self.u[0] + dy * self.u[1], dx * self.nrm[0] + dy * self.nrm[1]
 
-    def truth(self, x, y, yaw):
+    def truth(self, x: float, y: float, yaw: float) -> Tuple[float, float, float]:
         """Ground truth of a base_link pose in the map.
 
-        @param x, y: base_link position (m, map). @param yaw: rad.
-        @return: (lateral_error m, heading_error rad, along_lane m) with the
+        :param x: base_link x (m, map).
+        :param y: base_link y (m, map).
+        :param yaw: base_link heading (rad, map).
+        :returns: (lateral_error m, heading_error rad, along_lane m) with the
             signs of orchard_msgs/RowEstimate: lateral_error is positive
             when the centreline lies to the left of base_link, heading_error
             positive when the rows turn left relative to the vehicle.
@@ -324,13 +332,21 @@ class Lane:
         return -n, heading, s
 
 
-def wrap_pi(a):
-    """Angle (rad) into [-pi, pi)."""
+def wrap_pi(a: float) -> float:
+    """Angle into [-pi, pi).
+
+    :param a: angle (rad).
+    :returns: the same direction (rad) in [-pi, pi).
+    """
     return (a + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def wrap_half_pi(a):
-    """Line direction (rad) into (-pi/2, pi/2]."""
+def wrap_half_pi(a: float) -> float:
+    """Line direction into (-pi/2, pi/2].
+
+    :param a: direction of an undirected line (rad).
+    :returns: the same line's direction (rad) in (-pi/2, pi/2].
+    """
     a = wrap_pi(a)
     if a > math.pi / 2:
         a -= math.pi
@@ -351,7 +367,7 @@ class Scene:
     clutter: np.ndarray           # (K, 3)
     obstacles: np.ndarray         # (J, 3)
     obstacle_appear_s: np.ndarray  # (J,)
-    obstacle_unreadable: np.ndarray = None  # (J,) bool: beams hitting it read NaN
+    obstacle_unreadable: Optional[np.ndarray] = None  # (J,) bool: beams hitting it read NaN
 
     def __post_init__(self):
         self._cache = {}
@@ -373,21 +389,34 @@ class Scene:
                 self._cache[key] = np.vstack(parts + [obs])
         return self._cache[key]
 
-    def unreadable_circles(self, t):
-        """Obstacles present at sim time t whose hits read NaN, (N, 3)."""
+    def unreadable_circles(self, t: float) -> np.ndarray:
+        """Obstacles present at sim time t (s) whose hits read NaN.
+
+        :returns: (N, 3) x, y, r (m, map).
+        """
         return self._stack("unreadable", t)
 
-    def visible_circles(self, t):
-        """All circles the scanner can see at sim time t (s), (N, 3)."""
+    def visible_circles(self, t: float) -> np.ndarray:
+        """All circles the scanner can see at sim time t (s).
+
+        :returns: (N, 3) x, y, r (m, map).
+        """
         return self._stack("visible", t)
 
-    def solid_circles(self, t):
-        """Circles the tractor must not touch at sim time t: trunks, obstacles."""
+    def solid_circles(self, t: float) -> np.ndarray:
+        """Circles the tractor must not touch at sim time t (s): trunks, obstacles.
+
+        :returns: (N, 3) x, y, r (m, map).
+        """
         return self._stack("solid", t)
 
 
-def trunk_positions(row):
-    """Nominal trunk distances (m) along a row, with the gaps removed."""
+def trunk_positions(row: RowSpec) -> np.ndarray:
+    """Nominal trunk distances along a row, with the gaps removed.
+
+    :param row: the row.
+    :returns: distances (m) from row.start, one per trunk.
+    """
     n = int(math.floor(row.length / row.tree_spacing + 1e-9))
     d = np.arange(n + 1) * row.tree_spacing
     keep = np.ones(d.shape, dtype=bool)
@@ -396,11 +425,11 @@ def trunk_positions(row):
     return d[keep]
 
 
-def build_scene(world):
+def build_scene(world: WorldSpec) -> Scene:
     """Place trunks, canopies, clutter and obstacles with the world's seed.
 
-    @param world: a WorldSpec.
-    @return: a Scene; the same world and seed always give the same scene.
+    :param world: the validated world.
+    :returns: a Scene (m, map); the same world and seed always give the same scene.
     """
     rng = np.random.default_rng(world.seed)
     trunks, canopies = [], []
