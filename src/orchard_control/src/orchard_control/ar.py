@@ -18,8 +18,10 @@ with a message naming the problem on bad input.
 """
 
 import math
+from typing import List, Optional, Tuple
 
 import numpy as np
+import numpy.typing as npt
 
 __all__ = [
     "autocovariance", "levinson_durbin", "yule_walker", "fpe", "fpe_all",
@@ -55,7 +57,7 @@ def _check_order(k, n, name="k"):
     return k
 
 
-def autocovariance(x, k):
+def autocovariance(x: npt.ArrayLike, k: int) -> np.ndarray:
     """Sample autocovariances R(0..k) of a series.
 
     ``R(j) = 1/n * sum_{t=1}^{n-j} (x_t - m)(x_{t+j} - m)`` with m the series
@@ -110,13 +112,13 @@ def _levinson(r, k):
     return coeffs, sigma2
 
 
-def levinson_durbin(r, k):
+def levinson_durbin(r: npt.ArrayLike, k: int) -> Tuple[List[np.ndarray], List[float]]:
     """Solve the Yule-Walker equations for all orders 1..k in one recursion.
 
     Exact (in exact arithmetic identical to solving ``R_m a = -A_m`` for each
     m); O(k^2).
 
-    :param r: autocovariances R(0..k), R(0) > 0.
+    :param r: autocovariances R(0..k), R(0) > 0 (unit of the series squared).
     :param k: highest order.
     :returns: (coeffs, sigma2) where coeffs[m] is the array a_1..a_m of the
         order-m model (coeffs[0] is empty) and sigma2[m] the order-m residual
@@ -136,10 +138,10 @@ def levinson_durbin(r, k):
     return [np.array(c, dtype=np.float64) for c in coeffs], sigma2
 
 
-def yule_walker(x, k):
+def yule_walker(x: npt.ArrayLike, k: int) -> Tuple[np.ndarray, float]:
     """AR(k) coefficients of a series by Yule-Walker / Levinson-Durbin.
 
-    :param x: 1-D finite series of n samples.
+    :param x: 1-D finite series of n samples (any unit).
     :param k: model order, 1 <= k < n.
     :returns: (a, sigma2): a = [a_1 .. a_k] in the paper's sign convention,
         sigma2 = R(0) + sum a_j R(j) (eq. 24, unit of x squared).
@@ -158,10 +160,13 @@ def yule_walker(x, k):
     return coeffs[k].copy(), sigma2[k]
 
 
-def fpe(x, k):
+def fpe(x: npt.ArrayLike, k: int) -> float:
     """Akaike's final prediction error of the AR(k) fit (eq. 23).
 
-    :returns: (n + k) / (n - k) * sigma2(k).
+    :param x: 1-D finite series of n samples (any unit).
+    :param k: model order, 1 <= k < n.
+    :returns: (n + k) / (n - k) * sigma2(k) (unit of x squared).
+    :raises ValueError: as :func:`yule_walker`.
     """
     arr = _as_series(x)
     _, s2 = yule_walker(arr, k)
@@ -169,11 +174,15 @@ def fpe(x, k):
     return (n + k) / (n - k) * s2
 
 
-def fpe_all(x, max_order=10):
+def fpe_all(x: npt.ArrayLike, max_order: int = 10
+            ) -> Tuple[np.ndarray, np.ndarray, List[np.ndarray], List[float]]:
     """FPE(k) for k = 1..max_order from a single Levinson recursion.
 
+    :param x: 1-D finite series of n samples (any unit).
+    :param max_order: highest order, 1 <= max_order < n.
     :returns: (orders, fpe_values, coeffs, sigma2) with coeffs/sigma2 as from
-        :func:`levinson_durbin` (indexed by order).
+        :func:`levinson_durbin` (indexed by order); FPE in the unit of x squared.
+    :raises ValueError: bad series, max_order out of range, constant series.
     """
     arr = _as_series(x)
     n = arr.size
@@ -186,10 +195,16 @@ def fpe_all(x, max_order=10):
     return orders, values, coeffs, sigma2
 
 
-def select_order(x, max_order=10):
+def select_order(x: npt.ArrayLike, max_order: int = 10) -> int:
     """The order k in 1..max_order minimising FPE(k) (Akaike's method).
 
     One autocovariance pass and one Levinson recursion give every order.
+
+    :param x: 1-D finite series of n samples (any unit).
+    :param max_order: highest order tried, 1 <= max_order < n.
+    :returns: the order k.
+    :raises ValueError: as :func:`fpe_all`, or a series perfectly predictable
+        at order 0.
     """
     orders, values, _, _ = fpe_all(x, max_order)
     if orders.size == 0:
@@ -228,8 +243,9 @@ class ArFilter(object):
     the raw value is passed through (``fitted``/``ready`` tell which).
     """
 
-    def __init__(self, window=300, max_order=10, refit_every=10, min_fit=None,
-                 mode="blend", blend_gain=0.5):
+    def __init__(self, window: int = 300, max_order: int = 10, refit_every: int = 10,
+                 min_fit: Optional[int] = None, mode: str = "blend",
+                 blend_gain: float = 0.5) -> None:
         """
         :param window: samples kept for the fit, >= 2 * max_order + 2.
         :param max_order: highest AR order tried by FPE, >= 1.
@@ -238,6 +254,7 @@ class ArFilter(object):
             max(20, 5 * max_order), at most window).
         :param mode: "predict", "forecast" or "blend" (see the class doc).
         :param blend_gain: g of the "blend" mode, 0..1.
+        :raises ValueError: naming the first argument out of range.
         """
         def _int(name, v, lo):
             if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
@@ -275,7 +292,7 @@ class ArFilter(object):
         self.reset(keep_model=False)
 
     # --- state -------------------------------------------------------------
-    def reset(self, keep_model=True):
+    def reset(self, keep_model: bool = True) -> None:
         """Forget the stored samples (e.g. after a long gap in the series).
 
         :param keep_model: keep the fitted coefficients so that predictions
@@ -293,22 +310,23 @@ class ArFilter(object):
             self.mean = float("nan")
 
     @property
-    def fill(self):
+    def fill(self) -> int:
         """Samples currently in the window (0..window)."""
         return self._count
 
     @property
-    def fpe_values(self):
-        """FPE(1..max_order) of the last fit (NaN where not computed)."""
+    def fpe_values(self) -> np.ndarray:
+        """FPE(1..max_order) of the last fit (unit of the series squared; NaN where
+        not computed), a copy."""
         return self._fpe.copy()
 
     @property
-    def fitted(self):
+    def fitted(self) -> bool:
         """True once a model has been fitted."""
         return self.order > 0
 
     @property
-    def ready(self):
+    def ready(self) -> bool:
         """True when update() returns the filtered (not the raw) value."""
         return self.order > 0 and self._count >= self.order + (1 if self.mode != "forecast" else 0)
 
@@ -318,9 +336,11 @@ class ArFilter(object):
         k = self.order
         return self._c - float(np.dot(self._a_rev, self._buf[end - k + 1: end + 1]))
 
-    def update(self, value):
-        """Add one sample and return the filtered estimate (unit of value).
+    def update(self, value: float) -> float:
+        """Add one sample and return the filtered estimate.
 
+        :param value: the new sample (the series' unit, e.g. m or rad).
+        :returns: the estimate (unit of value); the raw value until :attr:`ready`.
         :raises ValueError: value is NaN or infinite (the filter is unchanged).
         """
         x = float(value)
@@ -349,11 +369,12 @@ class ArFilter(object):
             return pred
         return pred + self.blend_gain * (x - pred)
 
-    def refit(self):
+    def refit(self) -> int:
         """Refit order (by FPE), coefficients and mean on the current window.
 
         O(window * max_order).  A window with zero variance keeps the previous
         model (or none).
+
         :returns: the order now in use (0: none yet).
         """
         n = self._count

@@ -21,9 +21,12 @@ DEFAULTS = {"window": 300, "max_order": 10, "refit_every": 10, "enabled": True, 
 
 
 class ArFilterNode(object):
-    """Moves messages and parameters; the filtering is orchard_control.ar."""
+    """Moves messages and parameters; the filtering is orchard_control.ar.
 
-    def __init__(self):
+    :raises ParamError: naming the first bad parameter.
+    """
+
+    def __init__(self) -> None:
         def param(name):
             return rospy.get_param("~" + name, DEFAULTS[name])
 
@@ -55,6 +58,7 @@ class ArFilterNode(object):
         self.timer = rospy.Timer(rospy.Duration(0.25), lambda _: self.updater.update())
 
     def callback(self, msg):
+        """Filter lateral (m) and heading (rad) error of a valid row_estimate; publish it."""
         with self.lock:
             self.received += 1
             if not msg.valid:
@@ -77,6 +81,7 @@ class ArFilterNode(object):
         self.pub.publish(msg)
 
     def diagnose(self, stat):
+        """The "AR filter" diagnostics: order, coefficients, sigma2, window fill, counters."""
         with self.lock:
             if not self.enabled:
                 stat.summary(DiagnosticStatus.OK, "disabled: passing estimates through")
@@ -99,7 +104,7 @@ class ArFilterNode(object):
         return stat
 
 
-def main():
+def main() -> None:
     """Node ``ar_filter``: AR(k) noise removal on the row errors.
 
     Subscribed topics:

@@ -12,9 +12,12 @@ from orchard_control.params import ParamError, as_bool, as_float
 
 
 class EStopSourceNode(object):
-    """Publishes the e-stop state at ``~rate``; ``~engage`` changes it."""
+    """Publishes the e-stop state at ``~rate`` (Hz); ``~engage`` changes it.
 
-    def __init__(self):
+    :raises ParamError: naming the first bad parameter.
+    """
+
+    def __init__(self) -> None:
         self.rate = as_float("rate", rospy.get_param("~rate", 10.0), 10.0, 1000.0)
         self.engaged = as_bool("engaged", rospy.get_param("~engaged", False))
         self.pub = rospy.Publisher("e_stop", Bool, queue_size=1)
@@ -22,16 +25,18 @@ class EStopSourceNode(object):
         self.timer = rospy.Timer(rospy.Duration(1.0 / self.rate), self.beat, reset=True)
 
     def engage_cb(self, req):
+        """Service ~engage: set the state and publish it at once."""
         self.engaged = bool(req.data)
         self.pub.publish(Bool(self.engaged))   # at once, not at the next beat
         rospy.logwarn("e_stop_source: %s", "ENGAGED" if self.engaged else "released")
         return SetBoolResponse(success=True, message="engaged" if self.engaged else "released")
 
     def beat(self, _event):
+        """Timer: one heartbeat."""
         self.pub.publish(Bool(self.engaged))
 
 
-def main():
+def main() -> None:
     """Node ``e_stop_source``: the e-stop heartbeat the row controller needs.
 
     Run it where the operator is (the operator's laptop, or the bridge of a

@@ -3,19 +3,33 @@
 """Parameter checking helpers shared by the nodes (no ROS)."""
 
 import math
+from typing import Any, Optional
 
 __all__ = ["ParamError", "as_int", "as_float", "as_bool"]
 
 
 class ParamError(ValueError):
-    """A bad parameter; str() is one line naming it."""
+    """A bad parameter; str() is one line naming it: ``parameter ~name: problem``.
 
-    def __init__(self, name, problem):
+    :param name: the private parameter's name, without ``~``.
+    :param problem: what is wrong with its value.
+    """
+
+    def __init__(self, name: str, problem: str) -> None:
         ValueError.__init__(self, "parameter ~%s: %s" % (name, problem))
         self.name = name
 
 
-def as_int(name, value, lo=None, hi=None):
+def as_int(name: str, value: Any, lo: Optional[int] = None, hi: Optional[int] = None) -> int:
+    """A parameter value that must be an integer (not a bool) in [lo, hi].
+
+    :param name: the parameter's name, for the message.
+    :param value: the value read from the parameter server.
+    :param lo: smallest allowed value, or None.
+    :param hi: largest allowed value, or None.
+    :returns: value, unchanged.
+    :raises ParamError: value is not an integer or out of range.
+    """
     if isinstance(value, bool) or not isinstance(value, int):
         raise ParamError(name, "must be an integer, got %r" % (value,))
     if lo is not None and value < lo:
@@ -25,7 +39,18 @@ def as_int(name, value, lo=None, hi=None):
     return value
 
 
-def as_float(name, value, lo=None, hi=None, lo_open=False):
+def as_float(name: str, value: Any, lo: Optional[float] = None, hi: Optional[float] = None,
+             lo_open: bool = False) -> float:
+    """A parameter value that must be a finite number (not a bool) in [lo, hi].
+
+    :param name: the parameter's name, for the message.
+    :param value: the value read from the parameter server (int or float).
+    :param lo: smallest allowed value, or None.
+    :param hi: largest allowed value, or None.
+    :param lo_open: lo itself is not allowed (> lo instead of >= lo).
+    :returns: value as a float (the parameter's unit).
+    :raises ParamError: value is not a finite number or out of range.
+    """
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ParamError(name, "must be a number, got %r" % (value,))
     v = float(value)
@@ -38,7 +63,14 @@ def as_float(name, value, lo=None, hi=None, lo_open=False):
     return v
 
 
-def as_bool(name, value):
+def as_bool(name: str, value: Any) -> bool:
+    """A parameter value that must be a bool.
+
+    :param name: the parameter's name, for the message.
+    :param value: the value read from the parameter server.
+    :returns: value, unchanged.
+    :raises ParamError: value is not true or false.
+    """
     if not isinstance(value, bool):
         raise ParamError(name, "must be true or false, got %r" % (value,))
     return value

@@ -89,9 +89,12 @@ def _guarded(fn):
 
 
 class RowControllerNode(object):
-    """Moves messages, parameters and diagnostics; logic is in Supervisor."""
+    """Moves messages, parameters and diagnostics; logic is in Supervisor.
 
-    def __init__(self):
+    :raises ParamError: naming the first bad parameter.
+    """
+
+    def __init__(self) -> None:
         cparams, sparams, latched = _read_params()
         self.rate = cparams.rate
         self.sup = Supervisor(cparams, sparams, latched=latched)
@@ -119,6 +122,7 @@ class RowControllerNode(object):
         rospy.on_shutdown(self.stop)
 
     def estimate_cb(self, msg):
+        """A row_estimate_filtered message (m, rad, stamp s) into the supervisor."""
         est = Estimate(msg.header.stamp.to_sec(), msg.valid, msg.lateral_error,
                        msg.heading_error, msg.confidence, msg.end_of_row_distance,
                        msg.obstacle_distance)
@@ -127,12 +131,14 @@ class RowControllerNode(object):
             self.sup.set_estimate(est, rospy.get_time())
 
     def e_stop_cb(self, msg):
+        """An e-stop heartbeat; true also runs a cycle at once (zero speed)."""
         with self.lock:
             self.sup.set_e_stop(msg.data, rospy.get_time())
         if msg.data:
             self._step()   # zero now, not at the next cycle
 
     def odom_cb(self, msg):
+        """Measured speed (twist.linear.x, m/s) into the supervisor's odometer."""
         with self.lock:
             self.sup.set_odometry(msg.twist.twist.linear.x, rospy.get_time())
 
@@ -147,6 +153,7 @@ class RowControllerNode(object):
             self._step()
 
     def resume_cb(self, _req):
+        """Service ~resume: re-arm after a latching stop."""
         with self.lock:
             ok, text = self.sup.resume()
         self._persist_latch()
@@ -186,7 +193,7 @@ class RowControllerNode(object):
             rospy.set_param("~latched", latched.value)
             self.persisted_latch = latched
 
-    def stop(self):
+    def stop(self) -> None:
         """Publish a zero command (shutdown, or a failed cycle)."""
         try:
             self.cmd_pub.publish(Twist())
@@ -194,6 +201,7 @@ class RowControllerNode(object):
             pass
 
     def diagnose(self, stat):
+        """The "Row controller" diagnostics: state, reason, speeds (m/s), distances (m)."""
         with self.lock:
             sup = self.sup
             cmd = self.last_cmd
@@ -229,7 +237,7 @@ class RowControllerNode(object):
         return stat
 
 
-def main():
+def main() -> None:
     """Node ``row_controller``: pure-pursuit row following with fail-safe stops.
 
     Subscribed topics:

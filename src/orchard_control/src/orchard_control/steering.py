@@ -36,6 +36,7 @@ L is therefore the one gain and sets how hard the tractor corrects:
 """
 
 import math
+from typing import Tuple
 
 __all__ = ["SteeringParams", "PurePursuit", "RateLimiter", "speed_for_confidence",
            "twist_from_steering", "stopping_distance"]
@@ -44,9 +45,10 @@ __all__ = ["SteeringParams", "PurePursuit", "RateLimiter", "speed_for_confidence
 class SteeringParams(object):
     """Gains and actuator limits of the steering law (SI units, radians)."""
 
-    def __init__(self, wheelbase=2.10, max_steering_angle=math.radians(35.0),
-                 max_steering_rate=math.radians(30.0), lookahead_min=2.5,
-                 lookahead_gain=1.0):
+    def __init__(self, wheelbase: float = 2.10,
+                 max_steering_angle: float = math.radians(35.0),
+                 max_steering_rate: float = math.radians(30.0), lookahead_min: float = 2.5,
+                 lookahead_gain: float = 1.0) -> None:
         """
         :param wheelbase: m, rear to front axle, > 0.
         :param max_steering_angle: rad, front-wheel angle limit, in (0, pi/2).
@@ -74,21 +76,29 @@ class SteeringParams(object):
 
 
 class PurePursuit(object):
-    """The steering law: lane errors -> front-wheel angle (not rate limited)."""
+    """The steering law: lane errors -> front-wheel angle (not rate limited).
 
-    def __init__(self, params):
+    :param params: gains and limits.
+    """
+
+    def __init__(self, params: SteeringParams) -> None:
         self.p = params
 
-    def lookahead(self, speed):
-        """Look-ahead distance L (m) at speed (m/s)."""
+    def lookahead(self, speed: float) -> float:
+        """Look-ahead distance at a speed.
+
+        :param speed: m/s (its magnitude counts).
+        :returns: L (m) = lookahead_min + lookahead_gain * abs(speed).
+        """
         return self.p.lookahead_min + self.p.lookahead_gain * abs(speed)
 
-    def curvature(self, lateral_error, heading_error, speed):
-        """Path curvature (1/m, positive left) towards the look-ahead point.
+    def curvature(self, lateral_error: float, heading_error: float, speed: float) -> float:
+        """Path curvature towards the look-ahead point.
 
         :param lateral_error: m, centreline offset at base_link (+ left).
         :param heading_error: rad, row direction relative to the vehicle (+ left).
         :param speed: m/s, sets the look-ahead distance.
+        :returns: curvature (1/m, positive left).
         """
         e = float(lateral_error)
         psi = float(heading_error)
@@ -100,8 +110,14 @@ class PurePursuit(object):
         d2 = max(L * L, e * e)
         return 2.0 * gy / d2
 
-    def steering_angle(self, lateral_error, heading_error, speed):
-        """Front-wheel angle (rad, + left), clamped to +-max_steering_angle."""
+    def steering_angle(self, lateral_error: float, heading_error: float, speed: float) -> float:
+        """Front-wheel angle towards the look-ahead point.
+
+        :param lateral_error: m, centreline offset at base_link (+ left).
+        :param heading_error: rad, row direction relative to the vehicle (+ left).
+        :param speed: m/s, sets the look-ahead distance.
+        :returns: the angle (rad, + left), clamped to +-max_steering_angle.
+        """
         k = self.curvature(lateral_error, heading_error, speed)
         delta = math.atan(self.p.wheelbase * k)
         lim = self.p.max_steering_angle
@@ -109,18 +125,27 @@ class PurePursuit(object):
 
 
 class RateLimiter(object):
-    """Slew-rate limit of the steering command (rad/s) plus the angle limit."""
+    """Slew-rate limit of the steering command plus the angle limit.
 
-    def __init__(self, max_rate, max_value, initial=0.0):
+    :param max_rate: rad/s, slew limit.
+    :param max_value: rad, magnitude limit of the output.
+    :param initial: rad, the starting output.
+    """
+
+    def __init__(self, max_rate: float, max_value: float, initial: float = 0.0) -> None:
         self.max_rate = float(max_rate)
         self.max_value = float(max_value)
         self.value = float(initial)
 
-    def step(self, target, dt):
-        """Move towards target (rad) by at most max_rate * dt (s); returns the new value.
+    def step(self, target: float, dt: float) -> float:
+        """Move towards target by at most max_rate * dt.
 
         A NaN or infinite target holds the current value, a NaN or negative
         dt moves nothing: the output is always finite.
+
+        :param target: rad, clamped to +-max_value.
+        :param dt: s, time since the last step.
+        :returns: the new value (rad).
         """
         target = float(target)
         if not math.isfinite(target):
@@ -133,7 +158,8 @@ class RateLimiter(object):
         return self.value
 
 
-def speed_for_confidence(speed, confidence, confidence_full=0.5, min_ratio=0.5):
+def speed_for_confidence(speed: float, confidence: float, confidence_full: float = 0.5,
+                         min_ratio: float = 0.5) -> float:
     """Speed set-point reduced when the row detection is weak.
 
     Linear from ``min_ratio * speed`` at confidence 0 to ``speed`` at
@@ -141,6 +167,9 @@ def speed_for_confidence(speed, confidence, confidence_full=0.5, min_ratio=0.5):
 
     :param speed: m/s, the set-point.
     :param confidence: 0..1 (RowEstimate.confidence); NaN counts as 0.
+    :param confidence_full: confidence for full speed (<= 0: always full speed).
+    :param min_ratio: fraction of speed at confidence 0.
+    :returns: the reduced set-point (m/s).
     """
     c = float(confidence)
     if not math.isfinite(c):
@@ -149,14 +178,24 @@ def speed_for_confidence(speed, confidence, confidence_full=0.5, min_ratio=0.5):
     return speed * (min_ratio + (1.0 - min_ratio) * frac)
 
 
-def twist_from_steering(speed, steering_angle, wheelbase):
+def twist_from_steering(speed: float, steering_angle: float,
+                        wheelbase: float) -> Tuple[float, float]:
     """(linear.x, angular.z) of geometry_msgs/Twist for a bicycle model.
 
+    :param speed: m/s.
+    :param steering_angle: rad, front-wheel angle (+ left).
+    :param wheelbase: m.
     :returns: (v m/s, v tan(steer) / wheelbase rad/s).
     """
     return speed, speed * math.tan(steering_angle) / wheelbase
 
 
-def stopping_distance(speed, max_decel, margin):
-    """m needed to stop from speed at max_decel, plus margin: v^2/(2a) + margin."""
+def stopping_distance(speed: float, max_decel: float, margin: float) -> float:
+    """Distance needed to stop, plus a margin: v^2/(2a) + margin.
+
+    :param speed: m/s.
+    :param max_decel: m/s^2, > 0.
+    :param margin: m.
+    :returns: the distance (m).
+    """
     return speed * speed / (2.0 * max_decel) + margin

@@ -42,6 +42,7 @@ import bisect
 import collections
 import enum
 import math
+from typing import List, Optional, Tuple, Union
 
 from orchard_control.steering import (PurePursuit, RateLimiter, SteeringParams,
                                       speed_for_confidence, twist_from_steering)
@@ -59,7 +60,7 @@ class State(str, enum.Enum):
     STOPPING = "stopping"    #: braking within max_decel for a latched stop
     STOPPED = "stopped"      #: zero speed for a stop reason
 
-    def __str__(self):
+    def __str__(self) -> str:
         return self.value
 
 
@@ -75,7 +76,7 @@ class Reason(str, enum.Enum):
     OBSTACLE = "obstacle"
     ROW_END = "row_end"
 
-    def __str__(self):
+    def __str__(self) -> str:
         return self.value
 
 
@@ -114,9 +115,10 @@ class Estimate(object):
     __slots__ = ("stamp", "valid", "lateral_error", "heading_error", "confidence",
                  "end_of_row_distance", "obstacle_distance")
 
-    def __init__(self, stamp, valid, lateral_error=float("nan"), heading_error=float("nan"),
-                 confidence=0.0, end_of_row_distance=float("inf"),
-                 obstacle_distance=float("inf")):
+    def __init__(self, stamp: float, valid: bool, lateral_error: float = float("nan"),
+                 heading_error: float = float("nan"), confidence: float = 0.0,
+                 end_of_row_distance: float = float("inf"),
+                 obstacle_distance: float = float("inf")) -> None:
         self.stamp = float(stamp)
         self.valid = (bool(valid) and math.isfinite(lateral_error)
                       and math.isfinite(heading_error) and math.isfinite(self.stamp))
@@ -129,11 +131,20 @@ class Estimate(object):
 
 
 class Command(object):
-    """Output of one control cycle; speed and angles are always finite."""
+    """Output of one control cycle; speed and angles are always finite.
+
+    :param speed: m/s, Twist linear.x.
+    :param steering_angle: rad, front-wheel angle, + left.
+    :param angular_z: rad/s, Twist angular.z.
+    :param state: a State.
+    :param reason: a Reason: why speed is limited to 0 now.
+    :param detail: one line on the reason, for diagnostics.
+    """
 
     __slots__ = ("speed", "steering_angle", "angular_z", "state", "reason", "detail")
 
-    def __init__(self, speed, steering_angle, angular_z, state, reason, detail=""):
+    def __init__(self, speed: float, steering_angle: float, angular_z: float, state: State,
+                 reason: Reason, detail: str = "") -> None:
         self.speed = speed                    #: m/s, Twist linear.x
         self.steering_angle = steering_angle  #: rad, front-wheel angle, + left
         self.angular_z = angular_z            #: rad/s, Twist angular.z
@@ -141,13 +152,20 @@ class Command(object):
         self.reason = reason                  #: a Reason: why speed is limited to 0 now
         self.detail = detail                  #: one line on the reason, for diagnostics
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return "Command(v=%.3f, steer=%.4f, wz=%.4f, %s, %r)" % (
             self.speed, self.steering_angle, self.angular_z, self.state, str(self.reason))
 
 
 class ControllerParams(object):
-    """Parameters of the supervisor (SI units).  Validated on construction."""
+    """Parameters of the supervisor (SI units).  Validated on construction.
+
+    Keyword arguments: any of :meth:`names` (units in :meth:`describe`); the
+    others keep their defaults.
+
+    :raises ValueError: naming the first unknown, non-numeric or out-of-range
+        parameter, or an inconsistent pair.
+    """
 
     _SPEC = (
         # name, default, check, description
@@ -182,7 +200,7 @@ class ControllerParams(object):
          "s, longest cycle over which the speed is ramped (the odometer counts any cycle)"),
     )
 
-    def __init__(self, **kwargs):
+    def __init__(self, **kwargs: float) -> None:
         for name, default, check, _ in self._SPEC:
             value = kwargs.pop(name, default)
             try:
@@ -205,13 +223,17 @@ class ControllerParams(object):
                              % (self.max_dt, self.rate))
 
     @classmethod
-    def names(cls):
+    def names(cls) -> List[str]:
         """Names of all parameters, in declaration order."""
         return [s[0] for s in cls._SPEC]
 
     @classmethod
-    def describe(cls, name):
-        """One-line description (with unit) of a parameter."""
+    def describe(cls, name: str) -> str:
+        """One-line description (with unit) of a parameter.
+
+        :param name: one of :meth:`names`.
+        :raises KeyError: an unknown name.
+        """
         return {s[0]: s[3] for s in cls._SPEC}[name]
 
 
@@ -229,20 +251,28 @@ class DistanceWindow(object):
     distances are kept and counted down by the odometer.
 
     Times are those of the caller's monotonic clock (the supervisor's).
+
+    :param window: s, entries older than this before the newest are dropped.
+    :param capacity: most entries kept.
     """
 
-    def __init__(self, window, capacity=256):
+    def __init__(self, window: float, capacity: int = 256) -> None:
         self.window = float(window)
         self._items = collections.deque()  # (t s, odometer m, distance m), oldest first
         self._capacity = capacity
         self._scratch = []
 
-    def clear(self):
+    def clear(self) -> None:
         """Forget every entry."""
         self._items.clear()
 
-    def add(self, t, odometer, distance):
-        """Store a distance (m) reported at monotonic time t (s) and odometer mark (m)."""
+    def add(self, t: float, odometer: float, distance: float) -> None:
+        """Store a distance reported at a time and odometer mark (NaN is not stored).
+
+        :param t: s, monotonic time of the report.
+        :param odometer: m, odometer at the report.
+        :param distance: m ahead then; +Inf: nothing there, UNKNOWN: anywhere.
+        """
         if math.isnan(distance):
             return
         items = self._items
@@ -251,16 +281,20 @@ class DistanceWindow(object):
         while len(items) > 1 and (items[0][0] < cut or len(items) > self._capacity):
             items.popleft()
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self._items)
 
     @property
-    def newest(self):
+    def newest(self) -> float:
         """Monotonic time (s) of the newest entry, -Inf if none."""
         return self._items[-1][0] if self._items else float("-inf")
 
-    def median(self, odometer):
-        """Median distance (m) now, +Inf if nothing stored, -Inf if unknown wins."""
+    def median(self, odometer: float) -> float:
+        """Median distance now, each entry advanced by the travel since its mark.
+
+        :param odometer: m, the odometer now.
+        :returns: the median (m), +Inf if nothing stored, -Inf if unknown wins.
+        """
         items = self._items
         if not items:
             return float("inf")
@@ -296,12 +330,16 @@ def _ramp(v0, target, up, down, dt):
 class Supervisor(object):
     """Stop logic, speed profile and steering for the row controller."""
 
-    def __init__(self, params=None, steering=None, latched=Reason.NONE):
+    def __init__(self, params: Optional[ControllerParams] = None,
+                 steering: Optional[SteeringParams] = None,
+                 latched: Union[Reason, str] = Reason.NONE) -> None:
         """
-        :param params: ControllerParams.
-        :param steering: SteeringParams (gains, wheelbase, actuator limits).
-        :param latched: a latching Reason to start with (restored after a
-            restart of the node), or Reason.NONE.
+        :param params: ControllerParams (default: all defaults).
+        :param steering: SteeringParams (gains, wheelbase, actuator limits;
+            default: all defaults).
+        :param latched: a latching Reason (or its string value) to start with
+            (restored after a restart of the node), or Reason.NONE.
+        :raises ValueError: latched is not a latching reason.
         """
         self.p = params if params is not None else ControllerParams()
         self.sp = steering if steering is not None else SteeringParams()
@@ -358,7 +396,7 @@ class Supervisor(object):
     def _odom_fresh(self, mono):
         return self._odom_mono is not None and mono - self._odom_mono <= self.p.odom_timeout
 
-    def odometer_at(self, stamp):
+    def odometer_at(self, stamp: float) -> float:
         """Odometer (m) at ROS time stamp, from the step history.
 
         After the last step it is extrapolated with the same model the next
@@ -378,7 +416,7 @@ class Supervisor(object):
         return o0 + (o1 - o0) * (stamp - t0) / (t1 - t0) if t1 > t0 else o1
 
     # --- inputs ------------------------------------------------------------
-    def set_estimate(self, est, now):
+    def set_estimate(self, est: Estimate, now: float) -> None:
         """Store the newest estimate (an :class:`Estimate`) received at ROS time now (s).
 
         Distances of a valid estimate enter the median windows, marked with
@@ -395,21 +433,21 @@ class Supervisor(object):
         if self.latched != Reason.ROW_END:
             self._row_ends.add(t, mark, est.end_of_row_distance)
 
-    def set_e_stop(self, active, now):
+    def set_e_stop(self, active: bool, now: float) -> None:
         """E-stop heartbeat received at ROS time now (s); true latches a stop."""
         self.e_stop = bool(active)
         self._heard_mono = self._mono_at(now)
         if self.e_stop:
             self._latch(Reason.E_STOP, "e_stop pressed")
 
-    def set_odometry(self, speed, now):
+    def set_odometry(self, speed: float, now: float) -> None:
         """Measured speed (m/s, any sign) of the tractor received at ROS time now (s)."""
         v = abs(float(speed))
         if v <= _MAX_ODOM_SPEED:     # also rejects NaN
             self._odom_v = v
             self._odom_mono = self._mono_at(now)
 
-    def resume(self):
+    def resume(self) -> Tuple[bool, str]:
         """Re-arm after a latching stop: clears the latched reason only.
 
         Remembered obstacles stay until valid estimates show the way clear;
@@ -459,7 +497,7 @@ class Supervisor(object):
                     % (-age, self.p.future_tolerance))
         return ""
 
-    def urgent(self, now):
+    def urgent(self, now: float) -> bool:
         """True when a step at ROS time now (s) would stop at once (e-stop,
         heartbeat silence, no or stale estimate, unusable clock)."""
         if not math.isfinite(now):
@@ -506,7 +544,7 @@ class Supervisor(object):
         return self.p.gap_distance
 
     # --- cycle -------------------------------------------------------------
-    def step(self, now):
+    def step(self, now: float) -> Command:
         """Run one control cycle at ROS time now (s); returns a :class:`Command`."""
         p = self.p
         now = float(now)
