@@ -58,7 +58,12 @@ class PlanarPose:
                           self.z + child.z, yaw)
 
     def apply(self, x: float, y: float) -> Tuple[float, float]:
-        """A point (m) of this pose's frame in its parent's frame (m)."""
+        """A point of this pose's frame in its parent's frame.
+
+        :param x: m, in this pose's frame.
+        :param y: m, in this pose's frame.
+        :returns: (x, y) in the parent frame (m).
+        """
         c, s = math.cos(self.yaw), math.sin(self.yaw)
         return self.x + c * x - s * y, self.y + s * x + c * y
 
@@ -96,6 +101,8 @@ class TractorModel:
 def load_yaml(path: str) -> dict:
     """A YAML mapping read from path.
 
+    :param path: the file.
+    :returns: its top-level mapping.
     :raises TractorConfigError: naming the file when it cannot be read, is not
         YAML or is not a mapping.
     """
@@ -142,8 +149,9 @@ def _checked(data, path, source, test, what, default=None):
 def parse_tractor(data: Mapping[str, Any], source: Optional[str] = None) -> TractorModel:
     """The TractorModel of a parsed tractor.yaml mapping.
 
-    :param data: the file's top-level mapping.
+    :param data: the file's top-level mapping (m, deg, s as the keys' names say).
     :param source: the file name, for the messages.
+    :returns: the model in SI units, angles in rad.
     :raises TractorConfigError: naming the first missing or bad key.
     """
     t = "tractor."
@@ -174,13 +182,21 @@ def parse_tractor(data: Mapping[str, Any], source: Optional[str] = None) -> Trac
 
 
 def load_tractor(path: str) -> TractorModel:
-    """parse_tractor() of the file at path (messages name the file)."""
+    """parse_tractor() of the file at path (messages name the file).
+
+    :param path: tractor.yaml.
+    :returns: the model in SI units, angles in rad.
+    :raises TractorConfigError: unreadable file, missing or bad key.
+    """
     return parse_tractor(load_yaml(path), path)
 
 
 def parse_laser_in_antenna(data: Mapping[str, Any], source: Optional[str] = None) -> PlanarPose:
     """gps_antenna -> laser from a parsed calibration.yaml mapping.
 
+    :param data: the file's top-level mapping (x, y, z in m, yaw_deg in deg).
+    :param source: the file name, for the messages.
+    :returns: the laser in the antenna frame (m, rad).
     :raises TractorConfigError: naming the first missing or bad key.
     """
     p = "laser_in_antenna."
@@ -190,18 +206,30 @@ def parse_laser_in_antenna(data: Mapping[str, Any], source: Optional[str] = None
 
 
 def load_laser_in_antenna(path: str) -> PlanarPose:
-    """parse_laser_in_antenna() of the file at path (messages name the file)."""
+    """parse_laser_in_antenna() of the file at path (messages name the file).
+
+    :param path: calibration.yaml.
+    :returns: the laser in the antenna frame (m, rad).
+    :raises TractorConfigError: unreadable file, missing or bad key.
+    """
     return parse_laser_in_antenna(load_yaml(path), path)
 
 
 def laser_on_base(tractor: TractorModel, laser_in_antenna: PlanarPose) -> PlanarPose:
-    """base_link -> laser: the antenna on base_link composed with the laser on the antenna."""
+    """base_link -> laser: the antenna on base_link composed with the laser on the antenna.
+
+    :param tractor: the model, whose antenna is base_link -> gps_antenna.
+    :param laser_in_antenna: gps_antenna -> laser.
+    :returns: the laser on base_link (m, rad).
+    """
     return tractor.antenna.compose(laser_in_antenna)
 
 
 def load_mount(tractor_path: str, calibration_path: str) -> Tuple[TractorModel, PlanarPose]:
     """The tractor and its laser on base_link, from the two files.
 
+    :param tractor_path: tractor.yaml.
+    :param calibration_path: calibration.yaml.
     :returns: (TractorModel, base_link -> laser).
     :raises TractorConfigError: on a missing file or key.
     """
@@ -210,7 +238,11 @@ def load_mount(tractor_path: str, calibration_path: str) -> Tuple[TractorModel, 
 
 
 def corners(footprint: Footprint) -> Sequence[Tuple[float, float]]:
-    """The footprint's corners (m, base_link): front left, front right, rear right, rear left."""
+    """The footprint's corners: front left, front right, rear right, rear left.
+
+    :param footprint: the rectangle.
+    :returns: four (x, y) points (m, base_link).
+    """
     f = footprint
     return ((f.front, f.half_width), (f.front, -f.half_width),
             (-f.rear, -f.half_width), (-f.rear, f.half_width))
