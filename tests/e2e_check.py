@@ -37,6 +37,7 @@ PKG = "orchard_tests"
 
 
 def rms(values):
+    """Root mean square of the values (their unit); NaN when there are none."""
     return math.sqrt(sum(v * v for v in values) / len(values)) if values else float("nan")
 
 
@@ -108,7 +109,10 @@ class EndToEnd(unittest.TestCase):
         cls.rec = Recorder()
 
     def wait_until(self, done, what):
-        """Spins until done(status) is true or the wall timeout; returns the status."""
+        """Spins until done(status) is true or the wall timeout (~timeout_s, s).
+
+        :returns: the sim/status dict that satisfied done; the test fails at the timeout.
+        """
         deadline = time.monotonic() + self.timeout_s
         while time.monotonic() < deadline and not rospy.is_shutdown():
             s = self.rec.last_status()

@@ -32,6 +32,7 @@ ANGLES = ("heading_error",)
 
 
 def same(a, b, tol):
+    """a equals b within tol (their unit); NaN equals NaN, infinities only themselves."""
     if math.isnan(a) or math.isnan(b) or math.isinf(a) or math.isinf(b):
         return (math.isnan(a) and math.isnan(b)) or a == b
     return abs(a - b) <= tol

@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Measures scan-to-estimate latency and command age on a running stack.
 
 row_estimate_filtered: latency = wall receive time - header.stamp (the
@@ -17,6 +19,8 @@ from orchard_msgs.msg import RowEstimate
 
 
 def main():
+    """Probe for --seconds (s, wall) after --warmup (s); exits with a message on too
+    few samples."""
     ap = argparse.ArgumentParser()
     ap.add_argument("--seconds", type=float, default=40.0)
     ap.add_argument("--warmup", type=float, default=5.0)

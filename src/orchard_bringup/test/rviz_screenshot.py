@@ -61,7 +61,10 @@ class RvizScreenshot(unittest.TestCase):
 
     def capture_until(self, colour):
         """Runs rviz under Xvfb and screenshots it every 2 s until the markers
-        show (or ~settle_s + 60 s pass); returns (pixels, screenshot path)."""
+        show (or ~settle_s + 60 s pass).
+
+        :returns: (pixels of the marker colour, screenshot path).
+        """
         shots = tempfile.mkdtemp(prefix="rviz_shots_")
         stop = os.path.join(shots, "stop")
         script = ("rviz -d '%s' > /dev/null 2>&1 & pid=$!; i=0; "
