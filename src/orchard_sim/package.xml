@@ -27,6 +27,7 @@
   <exec_depend>roslaunch</exec_depend>
   <exec_depend>orchard_msgs</exec_depend>
   <exec_depend>orchard_tractor</exec_depend>
+  <exec_depend>orchard_control</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-matplotlib</exec_depend>

@@ -61,9 +61,13 @@ def _read_params():
         cparams = ControllerParams(**kwargs)
     except ValueError as exc:
         raise ParamError(str(exc).split()[0], str(exc))
-    lmin = as_float("lookahead_min", rospy.get_param("~lookahead_min", 2.5), 0.0, 50.0,
-                    lo_open=True)
-    lgain = as_float("lookahead_gain", rospy.get_param("~lookahead_gain", 1.0), 0.0, 20.0)
+    steering_defaults = SteeringParams()
+    lmin = as_float("lookahead_min", rospy.get_param("~lookahead_min",
+                                                     steering_defaults.lookahead_min),
+                    0.0, 50.0, lo_open=True)
+    lgain = as_float("lookahead_gain", rospy.get_param("~lookahead_gain",
+                                                       steering_defaults.lookahead_gain),
+                     0.0, 20.0)
     sparams = SteeringParams(wheelbase=tractor.wheelbase,
                              max_steering_angle=tractor.max_steering_angle,
                              max_steering_rate=tractor.max_steering_rate, lookahead_min=lmin,
@@ -219,10 +223,10 @@ class RowControllerNode(object):
             stat.add("last stop reason", str(sup.last_stop_reason))
             stat.add("latched", str(sup.latched))
             stat.add("e_stop", str(sup.e_stop))
-            stat.add("e_stop heartbeat", sup._heartbeat(sup._mono_at(now)))
+            stat.add("e_stop heartbeat", sup.heartbeat_state(now))
             stat.add("speed (m/s)", "%.3f" % sup.speed)
             stat.add("modelled speed (m/s)", "%.3f" % sup.v_model)
-            stat.add("odometry", "fresh" if sup._odom_fresh(sup._mono_at(now)) else "none")
+            stat.add("odometry", "fresh" if sup.odometry_fresh(now) else "none")
             stat.add("odometer (m)", "%.2f" % sup.odometer)
             stat.add("steering angle (rad)", "%.4f" % (cmd.steering_angle if cmd else 0.0))
             est = sup.estimate

@@ -133,9 +133,12 @@ class RateLimiter(object):
     """
 
     def __init__(self, max_rate: float, max_value: float, initial: float = 0.0) -> None:
+        for name, v in (("max_rate", max_rate), ("max_value", max_value)):
+            if not (math.isfinite(float(v)) and float(v) > 0.0):
+                raise ValueError("%s must be finite and > 0, got %r" % (name, v))
         self.max_rate = float(max_rate)
         self.max_value = float(max_value)
-        self.value = float(initial)
+        self.value = min(max(float(initial), -self.max_value), self.max_value)
 
     def step(self, target: float, dt: float) -> float:
         """Move towards target by at most max_rate * dt.

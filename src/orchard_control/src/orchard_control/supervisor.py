@@ -87,6 +87,7 @@ LATCHING = (Reason.E_STOP, Reason.OBSTACLE, Reason.ROW_END)
 #: Stored in a DistanceWindow for "there may be something at any distance":
 #: a valid estimate whose corridor the scanner could not see.
 UNKNOWN = float("-inf")
+INF = float("inf")
 # Below this remaining distance (m) the row-end target counts as reached.
 _ARRIVED = 0.005
 # Faster measured speeds (m/s) are not a tractor's: ignored.
@@ -168,47 +169,50 @@ class ControllerParams(object):
     """
 
     _SPEC = (
-        # name, default, check, description
-        ("rate", 10.0, lambda v: 5.0 <= v <= 100.0,
-         "Hz, control cycle (5..100: the braking and stop timing assume at least 5 Hz)"),
-        ("speed", 0.36, lambda v: 0.0 <= v <= 5.0, "m/s, speed set-point"),
-        ("max_age", 0.3, lambda v: v > 0.0, "s, oldest usable estimate"),
-        ("future_tolerance", 0.05, lambda v: 0.0 <= v <= 1.0,
+        # name, default, allowed range (lo, hi, lo excluded), description
+        ("rate", 10.0, (5.0, 100.0, False),
+         "Hz, control cycle (the braking and stop timing assume at least 5 Hz)"),
+        ("speed", 0.36, (0.0, 5.0, False), "m/s, speed set-point"),
+        ("max_age", 0.3, (0.0, INF, True), "s, oldest usable estimate"),
+        ("future_tolerance", 0.05, (0.0, 1.0, False),
          "s, an estimate stamped further than this ahead of now is stale (a clock fault)"),
-        ("e_stop_timeout", 0.5, lambda v: 0.0 <= v <= 10.0,
+        ("e_stop_timeout", 0.5, (0.0, 10.0, False),
          "s, e-stop heartbeat silence that latches an e-stop (0: no heartbeat required)"),
-        ("odom_timeout", 0.2, lambda v: v > 0.0, "s, older measured odometry is not used"),
-        ("gap_distance", 3.0, lambda v: v >= 0.0, "m, blind travel allowed in a gap"),
-        ("gap_steer_decay", 1.0, lambda v: v >= 0.0,
+        ("odom_timeout", 0.2, (0.0, INF, True), "s, older measured odometry is not used"),
+        ("gap_distance", 3.0, (0.0, INF, False), "m, blind travel allowed in a gap"),
+        ("gap_steer_decay", 1.0, (0.0, INF, False),
          "m, e-folding distance of the held steering angle in a gap (0: hold)"),
-        ("max_decel", 1.0, lambda v: v > 0.0,
+        ("max_decel", 1.0, (0.0, INF, True),
          "m/s^2, braking limit; also the tractor's braking assumed by the odometer"),
-        ("max_accel", 0.5, lambda v: v > 0.0, "m/s^2, acceleration limit"),
-        ("slowdown_decel", 0.5, lambda v: v > 0.0,
+        ("max_accel", 0.5, (0.0, INF, True), "m/s^2, acceleration limit"),
+        ("slowdown_decel", 0.5, (0.0, INF, True),
          "m/s^2, deceleration of the approach profile to an obstacle or row end"),
-        ("stop_margin", 1.0, lambda v: v >= 0.0, "m, clearance left before an obstacle"),
-        ("front_overhang", 3.2, lambda v: v >= 0.0, "m, base_link to the front bumper"),
-        ("row_end_offset", 0.5, lambda v: -50.0 <= v <= 50.0,
+        ("stop_margin", 1.0, (0.0, INF, False), "m, clearance left before an obstacle"),
+        ("front_overhang", 3.2, (0.0, INF, False), "m, base_link to the front bumper"),
+        ("row_end_offset", 0.5, (-50.0, 50.0, False),
          "m, stop base_link this far past end_of_row_distance"),
-        ("row_end_blind_extra", 2.5, lambda v: v >= 0.0,
+        ("row_end_blind_extra", 2.5, (0.0, INF, False),
          "m, a row-end point up to gap_distance + this ahead is reached blind"),
-        ("distance_window", 0.3, lambda v: 0.0 <= v <= 5.0,
+        ("distance_window", 0.3, (0.0, 5.0, False),
          "s, obstacle and row-end distances are medians over this window"),
-        ("confidence_full", 0.5, lambda v: 0.0 < v <= 1.0, "confidence for full speed"),
-        ("min_speed_ratio", 0.5, lambda v: 0.0 <= v <= 1.0, "speed fraction at confidence 0"),
-        ("max_dt", 0.5, lambda v: v > 0.0,
+        ("confidence_full", 0.5, (0.0, 1.0, True), "confidence for full speed"),
+        ("min_speed_ratio", 0.5, (0.0, 1.0, False), "speed fraction at confidence 0"),
+        ("max_dt", 0.5, (0.0, INF, True),
          "s, longest cycle over which the speed is ramped (the odometer counts any cycle)"),
     )
 
     def __init__(self, **kwargs: float) -> None:
-        for name, default, check, _ in self._SPEC:
+        for name, default, (lo, hi, lo_open), desc in self._SPEC:
             value = kwargs.pop(name, default)
             try:
                 v = float(value)
             except (TypeError, ValueError):
                 raise ValueError("%s is not a number: %r" % (name, value))
-            if isinstance(value, bool) or not math.isfinite(v) or not check(v):
-                raise ValueError("%s out of range: %r" % (name, value))
+            ok = (v > lo if lo_open else v >= lo) and v <= hi
+            if isinstance(value, bool) or not math.isfinite(v) or not ok:
+                raise ValueError("%s out of range: %r (%s; allowed %s%g..%s)"
+                                 % (name, value, desc, "above " if lo_open else "", lo,
+                                    "%g" % hi if math.isfinite(hi) else "any"))
             setattr(self, name, v)
         if kwargs:
             raise ValueError("unknown parameter %s" % sorted(kwargs)[0])
@@ -246,9 +250,11 @@ class DistanceWindow(object):
     mis-fitted row line that puts a trunk into the corridor) while a real
     object, seen in most scans, passes with a delay of about half the window.
     +Inf (nothing there) and :data:`UNKNOWN` (-Inf, could be anywhere) take
-    part in the median; NaN is not stored. Entries only leave the window when
-    newer ones push them out: without new entries (the rows hidden) the last
-    distances are kept and counted down by the odometer.
+    part in the median, taken over the newest odd number of entries (so it
+    is always one of them, never a tie); NaN is not stored. Entries only
+    leave the window when newer ones push them out: without new entries (the
+    rows hidden) the last distances are kept and counted down by the
+    odometer.
 
     Times are those of the caller's monotonic clock (the supervisor's).
 
@@ -300,16 +306,14 @@ class DistanceWindow(object):
             return float("inf")
         vals = self._scratch
         del vals[:]
-        for _, odo, d in items:
-            vals.append(d - (odometer - odo))
+        # an odd number of entries, the newest: the median is always one of
+        # them and a tie (as many "clear" as not) cannot occur
+        skip = 0 if len(items) % 2 else 1
+        for k, (_, odo, d) in enumerate(items):
+            if k >= skip:
+                vals.append(d - (odometer - odo))
         vals.sort()
-        n = len(vals)
-        mid = n // 2
-        if n % 2:
-            return vals[mid]
-        lo, hi = vals[mid - 1], vals[mid]
-        # a tie between a distance and "clear" needs a majority to stop
-        return hi if math.isinf(hi) and hi > 0 else 0.5 * (lo + hi) if math.isfinite(lo) else lo
+        return vals[len(vals) // 2]
 
 
 def _ramp(v0, target, up, down, dt):
@@ -477,6 +481,15 @@ class Supervisor(object):
                 self.latch_detail = detail
             self.latched = reason
             self.last_stop_reason = reason
+
+    def heartbeat_state(self, now: float) -> str:
+        """The e-stop heartbeat at ROS time now (s): 'ok', 'never' (not heard
+        yet) or 'silent' (heard, then silent for more than e_stop_timeout)."""
+        return self._heartbeat(self._mono_at(now))
+
+    def odometry_fresh(self, now: float) -> bool:
+        """Whether measured odometry is younger than odom_timeout at ROS time now (s)."""
+        return self._odom_fresh(self._mono_at(now))
 
     def _heartbeat(self, mono=None):
         """'ok', 'never' (not heard yet) or 'silent' (heard, then silent too long)."""
@@ -692,7 +705,8 @@ class Supervisor(object):
             steer_target = self.steer.value   # do not steer at standstill
         delta = self.steer.step(steer_target, dt)
         v, wz = twist_from_steering(speed, delta, self.sp.wheelbase)
-        if not (math.isfinite(v) and math.isfinite(wz) and math.isfinite(delta)):
+        if not (math.isfinite(v) and math.isfinite(wz)):
+            # the rate limiter keeps delta finite; a non-finite twist stops
             self.speed = 0.0
-            v, wz, delta = 0.0, 0.0, 0.0 if not math.isfinite(delta) else delta
+            v, wz = 0.0, 0.0
         return Command(v, delta, wz, state, reason, detail)

@@ -350,3 +350,18 @@ def test_package_defaults_file_holds_the_core_defaults():
             assert getattr(steering, name) == pytest.approx(value), name
         else:
             assert getattr(core, name) == pytest.approx(value), name
+
+
+def test_distance_window_never_ties():
+    """An even split between "unknown" and "clear" is decided by the newest
+    odd number of entries, never silently as clear."""
+    from orchard_control.supervisor import UNKNOWN, DistanceWindow
+    w = DistanceWindow(1.0)
+    w.add(0.0, 0.0, float("inf"))
+    w.add(0.1, 0.0, UNKNOWN)
+    assert w.median(0.0) == UNKNOWN
+    w.add(0.2, 0.0, float("inf"))
+    w.add(0.3, 0.0, UNKNOWN)
+    assert w.median(0.0) == UNKNOWN          # newest three: unknown, clear, unknown
+    w.add(0.4, 0.0, float("inf"))
+    assert w.median(0.0) == float("inf")     # five: three clear, two unknown

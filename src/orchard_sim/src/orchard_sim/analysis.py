@@ -204,7 +204,8 @@ def _f(v, digits=2):
 
 
 def paper_row(speed: float) -> Optional[Tuple[float, ...]]:
-    """The paper's row for a speed (closest tabulated speed within 0.02 m/s).
+    """The paper's row for a speed (the tabulated speed within 0.02 m/s; they are 0.12 m/s
+    or more apart, so at most one is).
 
     :param speed: m/s.
     :returns: the PAPER_TABLE row (m and deg), or None when no speed is that close.

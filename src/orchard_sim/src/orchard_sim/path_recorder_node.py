@@ -8,21 +8,19 @@ import rospy
 from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry, Path
 
+from orchard_control.params import ParamError, as_float, as_int
+
 
 class PathRecorder:
     """Appends ground-truth poses to a nav_msgs/Path (one per ~min_spacing m,
     at most ~max_poses); exits 2 on a bad parameter."""
 
     def __init__(self) -> None:
-        self.min_spacing = rospy.get_param("~min_spacing", 0.1)
-        self.max_poses = rospy.get_param("~max_poses", 5000)
-        if not self.min_spacing >= 0.0:
-            rospy.logfatal("path_recorder: parameter ~min_spacing: must be >= 0 m, got %r",
-                           self.min_spacing)
-            raise SystemExit(2)
-        if not int(self.max_poses) > 1:
-            rospy.logfatal("path_recorder: parameter ~max_poses: must be > 1, got %r",
-                           self.max_poses)
+        try:
+            self.min_spacing = as_float("min_spacing", rospy.get_param("~min_spacing", 0.1), 0.0)
+            self.max_poses = as_int("max_poses", rospy.get_param("~max_poses", 5000), 2)
+        except ParamError as e:
+            rospy.logfatal("path_recorder: %s", e)
             raise SystemExit(2)
         self.path = Path()
         self.pub = rospy.Publisher("driven_path", Path, queue_size=1, latch=True)

@@ -19,6 +19,7 @@ from sensor_msgs.msg import LaserScan
 from std_msgs.msg import String
 
 from .sim import Simulator
+from orchard_control.params import ParamError, as_float
 from orchard_tractor import (TractorConfigError, laser_on_base, load_laser_in_antenna,
                              load_tractor)
 from .world import WorldError, load_world
@@ -52,26 +53,22 @@ class SimNode:
         world_path = _required_path("world")
         tractor_path = _required_path("tractor_config")
         calib_path = _required_path("calibration")
-        self.time_scale = float(rospy.get_param("~time_scale", 1.0))
-        if not self.time_scale > 0.0:
-            raise ValueError("~time_scale: must be > 0, got %g" % self.time_scale)
-        self.scan_rate = float(rospy.get_param("~scan_rate", 75.0))
-        if not self.scan_rate > 0.0:
-            raise ValueError("~scan_rate: must be > 0 Hz, got %g" % self.scan_rate)
-        self.dt = float(rospy.get_param("~step", 0.005))
-        if not 0.0 < self.dt <= 0.05:
-            raise ValueError("~step: must be in (0, 0.05] s, got %g" % self.dt)
-        self.truth_rate = float(rospy.get_param("~truth_rate", 50.0))
-        if not self.truth_rate > 0.0:
-            raise ValueError("~truth_rate: must be > 0 Hz, got %g" % self.truth_rate)
-        self.max_clock_rate = float(rospy.get_param("~max_clock_rate", 200.0))
-        if not self.max_clock_rate > 0.0:
-            raise ValueError("~max_clock_rate: must be > 0 Hz, got %g" % self.max_clock_rate)
-        self.max_wall_scan_rate = float(rospy.get_param("~max_wall_scan_rate", 150.0))
-        if not self.max_wall_scan_rate > 0.0:
-            raise ValueError("~max_wall_scan_rate: must be > 0 Hz, got %g"
-                             % self.max_wall_scan_rate)
+        def number(name, default, lo, hi=None, lo_open=True):
+            try:
+                return as_float(name, rospy.get_param("~" + name, default), lo, hi, lo_open)
+            except ParamError as e:
+                raise ValueError(str(e).split("parameter ", 1)[1])
+
+        self.time_scale = number("time_scale", 1.0, 0.0)
+        self.scan_rate = number("scan_rate", 75.0, 0.0)
+        self.dt = number("step", 0.005, 0.0, 0.05)
+        self.truth_rate = number("truth_rate", 50.0, 0.0)
+        self.max_clock_rate = number("max_clock_rate", 200.0, 0.0)
+        self.max_wall_scan_rate = number("max_wall_scan_rate", 150.0, 0.0)
         self.frame_id = rospy.get_param("~frame_id", "laser")
+        if not isinstance(self.frame_id, str) or not self.frame_id:
+            raise ValueError("~frame_id: must be a non-empty frame name, got %r"
+                             % (self.frame_id,))
         self.publish_clock = bool(rospy.get_param("~publish_clock",
                                                   rospy.get_param("/use_sim_time", False)))
         try:

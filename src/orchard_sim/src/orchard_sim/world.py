@@ -207,7 +207,8 @@ def parse_world(raw: Optional[Dict[str, Any]], name: str = "") -> WorldSpec:
             _fail("rows[1]", "must run in the same direction as rows[0]")
     world = WorldSpec(rows=rows,
                       start_pose=_vector(raw["start_pose"], "start_pose", 3),
-                      goal_along_lane=_number(raw["goal_along_lane"], "goal_along_lane"),
+                      goal_along_lane=_number(raw["goal_along_lane"], "goal_along_lane", 0.0,
+                                              strict=True),
                       name=name)
     if "clutter" in raw and raw["clutter"] is not None:
         c = _mapping(raw["clutter"], "clutter",
