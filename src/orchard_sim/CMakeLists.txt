@@ -10,5 +10,5 @@ catkin_package()
 catkin_install_python(PROGRAMS scripts/${PROJECT_NAME} scripts/run_trials scripts/path_recorder
   scripts/make_world
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-install(DIRECTORY worlds families
+install(DIRECTORY families worlds
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

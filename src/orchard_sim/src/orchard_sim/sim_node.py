@@ -53,6 +53,7 @@ class SimNode:
         world_path = _required_path("world")
         tractor_path = _required_path("tractor_config")
         calib_path = _required_path("calibration")
+
         def number(name, default, lo, hi=None, lo_open=True):
             try:
                 return as_float(name, rospy.get_param("~" + name, default), lo, hi, lo_open)
