@@ -5,7 +5,7 @@ project(orchard_msgs)
 
 find_package(catkin REQUIRED COMPONENTS message_generation std_msgs)
 
-add_message_files(FILES RowEstimate.msg)
+add_message_files(FILES ControllerState.msg RowEstimate.msg)
 generate_messages(DEPENDENCIES std_msgs)
 
 catkin_package(CATKIN_DEPENDS message_runtime std_msgs)

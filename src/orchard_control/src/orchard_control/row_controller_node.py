@@ -10,7 +10,7 @@ import diagnostic_updater
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
-from orchard_msgs.msg import RowEstimate
+from orchard_msgs.msg import ControllerState, RowEstimate
 from std_msgs.msg import Bool, Float64
 from std_srvs.srv import Trigger, TriggerResponse
 
@@ -111,6 +111,9 @@ class RowControllerNode(object):
         self.persisted_latch = latched
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.steer_pub = rospy.Publisher("steering_angle", Float64, queue_size=1)
+        self.state_pub = rospy.Publisher("~state", ControllerState, queue_size=10, latch=True)
+        self.state_sent = None     # (state, reason, latched) last published
+        self.state_sent_t = -1.0   # ROS time (s) of it
         self.updater = diagnostic_updater.Updater()
         self.updater.setHardwareID("none")
         self.updater.add("Row controller", self.diagnose)
@@ -187,7 +190,26 @@ class RowControllerNode(object):
             log("row_controller: %s%s%s", cmd.state, (" (%s)" % cmd.reason) if cmd.reason else "",
                 (": " + cmd.detail) if cmd.detail else "")
         self._persist_latch()
+        self._publish_state(cmd)
         self.updater.update()
+
+    def _publish_state(self, cmd):
+        """ControllerState on every change and at 1 Hz."""
+        now = rospy.get_time()
+        key = (str(cmd.state), str(cmd.reason), str(self.sup.latched))
+        if key == self.state_sent and 0.0 <= now - self.state_sent_t < 1.0:
+            return
+        msg = ControllerState()
+        msg.header.stamp = rospy.Time.from_sec(now) if now > 0.0 else rospy.Time(0)
+        msg.state, msg.reason, msg.latched = key
+        msg.detail = cmd.detail
+        msg.speed = cmd.speed
+        msg.steering_angle = cmd.steering_angle
+        msg.odometer = self.sup.odometer
+        est = self.sup.estimate
+        msg.estimate_age = (now - est.stamp) if est is not None else float("nan")
+        self.state_pub.publish(msg)
+        self.state_sent, self.state_sent_t = key, now
 
     def _persist_latch(self):
         """Keep the latched stop on the parameter server, so that a restarted
@@ -256,6 +278,8 @@ def main() -> None:
         ``cmd_vel`` (geometry_msgs/Twist): linear.x = v (m/s),
         angular.z = v tan(steer) / wheelbase (rad/s).
         ``steering_angle`` (std_msgs/Float64): front-wheel angle, rad, + left.
+        ``~state`` (orchard_msgs/ControllerState, latched): state, reason,
+        detail and latch, at once on every change and at 1 Hz.
         ``/diagnostics``: state, reason, detail and the last stop reason.
     Services:
         ``~resume`` (std_srvs/Trigger): re-arm after a latching stop

@@ -151,24 +151,63 @@ def _clean(d):
     return out
 
 
+#: Along-lane distance (m) from the first trees up to which a run is "the
+#: approach" (the start offset being corrected); "steady" tracking is from
+#: there to the goal.
+APPROACH_M = 10.0
+#: |lateral error| (m) within which a run counts as settled.
+SETTLED_M = 0.05
+
+
+def settle_distance(along: npt.ArrayLike, lateral: npt.ArrayLike, goal: float,
+                    tolerance: float = SETTLED_M) -> float:
+    """Where the run settles: the along-lane distance (m) from which the true
+    |lateral error| stays within tolerance (m) up to the goal (m); NaN when
+    it never does."""
+    along = np.asarray(along, dtype=float)
+    lat = np.abs(np.asarray(lateral, dtype=float))
+    m = np.isfinite(along) & (along <= goal)
+    along, lat = along[m], lat[m]
+    if len(lat) == 0 or lat[-1] > tolerance:
+        return float("nan")
+    bad = np.nonzero(lat > tolerance)[0]
+    return float(along[bad[-1] + 1]) if len(bad) else float(along[0])
+
+
 def run_metrics(record: RunRecord, goal_along_lane: float,
-                specified_segment: Optional[Sequence[float]]
-                ) -> Tuple[Dict[str, Any], Dict[str, Any]]:
+                specified_segment: Optional[Sequence[float]],
+                approach_m: float = APPROACH_M) -> Tuple[Dict[str, Any], Dict[str, Any]]:
     """The report.json entry of one run (plus the sample counts under "detail").
 
     :param record: the run.
     :param goal_along_lane: end of the complete run along the lane (m).
     :param specified_segment: (a, b) along the lane (m), or None (then the
         specified statistics are over the complete run).
+    :param approach_m: along-lane end of the approach (m): ground truth is
+        also given for the approach (from the start pose to here) and for
+        the steady tracking after it (to the goal).
     :returns: (run entry, detail dict); RMS in m and deg, NaN written as None.
     """
     complete = (0.0, goal_along_lane)
     specified = tuple(specified_segment) if specified_segment else complete
     gt_mask = segment_mask(record.truth_along, complete)
     gt_lat = record.truth.lateral[gt_mask]
+
+    def truth_over(seg):
+        m = segment_mask(record.truth_along, seg)
+        return {"lateral_rms_m": rms(record.truth.lateral[m]),
+                "heading_rms_deg": math.degrees(rms(record.truth.heading[m])),
+                "from_m": seg[0], "to_m": seg[1]}
+
+    approach_end = min(approach_m, goal_along_lane)
     gt = {"lateral_rms_m": rms(gt_lat),
           "heading_rms_deg": math.degrees(rms(record.truth.heading[gt_mask])),
-          "lateral_max_m": float(np.max(np.abs(gt_lat))) if len(gt_lat) else float("nan")}
+          "lateral_max_m": float(np.max(np.abs(gt_lat))) if len(gt_lat) else float("nan"),
+          "approach": truth_over((-float("inf"), approach_end)),
+          "steady": truth_over((approach_end, goal_along_lane)),
+          "settle_m": settle_distance(record.truth_along, record.truth.lateral,
+                                      goal_along_lane)}
+    gt["approach"]["from_m"] = None
     sp_mask = segment_mask(record.truth_along, specified)
     gt_spec = {"lateral_rms_m": rms(record.truth.lateral[sp_mask]),
                "heading_rms_deg": math.degrees(rms(record.truth.heading[sp_mask]))}

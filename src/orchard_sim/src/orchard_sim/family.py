@@ -22,6 +22,8 @@ __all__ = ["FamilyError", "Family", "load_family", "parse_family", "draw_world",
 
 #: Obstacle kinds a family may place in the lane: radius (m) of the circle.
 OBSTACLE_KINDS = {"person": 0.25, "post": 0.08, "bin": 0.35}
+#: Where the rows end at the goal, the goal lies this far (m) before the last trunk.
+ROW_END_GOAL_M = 1.0
 #: Lanes start no nearer the first and the last trees than this (m) with a gap.
 GAP_KEEP_OUT_M = 4.0
 
@@ -286,8 +288,12 @@ def draw_world(fam: Family, seed: int,
     nx, ny = -uy, ux
     origin = (float(rng.uniform(-50.0, 50.0)), float(rng.uniform(-50.0, 50.0)))
 
+    # rows ending at the goal: the goal is a metre before the last trunk, so
+    # the run is complete only when the tractor drives to the row end (it
+    # stops just past the last tree), not when it takes the end for a gap
     at_goal = rng.random() < fam["rows_end_at_goal_prob"]
-    goal = length if at_goal else length - _uniform(rng, fam["rows_beyond_goal_m"])
+    goal = length - ROW_END_GOAL_M if at_goal else length - _uniform(rng,
+                                                                     fam["rows_beyond_goal_m"])
     goal = max(goal, 0.5 * length)
 
     left_gaps = _merge(_gaps(rng, fam, length, spacing))

@@ -4,8 +4,9 @@
 
 Run as ``python3 -m orchard_sim.recorder --out FILE --timeout S`` with
 ROS_MASTER_URI pointing at the trial's master. It records sim/ground_truth,
-sim/status, row_estimate, row_estimate_filtered, the stamps of scan and the
-AR filter's order from /diagnostics until the simulator reports the goal, a
+sim/status, row_estimate, row_estimate_filtered, the stamps of scan, the
+row controller's state changes and the AR filter's order from /diagnostics
+until the simulator reports the goal, a
 collision or leaving the lane, the tractor stalls, or the timeout (sim time)
 passes, then writes everything as JSON and exits.
 """
@@ -23,7 +24,7 @@ import rosgraph
 import rospy
 from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
-from orchard_msgs.msg import RowEstimate
+from orchard_msgs.msg import ControllerState, RowEstimate
 from std_msgs.msg import String
 
 #: After the end condition, keep recording this long (sim s) for the tail.
@@ -41,6 +42,7 @@ class Recorder:
         self.scan = []        # t
         self.status = {}
         self.ar_order = {}
+        self.controller = []  # [t, state, reason] at each change of the controller's state
         self.subs = [
             rospy.Subscriber("sim/ground_truth", Odometry, self._truth, queue_size=100),
             rospy.Subscriber("sim/status", String, self._status, queue_size=10),
@@ -51,6 +53,8 @@ class Recorder:
             # bytes instead of deserialising every range.
             rospy.Subscriber("scan", rospy.AnyMsg, self._scan, queue_size=100),
             rospy.Subscriber("/diagnostics", DiagnosticArray, self._diag, queue_size=20),
+            rospy.Subscriber("row_controller/state", ControllerState, self._controller,
+                             queue_size=50),
         ]
 
     def _truth(self, m):
@@ -68,6 +72,12 @@ class Recorder:
         with self.lock:
             store.append([m.header.stamp.to_sec(), bool(m.valid), m.lateral_error,
                           m.heading_error])
+
+    def _controller(self, m):
+        state = (m.state, m.reason)
+        with self.lock:
+            if not self.controller or tuple(self.controller[-1][1:]) != state:
+                self.controller.append([m.header.stamp.to_sec(), m.state, m.reason])
 
     def _scan(self, m):
         # std_msgs/Header starts the message: uint32 seq, uint32 secs, uint32 nsecs.
@@ -91,12 +101,14 @@ class Recorder:
 
         :returns: {truth: [[t s, x m, y m, yaw rad, v m/s]], raw and ar:
             [[t s, valid, lateral m, heading rad]], scan: [t s], status: the
-            last sim/status, ar_order: {variable: order}}.
+            last sim/status, ar_order: {variable: order}, controller:
+            [[t s, state, reason]] at each change of the row controller's
+            state (from its diagnostics)}.
         """
         with self.lock:
             return {"truth": list(self.truth), "raw": list(self.raw), "ar": list(self.ar),
                     "scan": list(self.scan), "status": dict(self.status),
-                    "ar_order": dict(self.ar_order)}
+                    "ar_order": dict(self.ar_order), "controller": list(self.controller)}
 
 
 def _nan_safe(v):
@@ -125,6 +137,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                     help="sim seconds standing still (after moving) that end the run")
     ap.add_argument("--no-estimate", type=float, default=30.0,
                     help="sim seconds without any row_estimate that end the run")
+    ap.add_argument("--start", type=float, default=30.0,
+                    help="sim seconds without moving at all that end the run")
     args = ap.parse_args(argv)
     wall0 = time.monotonic()
     while not rosgraph.is_master_online():
@@ -160,6 +174,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                 reason, end_t = "stalled", t
             if end_t is None and t > args.no_estimate and not rec.raw:
                 reason, end_t = "no row_estimate", t
+            if end_t is None and moved_t is None and t > args.start:
+                reason, end_t = "never started", t
         elif t >= end_t + TAIL_S:
             break
     data = rec.dump()

@@ -11,16 +11,22 @@ and finally writes ``report.json``, ``report.md`` and the plots.
 import argparse
 import json
 import os
+import shlex
 import signal
 import socket
 import subprocess
 import sys
+import threading
 import time
-from typing import Any, Dict, List, Optional, Sequence, Tuple
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass
+from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 
 import numpy as np
 
-from . import analysis, plots
+import yaml
+
+from . import analysis, campaign, family, plots
 from .world import Lane, WorldError, WorldSpec, build_scene, load_world
 
 DEFAULT_SPEEDS = "0.36,0.48,0.62,0.86,1.23,1.43"
@@ -29,11 +35,21 @@ DEFAULT_SPEEDS = "0.36,0.48,0.62,0.86,1.23,1.43"
 FLOORS = {0.36: (0.05, 1.0), 1.43: (0.10, 2.0)}
 
 
+_PORT_LOCK = threading.Lock()
+_PORTS_GIVEN: set = set()
+
+
 def free_port() -> int:
-    """:returns: a TCP port on 127.0.0.1 nobody listens on right now."""
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
+    """:returns: a TCP port on 127.0.0.1 nobody listens on right now, and
+    not given to another trial of this process (parallel trials)."""
+    with _PORT_LOCK:
+        while True:
+            with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+                s.bind(("127.0.0.1", 0))
+                port = s.getsockname()[1]
+            if port not in _PORTS_GIVEN:
+                _PORTS_GIVEN.add(port)
+                return port
 
 
 def _descendants(pid):
@@ -141,8 +157,12 @@ def record_from_json(data: Dict[str, Any], speed: float, lane: Lane) -> analysis
 
 
 def run_one(world_path: str, speed: float, out_dir: str, time_scale: float, baud: int,
-            timeout_s: float, launch: Tuple[str, str], extra: Sequence[str]) -> Dict[str, Any]:
-    """Run the stack at one speed.
+            timeout_s: float, launch: Tuple[str, str], extra: Sequence[str],
+            trial_id: Optional[str] = None) -> Dict[str, Any]:
+    """Run the stack at one speed, isolated: its own ROS master on a free
+    port, its own ROS_HOME and logs (DIR/logs/<trial>), its own emulator pty
+    (sim.launch makes a unique one), ROS pinned to the loopback; several run
+    at once without seeing each other.
 
     :param world_path: world YAML file.
     :param speed: commanded speed (m/s).
@@ -152,23 +172,28 @@ def run_one(world_path: str, speed: float, out_dir: str, time_scale: float, baud
     :param timeout_s: the recorder's timeout (s, sim time).
     :param launch: (package, launch file).
     :param extra: extra NAME:=VALUE launch arguments.
+    :param trial_id: names the recording DIR/runs/<trial_id>.json and the logs
+        (default: run_<speed>).
     :returns: the recorder's JSON dict.
     :raises RuntimeError: the recorder failed or the stack exited before the run.
     :raises subprocess.TimeoutExpired: the recorder outlived its wall timeout.
     """
-    tag = "%.2f" % speed
+    tag = trial_id or "run_%.2f" % speed
     log_dir = os.path.join(out_dir, "logs", tag)
     os.makedirs(log_dir, exist_ok=True)
     port = free_port()
     env = dict(os.environ)
     env["ROS_MASTER_URI"] = "http://127.0.0.1:%d" % port
     env["ROS_LOG_DIR"] = log_dir
-    env.setdefault("ROS_HOME", os.path.join(out_dir, "ros"))
+    env["ROS_HOME"] = os.path.join(log_dir, "ros")
+    # the loopback only: a host name that does not resolve breaks nothing
+    env["ROS_IP"] = "127.0.0.1"
+    env.pop("ROS_HOSTNAME", None)
     pkg, launch_file = launch
     cmd = ["roslaunch", "-p", str(port), pkg, launch_file, "world:=%s" % world_path,
            "speed:=%g" % speed, "rviz:=false", "time_scale:=%g" % time_scale,
            "baud:=%d" % baud] + list(extra)
-    rec_file = os.path.join(out_dir, "runs", "run_%s.json" % tag)
+    rec_file = os.path.join(out_dir, "runs", "%s.json" % tag)
     os.makedirs(os.path.dirname(rec_file), exist_ok=True)
     with open(os.path.join(log_dir, "roslaunch.log"), "w") as log:
         stack = subprocess.Popen(cmd, env=env, stdout=log, stderr=subprocess.STDOUT,
@@ -183,12 +208,12 @@ def run_one(world_path: str, speed: float, out_dir: str, time_scale: float, baud
         finally:
             _stop(stack)
     if rec.returncode != 0 or not os.path.exists(rec_file):
-        raise RuntimeError("recorder failed at %s m/s (see %s/roslaunch.log)" % (tag, log_dir))
+        raise RuntimeError("recorder failed in trial %s (see %s/roslaunch.log)" % (tag, log_dir))
     with open(rec_file) as f:
         data = json.load(f)
     if died is not None and not data["truth"]:
-        raise RuntimeError("the stack exited (%d) at %s m/s before the run; see %s/roslaunch.log"
-                           % (died, tag, log_dir))
+        raise RuntimeError("the stack exited (%d) in trial %s before the run; see "
+                           "%s/roslaunch.log" % (died, tag, log_dir))
     return data
 
 
@@ -208,56 +233,194 @@ def parse_speeds(text: str) -> List[float]:
     return speeds
 
 
-def write_report(world_path: str, world: WorldSpec, records: Sequence[analysis.RunRecord],
-                 out_dir: str, notes: Sequence[str] = ()) -> Dict[str, Any]:
-    """report.json, details.json, report.md and the plots from the recorded runs.
+@dataclass
+class Trial:
+    """One run of a campaign: a world at a speed."""
+    trial_id: str           #: names DIR/runs/<id>.json and DIR/logs/<id>/
+    world_path: str         #: the world file the run drives
+    speed: float            #: m/s
+    seed: Optional[int]     #: the campaign seed (None: a single world as given)
+    info: Dict[str, Any]    #: what the family drew (empty for a world file)
 
-    :param world_path: world YAML file (named in the report).
-    :param world: the validated world.
-    :param records: the runs.
+
+def _world_for_seed(args: argparse.Namespace, seed: int) -> Tuple[str, Dict[str, Any]]:
+    """The world file of one campaign seed, written under DIR/worlds/ (the
+    same file for the same options and seed, so any machine can make it)."""
+    wdir = os.path.join(args.out, "worlds")
+    os.makedirs(wdir, exist_ok=True)
+    if args.family:
+        fam = family.load_family(args.family)
+        world, info = family.draw_world(fam, seed, args.obstacle)
+        path = os.path.join(wdir, "family_seed%06d.yaml" % seed)
+        text = family.dump_world(world, info, args.family, seed)
+    else:
+        with open(args.world) as f:
+            world = yaml.safe_load(f)
+        world["seed"] = int(seed)
+        info = {}
+        stem = os.path.splitext(os.path.basename(args.world))[0]
+        path = os.path.join(wdir, "%s_seed%06d.yaml" % (stem, seed))
+        text = ("# %s with seed %d (run_trials --seeds)\n" % (args.world, seed)
+                + yaml.safe_dump(world, sort_keys=False, default_flow_style=None))
+    tmp = "%s.%d.tmp" % (path, os.getpid())
+    with open(tmp, "w") as f:
+        f.write(text)
+    os.replace(tmp, path)
+    return os.path.abspath(path), info
+
+
+def plan(args: argparse.Namespace) -> List[Tuple[int, Optional[int], float]]:
+    """The campaign's (index, seed, speed) cases, seed-major."""
+    if not args.seeds:
+        return [(i, None, v) for i, v in enumerate(args.speeds)]
+    seeds = range(args.seed_start, args.seed_start + args.seeds)
+    return [(i, seed, v) for i, (seed, v) in
+            enumerate((seed, v) for seed in seeds for v in args.speeds)]
+
+
+def trial_id(seed: Optional[int], speed: float) -> str:
+    """The id of a case: run_<speed> for a single world, s<seed>_v<speed> in a campaign."""
+    return "run_%.2f" % speed if seed is None else "s%06d_v%.2f" % (seed, speed)
+
+
+def make_trial(args: argparse.Namespace, seed: Optional[int], speed: float) -> Trial:
+    """The Trial of one case (writes the seed's world file when needed)."""
+    if seed is None:
+        return Trial(trial_id(None, speed), os.path.abspath(args.world), speed, None, {})
+    path, info = _world_for_seed(args, seed)
+    return Trial(trial_id(seed, speed), path, speed, seed, info)
+
+
+def _timeout(args: argparse.Namespace, world: WorldSpec, speed: float) -> float:
+    lane = Lane(world)
+    start_along = lane.truth(world.start_pose[0], world.start_pose[1], 0.0)[2]
+    return args.timeout or 2.0 * (world.goal_along_lane - start_along) / speed + 30.0
+
+
+def run_trial(args: argparse.Namespace, trial: Trial,
+              launch: Tuple[str, str]) -> Dict[str, Any]:
+    """Run one trial (DIR/runs/<id>.json) and print a line on it.
+
+    :returns: the recording, with the trial's identity added.
+    """
+    world = load_world(trial.world_path)
+    t0 = time.monotonic()
+    data = run_one(trial.world_path, trial.speed, args.out, args.time_scale, args.baud,
+                   _timeout(args, world, trial.speed), launch, args.launch_args,
+                   trial.trial_id)
+    data["trial"] = {"id": trial.trial_id, "world": trial.world_path, "seed": trial.seed,
+                     "speed_mps": trial.speed, "info": trial.info}
+    with open(os.path.join(args.out, "runs", "%s.json" % trial.trial_id), "w") as f:
+        json.dump(data, f)
+    print("run_trials: %s: %s after %.1f s sim (%.1f s wall)"
+          % (trial.trial_id, data.get("reason"), float(data.get("status", {}).get("t", 0.0)),
+             time.monotonic() - t0), flush=True)
+    return data
+
+
+def stop_summary(data: Mapping[str, Any]) -> Tuple[List[str], str]:
+    """(stop reasons seen while driving, final reason) of a recording's
+    controller timeline; reasons before the tractor first moved (waiting
+    for the heartbeat or the first estimate) are not stops."""
+    timeline = data.get("controller") or []
+    seen, moved = [], False
+    for _t, state, reason in timeline:
+        if state in ("running", "gap"):
+            moved = True
+        if moved and reason and state in ("stopping", "stopped") and reason not in seen:
+            seen.append(reason)
+    final = timeline[-1][2] if timeline else ""
+    return sorted(seen), final
+
+
+def entry(data: Mapping[str, Any], world: WorldSpec, speed: float,
+          approach_m: float) -> Tuple[Dict[str, Any], Dict[str, Any], analysis.RunRecord]:
+    """The report.json entry, detail and RunRecord of one recording at a speed (m/s)."""
+    trial = data.get("trial", {})
+    rec = record_from_json(data, speed, Lane(world))
+    run, det = analysis.run_metrics(rec, world.goal_along_lane, world.specified_segment,
+                                    approach_m)
+    reasons, final = stop_summary(data)
+    info = trial.get("info", {})
+    run.update({"trial_id": trial.get("id", trial_id(None, speed)),
+                "seed": trial.get("seed"), "world": trial.get("world"),
+                "left_lane": rec.left_lane, "end": data.get("reason", ""),
+                "stop_reasons": reasons, "final_reason": final,
+                "obstacle": bool(world.obstacles),
+                "rows_end_at_goal": bool(info.get("rows_end_at_goal", False))})
+    return run, det, rec
+
+
+def write_report(title: str, world: Optional[WorldSpec], runs: Sequence[Dict[str, Any]],
+                 details: Sequence[Dict[str, Any]],
+                 records: Sequence[analysis.RunRecord], out_dir: str,
+                 campaign_stats: Optional[Dict[str, Any]] = None,
+                 notes: Sequence[str] = ()) -> Dict[str, Any]:
+    """report.json, details.json, report.md and (for one world) the plots.
+
+    :param title: what was run (the world file, or the family and seeds).
+    :param world: the one world of the runs (None in a campaign of many).
+    :param runs: the report entries, in case order.
+    :param details: the matching detail dicts.
+    :param records: the matching RunRecords (for the plots).
     :param out_dir: directory the files are written to.
+    :param campaign_stats: the campaign section (campaign.summarise), if any.
     :param notes: extra lines at the end of report.md.
     :returns: the report dict.
     """
-    runs, details = [], []
-    for rec in records:
-        run, det = analysis.run_metrics(rec, world.goal_along_lane, world.specified_segment)
-        runs.append(run)
-        details.append(det)
-    report = {"world": world_path, "runs": runs}
+    report: Dict[str, Any] = {"world": title, "runs": list(runs)}
+    if campaign_stats is not None:
+        report["campaign"] = campaign_stats
     with open(os.path.join(out_dir, "report.json"), "w") as f:
         json.dump(report, f, indent=2)
     with open(os.path.join(out_dir, "details.json"), "w") as f:
-        json.dump(details, f, indent=2)
-    plots.plot_errors(records, os.path.join(out_dir, "errors_over_distance.png"))
-    plots.plot_paths(build_scene(world), Lane(world), records, world.goal_along_lane,
-                     os.path.join(out_dir, "paths.png"))
-    notes = list(notes) + [
-        "", "Plots: `errors_over_distance.png` (raw vs AR error over distance, the paper's "
-        "Fig. 10, with the ground truth), `paths.png` (driven paths over the orchard map)."]
+        json.dump(list(details), f, indent=2)
+    notes = list(notes)
+    if world is not None:
+        plots.plot_errors(records, os.path.join(out_dir, "errors_over_distance.png"))
+        plots.plot_paths(build_scene(world), Lane(world), records, world.goal_along_lane,
+                         os.path.join(out_dir, "paths.png"))
+        notes += ["", "Plots: `errors_over_distance.png` (raw vs AR error over distance, the "
+                  "paper's Fig. 10, with the ground truth), `paths.png` (driven paths over the "
+                  "orchard map)."]
+    text = analysis.report_markdown(report, details, notes)
+    if campaign_stats is not None:
+        text += "\n".join(campaign.campaign_markdown(campaign_stats)) + "\n"
     with open(os.path.join(out_dir, "report.md"), "w") as f:
-        f.write(analysis.report_markdown(report, details, notes))
+        f.write(text)
     return report
 
 
-def main(argv: Optional[Sequence[str]] = None) -> int:
-    """``rosrun orchard_sim run_trials --world FILE --speeds LIST --out DIR``.
-
-    Runs the stack once per speed through sim.launch (each run with its own
-    ROS master on a free port) and writes DIR/report.json, DIR/report.md,
-    DIR/errors_over_distance.png and DIR/paths.png. Exit status 0 when every
-    run completed (and, with --check-floors, met the accuracy floors), 1
-    otherwise, 2 on bad arguments.
-
-    :param argv: command-line arguments (default: sys.argv[1:]).
-    :returns: the exit status.
-    """
+def _args(argv: Optional[Sequence[str]]) -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="run_trials", description="Speed trials in the "
-                                 "orchard simulator (the paper's Tables 1-2).")
-    ap.add_argument("--world", required=True, help="world YAML file")
+                                 "orchard simulator (the paper's Tables 1-2), one world or a "
+                                 "seeded campaign over many.")
+    src = ap.add_mutually_exclusive_group(required=True)
+    src.add_argument("--world", help="world YAML file")
+    src.add_argument("--family", help="orchard family YAML (with --seeds): one generated "
+                     "world per seed")
+    ap.add_argument("--seeds", type=int, default=0,
+                    help="repeat each case over N seeds (with --world: the world's seed; with "
+                    "--family: N generated worlds)")
+    ap.add_argument("--seed-start", type=int, default=0, help="first seed (default 0)")
+    og = ap.add_mutually_exclusive_group()
+    og.add_argument("--obstacle", dest="obstacle", action="store_true", default=None,
+                    help="with --family: an obstacle in every lane")
+    og.add_argument("--no-obstacle", dest="obstacle", action="store_false",
+                    help="with --family: no obstacle in any lane")
     ap.add_argument("--speeds", type=parse_speeds, default=parse_speeds(DEFAULT_SPEEDS),
                     help="m/s, comma separated (default %s)" % DEFAULT_SPEEDS)
     ap.add_argument("--out", required=True, help="output directory")
+    ap.add_argument("--jobs", type=int, default=1,
+                    help="trials run at once on this machine, each with its own master")
+    ap.add_argument("--plan", action="store_true",
+                    help="do not run: print one self-contained command per trial")
+    ap.add_argument("--only", metavar="TRIAL_ID",
+                    help="run just this trial of the campaign (as --plan prints it)")
+    ap.add_argument("--from-runs", action="store_true",
+                    help="do not run: build the report from DIR/runs/*.json")
+    ap.add_argument("--approach-m", type=float, default=analysis.APPROACH_M,
+                    help="along-lane end (m) of the approach (default %g)" % analysis.APPROACH_M)
     ap.add_argument("--time-scale", type=float, default=1.0,
                     help="sim seconds per wall second (default 1.0)")
     ap.add_argument("--baud", type=int, default=500000, choices=(9600, 19200, 38400, 500000),
@@ -268,58 +431,138 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                     help="PKG/FILE of the launch file (default orchard_bringup/sim.launch)")
     ap.add_argument("--check-floors", action="store_true",
                     help="also fail unless the default world's accuracy floors hold")
-    ap.add_argument("--from-runs", action="store_true",
-                    help="do not run: rebuild the report from DIR/runs/*.json")
     ap.add_argument("launch_args", nargs="*", help="extra NAME:=VALUE launch arguments")
+    return ap
+
+
+def _plan_command(argv: Sequence[str], tid: str) -> str:
+    """The command line that runs one planned trial: these options plus --only."""
+    keep, skip = [], False
+    for a in argv:
+        if skip:
+            skip = False
+            continue
+        if a in ("--plan", "--from-runs"):
+            continue
+        if a == "--jobs":
+            skip = True
+            continue
+        if a.startswith("--jobs="):
+            continue
+        keep.append(a)
+    return " ".join(shlex.quote(x) for x in ["rosrun", "orchard_sim", "run_trials"] + keep
+                    + ["--only", tid])
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    """``rosrun orchard_sim run_trials --world FILE --speeds LIST --out DIR``.
+
+    Runs the stack once per case through sim.launch (each run with its own
+    ROS master on a free port) and writes DIR/report.json, DIR/report.md and,
+    for one world, DIR/errors_over_distance.png and DIR/paths.png. With
+    ``--seeds N`` each speed is repeated over N seeds (``--family``: N
+    generated worlds) and report.json gains a "campaign" section; ``--jobs``
+    runs trials at once, ``--plan`` prints one command per trial for a batch
+    engine, ``--only`` runs one of them, ``--from-runs`` merges their
+    recordings. Exit status 0 when every run completed (and, with
+    --check-floors, met the accuracy floors), 1 otherwise, 2 on bad arguments.
+
+    :param argv: command-line arguments (default: sys.argv[1:]).
+    :returns: the exit status.
+    """
+    argv = list(sys.argv[1:] if argv is None else argv)
     try:
-        args = ap.parse_args(argv)
+        args = _args(argv).parse_args(argv)
     except SystemExit as e:
         return 2 if e.code else 0
+
+    def bad(msg):
+        sys.stderr.write("run_trials: %s\n" % msg)
+        return 2
+
     if not args.time_scale > 0.0:
-        sys.stderr.write("run_trials: --time-scale must be > 0\n")
-        return 2
-    world_path = os.path.abspath(args.world)
-    try:
-        world = load_world(world_path)
-    except WorldError as e:
-        sys.stderr.write("run_trials: %s\n" % e)
-        return 2
+        return bad("--time-scale must be > 0")
+    if args.family and args.seeds < 1:
+        return bad("--family needs --seeds N (N >= 1)")
+    if args.seeds < 0 or args.seed_start < 0 or args.jobs < 1:
+        return bad("--seeds, --seed-start must be >= 0 and --jobs >= 1")
+    if args.obstacle is not None and not args.family:
+        return bad("--obstacle / --no-obstacle need --family")
     if "/" not in args.launch:
-        sys.stderr.write("run_trials: --launch must be PKG/FILE\n")
-        return 2
+        return bad("--launch must be PKG/FILE")
     launch = tuple(args.launch.split("/", 1))
-    os.makedirs(args.out, exist_ok=True)
-    lane = Lane(world)
-    start_along = lane.truth(world.start_pose[0], world.start_pose[1], 0.0)[2]
-    records = []
-    pace = []
-    for speed in args.speeds:
-        timeout = args.timeout or 2.0 * (world.goal_along_lane - start_along) / speed + 30.0
-        t0 = time.monotonic()
-        if args.from_runs:
-            with open(os.path.join(args.out, "runs", "run_%.2f.json" % speed)) as f:
-                data = json.load(f)
+    try:
+        if args.family:
+            family.load_family(args.family)
+            title = "%s, seeds %d-%d" % (args.family, args.seed_start,
+                                         args.seed_start + args.seeds - 1)
         else:
-            try:
-                data = run_one(world_path, speed, args.out, args.time_scale, args.baud,
-                               timeout, launch, args.launch_args)
-            except (RuntimeError, subprocess.TimeoutExpired) as e:
-                sys.stderr.write("run_trials: %s\n" % e)
-                return 1
-        rec = record_from_json(data, speed, lane)
+            load_world(args.world)
+            title = os.path.abspath(args.world)
+    except (WorldError, family.FamilyError) as e:
+        return bad(str(e))
+    os.makedirs(os.path.join(args.out, "runs"), exist_ok=True)
+    cases = plan(args)
+    if args.plan:
+        for _i, seed, speed in cases:
+            print(_plan_command(argv, trial_id(seed, speed)))
+        return 0
+    if args.only:
+        match = [(seed, v) for _i, seed, v in cases if trial_id(seed, v) == args.only]
+        if not match:
+            return bad("--only %s is not a trial of this campaign" % args.only)
+        cases = [(0, match[0][0], match[0][1])]
+
+    datas: Dict[str, Dict[str, Any]] = {}
+    if args.from_runs:
+        for _i, seed, speed in cases:
+            path = os.path.join(args.out, "runs", "%s.json" % trial_id(seed, speed))
+            if not os.path.exists(path):
+                return bad("--from-runs: %s is missing" % path)
+            with open(path) as f:
+                datas[trial_id(seed, speed)] = json.load(f)
+    else:
+        trials = [make_trial(args, seed, speed) for _i, seed, speed in cases]
+        failed: List[str] = []
+        with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+            futures = {t.trial_id: pool.submit(run_trial, args, t, launch) for t in trials}
+            for tid, fut in futures.items():
+                try:
+                    datas[tid] = fut.result()
+                except (RuntimeError, subprocess.TimeoutExpired) as e:
+                    sys.stderr.write("run_trials: %s\n" % e)
+                    failed.append(tid)
+        if failed:
+            return 1
+        if args.only:
+            return 0
+
+    runs, details, records, pace = [], [], [], []
+    single = None
+    for _i, seed, speed in cases:
+        data = datas[trial_id(seed, speed)]
+        world_path = data.get("trial", {}).get("world") or os.path.abspath(args.world)
+        if seed is not None and not os.path.exists(world_path):
+            world_path = make_trial(args, seed, speed).world_path
+        world = load_world(world_path)
+        run, det, rec = entry(data, world, speed, args.approach_m)
+        runs.append(run)
+        details.append(det)
         records.append(rec)
+        if seed is None:
+            single = world
         if data.get("wall_s"):
-            pace.append("%.2f m/s %.1fx" % (speed, rec.duration_s / data["wall_s"]))
-        print("run_trials: %.2f m/s: %s after %.1f s sim (%.1f s wall), %d estimates, "
-              "%d filtered" % (speed, rec.outcome, rec.duration_s, time.monotonic() - t0,
-                               len(rec.raw.t), len(rec.ar.t)), flush=True)
-    notes = ["", "Run: time scale %g, %d baud, world seed %d, resolution %g deg, "
-             "noise %g m." % (args.time_scale, args.baud, world.seed,
-                              world.scanner.resolution_deg, world.scanner.noise_std),
-             "Achieved sim/wall time ratio per run (the stack shares the CPU with the "
-             "simulator): %s." % (", ".join(pace) or "-")]
-    report = write_report(world_path, world, records, args.out, notes)
-    ok = all(r["completed"] and not r["collision"] for r in report["runs"])
+            pace.append("%s %.1fx" % (run["trial_id"], rec.duration_s / data["wall_s"]))
+    notes = ["", "Run: time scale %g, %d baud." % (args.time_scale, args.baud)]
+    if single is not None:
+        notes[-1] += " World seed %d, resolution %g deg, noise %g m." % (
+            single.seed, single.scanner.resolution_deg, single.scanner.noise_std)
+    notes.append("Achieved sim/wall time ratio per run (the stack shares the CPU with the "
+                 "simulator): %s." % (", ".join(pace) or "-"))
+    stats = campaign.summarise(runs) if args.seeds else None
+    report = write_report(title, single, runs, details, records, args.out, stats, notes)
+    ok = all(r["completed"] and not r["collision"] for r in report["runs"]
+             if not r["obstacle"])
     if args.check_floors:
         failures = analysis.check_floors(report, FLOORS)
         for f in failures:

@@ -63,7 +63,9 @@ def test_run_metrics_segments():
     # Exactly the keys of the issue, JSON-serialisable.
     assert set(run) == {"speed_mps", "completed", "collision", "duration_s", "ground_truth",
                         "measured", "ar_order", "scan_rate_hz"}
-    assert set(gt) == {"lateral_rms_m", "heading_rms_deg", "lateral_max_m"}
+    assert set(gt) == {"lateral_rms_m", "heading_rms_deg", "lateral_max_m", "approach",
+                       "steady", "settle_m"}
+    assert set(gt["steady"]) == {"lateral_rms_m", "heading_rms_deg", "from_m", "to_m"}
     assert set(m) == {"complete", "specified"}
     assert set(m["complete"]) == {"raw", "ar"}
     assert set(m["complete"]["raw"]) == {"lateral_rms_m", "heading_rms_deg"}

@@ -50,7 +50,10 @@ def test_record_and_report(tmp_path, raw_world):
     assert rec.completed and not rec.collision and rec.ar_order == 4
     assert rec.truth.lateral[0] == pytest.approx(-0.1)
     assert len(rec.raw.t) == len(rec.truth.t)      # the invalid estimate is dropped
-    report = trials.write_report("w.yaml", world, records, str(tmp_path))
+    entries = [trials.entry(fake_recording(s), world, s, 10.0) for s in (0.5, 1.0)]
+    report = trials.write_report("w.yaml", world, [e[0] for e in entries],
+                                 [e[1] for e in entries], [e[2] for e in entries],
+                                 str(tmp_path))
     on_disk = json.loads((tmp_path / "report.json").read_text())
     assert on_disk == report
     run = on_disk["runs"][1]
@@ -92,3 +95,41 @@ def test_stop_reaches_children_in_their_own_sessions():
         time.sleep(0.05)
     assert all(gone(k) for k in kids)
     assert os.getpid() not in kids
+
+
+def test_stop_summary_counts_stops_after_moving():
+    data = {"controller": [[0.0, "waiting", "e_stop"], [0.1, "waiting", "lane_not_found"],
+                           [1.0, "running", ""], [5.0, "stopping", "obstacle"],
+                           [6.0, "stopped", "obstacle"], [9.0, "running", ""],
+                           [12.0, "stopped", "row_end"]]}
+    assert trials.stop_summary(data) == (["obstacle", "row_end"], "row_end")
+    assert trials.stop_summary({"controller": [[0.0, "waiting", "lane_not_found"]]}) == (
+        [], "lane_not_found")
+
+
+def test_plan_prints_one_command_per_trial(capsys, tmp_path):
+    import os
+    fam = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "families",
+                       "default.yaml")
+    argv = ["--family", fam, "--seeds", "3", "--seed-start", "10", "--speeds", "0.36,1.43",
+            "--out", str(tmp_path), "--jobs", "2", "--plan"]
+    assert trials.main(argv) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert len(lines) == 6
+    assert all(ln.startswith("rosrun orchard_sim run_trials --family ") for ln in lines)
+    assert all("--jobs" not in ln and "--plan" not in ln for ln in lines)
+    assert lines[0].endswith("--only s000010_v0.36") and lines[-1].endswith("--only s000012_v1.43")
+    assert trials.main(argv[:-1] + ["--only", "s000099_v0.36"]) == 2
+
+
+def test_campaign_world_files_are_reproducible(tmp_path):
+    import os
+    fam = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "families",
+                       "default.yaml")
+    args = trials._args([]).parse_args(["--family", fam, "--seeds", "1", "--out", str(tmp_path),
+                                        "--no-obstacle"])
+    a = trials.make_trial(args, 7, 0.36)
+    first = open(a.world_path).read()
+    b = trials.make_trial(args, 7, 1.43)
+    assert open(b.world_path).read() == first and a.trial_id != b.trial_id
+    assert a.info["obstacle"] is None
