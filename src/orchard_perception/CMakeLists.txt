@@ -97,10 +97,17 @@ if(CATKIN_ENABLE_TESTING)
   roslaunch_add_file_check(launch)
 
   catkin_add_gtest(test_row_detector
+    test/alloc_counter.cpp
     test/test_line_geometry.cpp
     test/test_row_detector.cpp
   )
   target_link_libraries(test_row_detector orchard_row_detector)
+
+  # The detector's whole output on a fixed scan sequence, against the recorded one.
+  catkin_add_gtest(test_row_detector_golden test/test_row_detector_golden.cpp)
+  target_compile_definitions(test_row_detector_golden PRIVATE
+    ROW_DETECTOR_GOLDEN="${CMAKE_CURRENT_SOURCE_DIR}/test/data/row_detector_golden.txt")
+  target_link_libraries(test_row_detector_golden orchard_row_detector)
 
   # Test helper node: synthetic orchard scans for the rostests (also handy for demos).
   add_executable(synthetic_scan_publisher test/synthetic_scan_publisher.cpp)

@@ -30,11 +30,7 @@ namespace syn = orchard_perception::synthetic;
 
 namespace
 {
-struct Scan
-{
-  std::vector<float> ranges;
-  ScanView view;
-};
+using syn::Scan;
 
 std::vector<Scan> makeScans(double resolution_deg, int n, std::mt19937* rng, syn::ScanParams* sp_out)
 {
@@ -108,8 +104,7 @@ int dump(const std::string& dir)
   syn::ScanParams sp;
   sp.resolution = 0.5 * M_PI / 180.0;
   sp.noise = 0.025;
-  Scan s;
-  syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+  const Scan s = syn::castLane(lp, sp, &rng);
   RowDetector det;
   const auto& r = det.detect(s.view, sp.laser);
   const auto& ras = det.lineFinder().rasterizer();

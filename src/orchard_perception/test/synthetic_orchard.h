@@ -152,6 +152,79 @@ inline void castScan(const std::vector<Circle>& circles, const ScanParams& s, st
   view->range_max = s.range_max;
 }
 
+// A cast scan: the ranges and the view of them (the view points into ranges,
+// so a Scan is moved, never copied).
+struct Scan
+{
+  std::vector<float> ranges;
+  ScanView view;
+  Scan() = default;
+  Scan(Scan&&) = default;
+  Scan& operator=(Scan&&) = default;
+  Scan(const Scan&) = delete;
+  Scan& operator=(const Scan&) = delete;
+};
+
+// A circle `along` m ahead of the reference point's foot and `across` m left of the centreline.
+inline Circle laneCircle(const LaneParams& lp, double along, double across, double radius)
+{
+  double dx, dy, nx, ny;
+  laneAxes(lp.heading, &dx, &dy, &nx, &ny);
+  const double u = lp.lateral + across;
+  return { along * dx + u * nx, along * dy + u * ny, radius };
+}
+
+// A flat board `width` m wide across the centreline, its face `along` m ahead
+// of the reference point (overlapping 5 cm circles, so no beam passes it).
+inline std::vector<Circle> board(const LaneParams& lp, double along, double width)
+{
+  std::vector<Circle> out;
+  for (double u = -0.5 * width; u <= 0.5 * width + 1e-9; u += 0.04)
+    out.push_back(laneCircle(lp, along + 0.05, u, 0.05));
+  return out;
+}
+
+// Along-lane coordinate (m) of the laser in the true lane.
+inline double laserAlong(const LaneParams& lp, const ScanParams& sp)
+{
+  return std::cos(lp.heading) * sp.laser.x + std::sin(lp.heading) * sp.laser.y;
+}
+
+// A lane scanned once: makeLane() then castScan().
+inline Scan castLane(const LaneParams& lp, const ScanParams& sp, std::mt19937* rng)
+{
+  Scan s;
+  castScan(makeLane(lp, rng), sp, rng, &s.ranges, &s.view);
+  return s;
+}
+
+// A lane with one object (a person, a vest, a box) scanned once; `on` lists
+// the beams that hit the object, in beam order.
+struct ObjectScene
+{
+  Scan scan;
+  std::vector<std::size_t> on;
+  ScanParams sp;
+};
+
+// The lane with `object` added, cast at res_deg (deg) with 2.5 cm range noise.
+inline void objectScene(const LaneParams& lp, const std::vector<Circle>& object, double res_deg, std::mt19937* rng,
+                        ObjectScene* o)
+{
+  o->sp = ScanParams();
+  o->sp.resolution = res_deg * M_PI / 180.0;
+  o->sp.noise = 0.025;
+  std::vector<Circle> circles = makeLane(lp, rng);
+  const int first_object = static_cast<int>(circles.size());
+  circles.insert(circles.end(), object.begin(), object.end());
+  std::vector<int> hit;
+  castScan(circles, o->sp, rng, &o->scan.ranges, &o->scan.view, &hit);
+  o->on.clear();
+  for (std::size_t i = 0; i < hit.size(); ++i)
+    if (hit[i] >= first_object)
+      o->on.push_back(i);
+}
+
 }  // namespace synthetic
 }  // namespace orchard_perception
 

@@ -51,12 +51,7 @@ int main(int argc, char** argv)
   std::vector<syn::Circle> circles = syn::makeLane(lp, &rng);
   const int object = unreadable_ahead > 0.0 ? static_cast<int>(circles.size()) : -1;
   if (object >= 0)
-  {
-    double dx, dy, nx, ny;
-    syn::laneAxes(lp.heading, &dx, &dy, &nx, &ny);
-    const double t = dx * sp.laser.x + dy * sp.laser.y + unreadable_ahead;
-    circles.push_back({ t * dx + lp.lateral * nx, t * dy + lp.lateral * ny, 0.25 });
-  }
+    circles.push_back(syn::laneCircle(lp, syn::laserAlong(lp, sp) + unreadable_ahead, 0.0, 0.25));
   std::vector<int> hit;
   ros::Publisher pub = nh.advertise<sensor_msgs::LaserScan>("scan", 10);
   sensor_msgs::LaserScan msg;

@@ -4,13 +4,11 @@
 // Core tests on synthetic orchard scans (seeded). The tolerances asserted here
 // are the ones stated in README.md.
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
-#include <new>
 #include <random>
 #include <string>
 #include <tuple>
@@ -22,21 +20,10 @@
 #include "orchard_perception/row_detector.h"
 #include "orchard_perception/scan_rasterizer.h"
 #include "synthetic_orchard.h"
+#include "test_util.h"
 
 using namespace orchard_perception;  // NOLINT
 namespace syn = orchard_perception::synthetic;
-
-// Counts heap allocations so the detector's hot path can be checked to make none.
-static std::atomic<std::uint64_t> g_allocations{ 0 };
-void* operator new(std::size_t n)
-{
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n))
-    return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace
 {
@@ -48,11 +35,7 @@ const double kCleanHeading = 0.5 * kDeg;
 const double kEndOfRowTol = 0.35;       // m
 const double kObstacleTol = 0.15;       // m
 
-struct Scan
-{
-  std::vector<float> ranges;
-  ScanView view;
-};
+using syn::Scan;
 
 RowDetectorConfig configFor(HoughMethod m)
 {
@@ -938,56 +921,11 @@ namespace
 const float kNaNf = std::numeric_limits<float>::quiet_NaN();
 const float kInff = std::numeric_limits<float>::infinity();
 
-// A lane with one object (a person, a vest, a box); `on` lists the beams
-// that hit the object, in beam order.
-struct ObjectScene
-{
-  Scan scan;
-  std::vector<std::size_t> on;
-  syn::ScanParams sp;
-};
-
-// A circle `along` m ahead of the reference point and `across` m left of the centreline.
-syn::Circle laneCircle(const syn::LaneParams& lp, double along, double across, double radius)
-{
-  double dx, dy, nx, ny;
-  syn::laneAxes(lp.heading, &dx, &dy, &nx, &ny);
-  const double u = lp.lateral + across;
-  return { along * dx + u * nx, along * dy + u * ny, radius };
-}
-
-// A flat board `width` m wide across the centreline, its face `along` m ahead
-// of the reference point (overlapping 5 cm circles, so no beam passes it).
-std::vector<syn::Circle> board(const syn::LaneParams& lp, double along, double width)
-{
-  std::vector<syn::Circle> out;
-  for (double u = -0.5 * width; u <= 0.5 * width + 1e-9; u += 0.04)
-    out.push_back(laneCircle(lp, along + 0.05, u, 0.05));
-  return out;
-}
-
-void objectScene(const syn::LaneParams& lp, const std::vector<syn::Circle>& object, double res_deg,
-                 std::mt19937* rng, ObjectScene* o)
-{
-  o->sp = syn::ScanParams();
-  o->sp.resolution = res_deg * kDeg;
-  o->sp.noise = 0.025;
-  std::vector<syn::Circle> circles = syn::makeLane(lp, rng);
-  const int first_object = static_cast<int>(circles.size());
-  circles.insert(circles.end(), object.begin(), object.end());
-  std::vector<int> hit;
-  syn::castScan(circles, o->sp, rng, &o->scan.ranges, &o->scan.view, &hit);
-  o->on.clear();
-  for (std::size_t i = 0; i < hit.size(); ++i)
-    if (hit[i] >= first_object)
-      o->on.push_back(i);
-}
-
-// Along-lane coordinate of the laser in the true lane.
-double laserAlong(const syn::LaneParams& lp, const syn::ScanParams& sp)
-{
-  return std::cos(lp.heading) * sp.laser.x + std::sin(lp.heading) * sp.laser.y;
-}
+using syn::board;
+using syn::laneCircle;
+using syn::laserAlong;
+using syn::ObjectScene;
+using syn::objectScene;
 
 // Beam angle in the laser frame (castScan's beams start at -90 deg).
 double beamAngle(const ScanView& v, std::size_t i)
@@ -1433,11 +1371,11 @@ TEST_P(BothMethods, DetectAllocatesNothingBeyondTheLineFinder)
   for (std::size_t k = 0; k < scenes.size(); ++k)
   {
     const ObjectScene& o = scenes[k];
-    const std::uint64_t a0 = g_allocations;
+    const std::uint64_t a0 = orchard_perception::test::allocationCount();
     finder.findLines(o.scan.view, o.sp.laser);
-    const std::uint64_t a1 = g_allocations;
+    const std::uint64_t a1 = orchard_perception::test::allocationCount();
     const RowEstimateResult& r = det.detect(o.scan.view, o.sp.laser, 0.05 + 0.01 * k);
-    const std::uint64_t a2 = g_allocations;
+    const std::uint64_t a2 = orchard_perception::test::allocationCount();
     ASSERT_TRUE(r.valid) << "scene " << k << ": " << r.failure;
     EXPECT_EQ(std::isnan(r.obstacle_distance), expect_unknown[k]) << "scene " << k;
     EXPECT_EQ(a2 - a1, a1 - a0) << "scene " << k << ": detect() " << a2 - a1 << " allocations, its line finder "
