@@ -258,6 +258,7 @@ LineFinder::LineFinder(const LineFinderConfig& config) : config_(config), raster
     config_.rho_resolution = config_.grid.cell_size;
   cv_lines_.reserve(256);
   raw_.reserve(512);
+  order_.reserve(512);
   lines_.reserve(static_cast<std::size_t>(config_.max_lines));
   scratch_.reserve(2048);
 }
@@ -390,10 +391,20 @@ void LineFinder::votePolar(const Pose2D& laser_in_ref)
 
 void LineFinder::suppress()
 {
-  std::stable_sort(raw_.begin(), raw_.end(), [](const Line& a, const Line& b) { return a.votes > b.votes; });
+  // Most votes first, ties in the order found (what a stable sort gives),
+  // sorted as indices in place: std::stable_sort would allocate a buffer.
+  order_.resize(raw_.size());
+  for (std::size_t i = 0; i < order_.size(); ++i)
+    order_[i] = static_cast<int>(i);
+  std::sort(order_.begin(), order_.end(), [this](int a, int b) {
+    const int va = raw_[static_cast<std::size_t>(a)].votes;
+    const int vb = raw_[static_cast<std::size_t>(b)].votes;
+    return va > vb || (va == vb && a < b);
+  });
   lines_.clear();
-  for (const Line& c : raw_)
+  for (int idx : order_)
   {
+    const Line& c = raw_[static_cast<std::size_t>(idx)];
     bool keep = true;
     for (const Line& k : lines_)
     {

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 namespace orchard_perception
@@ -54,7 +55,9 @@ void ScanRasterizer::updateBeamTable(const ScanView& scan)
 
 const cv::Mat& ScanRasterizer::rasterize(const ScanView& scan, const Pose2D& laser_in_ref)
 {
-  grid_.setTo(0);
+  // The grid is one continuous block (Mat::zeros); cv::Mat::setTo would
+  // allocate a temporary for its value on every call.
+  std::memset(grid_.data, 0, grid_.total() * grid_.elemSize());
   points_.clear();
   in_grid_count_ = 0;
   if (scan.ranges == nullptr || scan.count == 0 || !std::isfinite(scan.angle_min) ||

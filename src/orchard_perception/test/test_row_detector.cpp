@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <opencv2/imgproc.hpp>
 
 #include "orchard_perception/line_finder.h"
 #include "orchard_perception/row_detector.h"
@@ -1380,6 +1381,67 @@ TEST_P(BothMethods, DetectAllocatesNothingBeyondTheLineFinder)
     EXPECT_EQ(std::isnan(r.obstacle_distance), expect_unknown[k]) << "scene " << k;
     EXPECT_EQ(a2 - a1, a1 - a0) << "scene " << k << ": detect() " << a2 - a1 << " allocations, its line finder "
                                 << a1 - a0;
+  }
+}
+
+// Once its buffers have grown, the line finder allocates nothing of its own:
+// with the polar Hough nothing at all, with the grid Hough exactly what
+// cv::HoughLines allocates on that grid (its accumulator and peak list),
+// and so does detect() (see DetectAllocatesNothingBeyondTheLineFinder).
+TEST(LineFinder, AllocatesOnlyInsideCvHoughLines)
+{
+  std::mt19937 rng(61);
+  std::vector<Scan> scans;
+  for (double res : { 1.0, 0.5, 0.25 })
+  {
+    syn::LaneParams lp;
+    lp.lateral = 0.2;
+    lp.clutter = 12;
+    lp.canopy_prob = 0.3;
+    syn::ScanParams sp;
+    sp.resolution = res * kDeg;
+    sp.noise = 0.025;
+    scans.push_back(syn::castLane(lp, sp, &rng));
+  }
+  const Pose2D laser = syn::ScanParams().laser;
+  for (HoughMethod m : { HoughMethod::Grid, HoughMethod::Polar })
+  {
+    RowDetectorConfig c = configFor(m);
+    LineFinder finder(c.finder);
+    RowDetector det(c);
+    for (int warm = 0; warm < 3; ++warm)
+      for (const Scan& s : scans)
+      {
+        finder.findLines(s.view, laser);
+        det.detect(s.view, laser, 0.01 * warm);
+      }
+    std::vector<cv::Vec3f> peaks;
+    peaks.reserve(1024);
+    cv::Mat grid;
+    for (std::size_t k = 0; k < scans.size(); ++k)
+    {
+      const std::uint64_t a0 = orchard_perception::test::allocationCount();
+      const std::size_t n = finder.findLines(scans[k].view, laser).size();
+      const std::uint64_t a1 = orchard_perception::test::allocationCount();
+      det.detect(scans[k].view, laser, 0.05 + 0.01 * k);
+      const std::uint64_t a2 = orchard_perception::test::allocationCount();
+      ASSERT_GE(n, 2u);
+      std::uint64_t hough = 0;
+      if (m == HoughMethod::Grid)
+      {
+        // The same call as the finder's: one pixel per rho step, the heading
+        // range around the travel direction (image angle pi/2).
+        finder.rasterizer().grid().copyTo(grid);
+        const double h = c.finder.direction_range;
+        const std::uint64_t h0 = orchard_perception::test::allocationCount();
+        cv::HoughLines(grid, peaks, 1.0, c.finder.theta_resolution, c.finder.threshold, 0, 0, M_PI_2 - h,
+                       M_PI_2 + h);
+        hough = orchard_perception::test::allocationCount() - h0;
+        EXPECT_GT(hough, 0u);
+      }
+      EXPECT_EQ(a1 - a0, hough) << houghMethodName(m) << " scan " << k;
+      EXPECT_EQ(a2 - a1, hough) << houghMethodName(m) << " scan " << k << ": detect()";
+    }
   }
 }
 

@@ -113,7 +113,11 @@ LineExtent lineExtent(const std::vector<ScanPoint>& points, const Line& l, doubl
  *
  * This is the public line-fitting core (also usable for a wall in a
  * calibration scan): rasterise, vote, non-maximum suppression, lines in
- * metres/radians in the reference frame. All buffers are reused.
+ * metres/radians in the reference frame. All its buffers are reused: once
+ * they have grown, findLines() allocates nothing with HoughMethod::Polar, and
+ * with HoughMethod::Grid only what cv::HoughLines allocates inside each call
+ * (its accumulator, angle tables and peak list: about ten blocks a call on
+ * OpenCV 4.6, two calls when the heading range wraps past the image angle 0).
  */
 class LineFinder
 {
@@ -150,6 +154,7 @@ private:
   ScanRasterizer rasterizer_;
   std::vector<cv::Vec3f> cv_lines_;
   std::vector<Line> raw_;
+  std::vector<int> order_;  // raw_ indices, most votes first
   std::vector<Line> lines_;
   std::vector<float> scratch_;
   // Polar accumulator and its angle table, reused between scans.

@@ -119,8 +119,10 @@ struct RowEstimateResult
  * row and nearest obstacle (or that unreadable beams hide the corridor). The
  * row width is learned (exponential average) while both rows are seen and
  * used to infer the centreline from one row.
- * Not thread-safe; one instance per scan stream. No allocation per call once
- * buffers have grown.
+ * Not thread-safe; one instance per scan stream. Once its buffers have
+ * grown, detect() allocates nothing itself: with the polar Hough nothing at
+ * all, with the grid Hough only what cv::HoughLines allocates inside the line
+ * finder (see LineFinder).
  */
 class RowDetector
 {
