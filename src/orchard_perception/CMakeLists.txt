@@ -48,11 +48,14 @@ catkin_package(
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 
-# ---- ROS-free core: rasteriser, Hough line finder, row detector ----
+# ---- ROS-free core: rasteriser, Hough line finder, row detector and its parts ----
 add_library(orchard_row_detector
+  src/consistency_gate.cpp
+  src/corridor_obstacle_finder.cpp
   src/line_finder.cpp
   src/line_geometry.cpp
   src/row_detector.cpp
+  src/row_width_tracker.cpp
   src/scan_rasterizer.cpp
 )
 target_link_libraries(orchard_row_detector ${OpenCV_LIBRARIES})
@@ -98,8 +101,11 @@ if(CATKIN_ENABLE_TESTING)
 
   catkin_add_gtest(test_row_detector
     test/alloc_counter.cpp
+    test/test_consistency_gate.cpp
+    test/test_corridor_obstacle_finder.cpp
     test/test_line_geometry.cpp
     test/test_row_detector.cpp
+    test/test_row_width_tracker.cpp
   )
   target_link_libraries(test_row_detector orchard_row_detector)
 

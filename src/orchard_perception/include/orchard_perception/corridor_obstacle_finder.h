@@ -1,0 +1,104 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+#ifndef ORCHARD_PERCEPTION_CORRIDOR_OBSTACLE_FINDER_H
+#define ORCHARD_PERCEPTION_CORRIDOR_OBSTACLE_FINDER_H
+
+#include <limits>
+#include <string>
+
+#include "orchard_perception/line_geometry.h"
+#include "orchard_perception/scan_rasterizer.h"
+
+namespace orchard_perception
+{
+/**
+ * @brief Parameters of the corridor obstacle finder (part of
+ * RowDetectorConfig; the ROS parameters have the same names).
+ */
+struct CorridorConfig
+{
+  double corridor_margin = 0.3;     ///< m, the obstacle corridor stays this far inside each row line
+  int obstacle_min_points = 2;      ///< returns an obstacle cluster needs at least
+  /// m, a larger range jump between consecutive corridor returns splits clusters.
+  double obstacle_cluster_radius = 0.15;
+  /// m, a corridor cluster is an obstacle when its width (chord across the
+  /// beams from its first to its last return) is at least this: weeds (a few
+  /// cm) never are, a post or a person is.
+  double obstacle_min_width = 0.12;
+  /// m, an unreadable beam (NaN, -Inf, below range_min) hides the corridor
+  /// when its ray, followed from the laser to range_max, runs at least this
+  /// far along the lane inside the corridor; obstacle_min_points such beams in
+  /// a row make the corridor unknown. Sideways beams that only cross the
+  /// corridor beside the scanner do not.
+  double unknown_min_depth = 0.5;
+
+  /// @brief Empty string when usable, else the name of the first bad field and why.
+  std::string validate() const;
+};
+
+/// @brief What the corridor holds.
+struct CorridorResult
+{
+  /// m along the lane to the nearest obstacle's nearest return; +Inf when
+  /// clear; NaN when the corridor is unknown.
+  double obstacle_distance = std::numeric_limits<double>::infinity();
+  /// m along the lane to where the unreadable stretch begins (the nearest
+  /// point of the unreadable rays inside the corridor); +Inf when readable.
+  double unknown_distance = std::numeric_limits<double>::infinity();
+  int unknown_beams = 0;  ///< unreadable beams that made the corridor unknown (0 when readable)
+};
+
+/**
+ * @brief Finds obstacles in the lane corridor ahead, and whether unreadable
+ * beams hide it.
+ *
+ * The corridor is the part of the lane ahead of the centreline's foot
+ * (along-lane coordinate t > 0) within row_width / 2 - corridor_margin of the
+ * centreline. Clusters are runs of corridor returns in consecutive beams (one
+ * beam without a return may lie inside, and so may any number of unreadable
+ * beams, which can be the object's own surface); a return outside the
+ * corridor, a gap of two or more beams without a return that are not all
+ * unreadable, or a range jump larger than obstacle_cluster_radius ends a run.
+ * A cluster of at least obstacle_min_points returns is an obstacle when its
+ * chord across the beams (first to last return) is at least
+ * obstacle_min_width: its width, not its depth, which range noise inflates.
+ *
+ * Unreadable beams (NaN, -Inf, below range_min: REP 117 "no measurement" and
+ * "too close") may hide anything along their rays. A beam whose ray from the
+ * laser to range_max (the grid's edge without one) runs at least
+ * unknown_min_depth along the lane inside the corridor looks into it;
+ * obstacle_min_points of those in a row make the corridor unknown, unless
+ * they lie inside an obstacle cluster (they are then that obstacle). +Inf and
+ * ranges beyond range_max are "nothing in range": clear.
+ * Allocates nothing.
+ */
+class CorridorObstacleFinder
+{
+public:
+  /// @param config must pass CorridorConfig::validate() (throws std::invalid_argument).
+  explicit CorridorObstacleFinder(const CorridorConfig& config = CorridorConfig());
+
+  /**
+   * @brief Searches the corridor of one scan.
+   * @param centre the lane's centreline in the reference frame (rad, m).
+   * @param row_width m, the lane's row width; a corridor narrower than 0 is clear.
+   * @param scan the scan, in the laser frame.
+   * @param laser_in_ref pose of the laser in the reference frame (m, rad).
+   * @param rasterizer holding this scan's points and beam table (rasterize() was
+   *        called on scan with laser_in_ref); its grid bounds rays without range_max.
+   * @return distances (m) along the centreline from its foot.
+   */
+  CorridorResult search(const Line& centre, double row_width, const ScanView& scan, const Pose2D& laser_in_ref,
+                        const ScanRasterizer& rasterizer) const;
+
+  const CorridorConfig& config() const { return config_; }
+
+private:
+  CorridorConfig config_;
+};
+
+}  // namespace orchard_perception
+
+#endif  // ORCHARD_PERCEPTION_CORRIDOR_OBSTACLE_FINDER_H

@@ -1,0 +1,218 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
+// CorridorObstacleFinder on its own, on synthetic lanes searched along the
+// true centreline: obstacle clusters (width, points, range jumps), the
+// unreadable-beam rule (depth along the lane, runs, beams inside a cluster)
+// and the corridor's width.
+#include <cmath>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <vector>
+
+#include <gtest/gtest.h>
+
+#include "orchard_perception/corridor_obstacle_finder.h"
+#include "synthetic_orchard.h"
+
+using namespace orchard_perception;  // NOLINT
+namespace syn = orchard_perception::synthetic;
+
+namespace
+{
+const float kNaNf = std::numeric_limits<float>::quiet_NaN();
+
+// A 3 m lane, 0.1 m left of the vehicle, turned 2 deg.
+syn::LaneParams testLane()
+{
+  syn::LaneParams lp;
+  lp.lateral = 0.1;
+  lp.heading = 2.0 * M_PI / 180.0;
+  return lp;
+}
+
+// The true centreline of the lane.
+Line centreOf(const syn::LaneParams& lp)
+{
+  Line l;
+  l.angle = lp.heading;
+  l.offset = lp.lateral;
+  return l;
+}
+
+// Searches scene o along the lane's true centreline.
+CorridorResult searchScene(const CorridorObstacleFinder& finder, const syn::LaneParams& lp, const syn::ObjectScene& o,
+                           double row_width = 3.0)
+{
+  ScanRasterizer ras;
+  ras.rasterize(o.scan.view, o.sp.laser);
+  return finder.search(centreOf(lp), row_width, o.scan.view, o.sp.laser, ras);
+}
+
+bool isClear(const CorridorResult& c)
+{
+  return std::isinf(c.obstacle_distance) && c.obstacle_distance > 0.0 && std::isinf(c.unknown_distance) &&
+         c.unknown_beams == 0;
+}
+}  // namespace
+
+TEST(CorridorObstacleFinder, EmptyLaneIsClear)
+{
+  std::mt19937 rng(3);
+  const syn::LaneParams lp = testLane();
+  CorridorObstacleFinder f;
+  for (double res : { 1.0, 0.5, 0.25 })
+  {
+    syn::ObjectScene o;
+    syn::objectScene(lp, {}, res, &rng, &o);
+    EXPECT_TRUE(isClear(searchScene(f, lp, o))) << "res " << res;
+  }
+}
+
+TEST(CorridorObstacleFinder, BoardIsFoundAtItsFace)
+{
+  std::mt19937 rng(5);
+  const syn::LaneParams lp = testLane();
+  CorridorObstacleFinder f;
+  for (double ahead : { 2.0, 5.0, 9.0 })
+  {
+    const double along = syn::laserAlong(lp, syn::ScanParams()) + ahead;
+    syn::ObjectScene o;
+    syn::objectScene(lp, syn::board(lp, along, 0.5), 0.5, &rng, &o);
+    ASSERT_GE(o.on.size(), 2u);
+    const CorridorResult c = searchScene(f, lp, o);
+    EXPECT_NEAR(c.obstacle_distance, along, 0.08) << "ahead " << ahead;
+    EXPECT_TRUE(std::isinf(c.unknown_distance));
+    EXPECT_EQ(c.unknown_beams, 0);
+  }
+}
+
+TEST(CorridorObstacleFinder, ClusterNeedsItsWidthAndPoints)
+{
+  std::mt19937 rng(7);
+  const syn::LaneParams lp = testLane();
+  const double along = syn::laserAlong(lp, syn::ScanParams()) + 3.0;
+  syn::ObjectScene weed;
+  syn::objectScene(lp, { syn::laneCircle(lp, along, 0.2, 0.03) }, 0.25, &rng, &weed);
+  ASSERT_GE(weed.on.size(), 2u);  // hit by several beams, yet only 6 cm wide
+  CorridorObstacleFinder f;
+  EXPECT_TRUE(isClear(searchScene(f, lp, weed)));
+  // The same weed is an obstacle once the width asked for is below its own.
+  CorridorConfig narrow;
+  narrow.obstacle_min_width = 0.02;
+  EXPECT_NEAR(searchScene(CorridorObstacleFinder(narrow), lp, weed).obstacle_distance, along - 0.03, 0.08);
+  // A board hit by fewer beams than obstacle_min_points is not an obstacle.
+  syn::ObjectScene b;
+  syn::objectScene(lp, syn::board(lp, along, 0.5), 1.0, &rng, &b);
+  CorridorConfig many;
+  many.obstacle_min_points = static_cast<int>(b.on.size()) + 1;
+  EXPECT_TRUE(isClear(searchScene(CorridorObstacleFinder(many), lp, b)));
+  many.obstacle_min_points = static_cast<int>(b.on.size());
+  EXPECT_TRUE(std::isfinite(searchScene(CorridorObstacleFinder(many), lp, b).obstacle_distance));
+}
+
+TEST(CorridorObstacleFinder, ObstacleOutsideTheCorridorIsIgnored)
+{
+  std::mt19937 rng(9);
+  const syn::LaneParams lp = testLane();
+  const double along = syn::laserAlong(lp, syn::ScanParams()) + 4.0;
+  syn::ObjectScene o;
+  // A post 1.3 m left of the centreline: inside the lane, outside the corridor (1.2 m).
+  syn::objectScene(lp, { syn::laneCircle(lp, along, 1.3 + 0.15, 0.15) }, 0.5, &rng, &o);
+  ASSERT_GE(o.on.size(), 2u);
+  CorridorObstacleFinder f;
+  EXPECT_TRUE(isClear(searchScene(f, lp, o)));
+  // Nor is anything when the corridor has no width (row_width <= 2 corridor_margin).
+  syn::objectScene(lp, syn::board(lp, along, 0.5), 0.5, &rng, &o);
+  EXPECT_TRUE(std::isfinite(searchScene(f, lp, o).obstacle_distance));
+  EXPECT_TRUE(isClear(searchScene(f, lp, o, 0.6)));
+}
+
+TEST(CorridorObstacleFinder, UnreadableObjectMakesTheCorridorUnknownFromTheLaser)
+{
+  std::mt19937 rng(11);
+  const syn::LaneParams lp = testLane();
+  const double laser_along = syn::laserAlong(lp, syn::ScanParams());
+  CorridorObstacleFinder f;
+  syn::ObjectScene o;
+  syn::objectScene(lp, { syn::laneCircle(lp, laser_along + 5.0, 0.0, 0.25) }, 0.5, &rng, &o);
+  ASSERT_GE(o.on.size(), 2u);
+  for (std::size_t i : o.on)
+    o.scan.ranges[i] = kNaNf;
+  const CorridorResult c = searchScene(f, lp, o);
+  EXPECT_TRUE(std::isnan(c.obstacle_distance));
+  // The rays start at the laser, which is inside the corridor.
+  EXPECT_NEAR(c.unknown_distance, laser_along, 1e-6);
+  EXPECT_EQ(c.unknown_beams, static_cast<int>(o.on.size()));
+}
+
+TEST(CorridorObstacleFinder, LoneUnreadableBeamIsADropout)
+{
+  std::mt19937 rng(13);
+  const syn::LaneParams lp = testLane();
+  CorridorObstacleFinder f;
+  syn::ObjectScene o;
+  syn::objectScene(lp, {}, 0.5, &rng, &o);
+  const std::size_t ahead = o.scan.ranges.size() / 2;
+  o.scan.ranges[ahead] = kNaNf;
+  EXPECT_TRUE(isClear(searchScene(f, lp, o)));
+  // Two in a row (obstacle_min_points) are not.
+  o.scan.ranges[ahead + 1] = kNaNf;
+  const CorridorResult c = searchScene(f, lp, o);
+  EXPECT_TRUE(std::isnan(c.obstacle_distance));
+  EXPECT_EQ(c.unknown_beams, 2);
+}
+
+TEST(CorridorObstacleFinder, SidewaysUnreadableBeamsDoNotLookIntoTheCorridor)
+{
+  std::mt19937 rng(17);
+  const syn::LaneParams lp = testLane();
+  syn::ObjectScene o;
+  syn::objectScene(lp, {}, 0.5, &rng, &o);
+  // The first beams point to the right (-90 deg): they cross the corridor
+  // beside the scanner, a few cm along the lane.
+  for (std::size_t i = 0; i < 8; ++i)
+    o.scan.ranges[i] = kNaNf;
+  EXPECT_TRUE(isClear(searchScene(CorridorObstacleFinder(), lp, o)));
+  // With no depth asked for, any crossing counts.
+  CorridorConfig any;
+  any.unknown_min_depth = 0.0;
+  EXPECT_TRUE(std::isnan(searchScene(CorridorObstacleFinder(any), lp, o).obstacle_distance));
+}
+
+TEST(CorridorObstacleFinder, UnreadableBeamsInsideAClusterAreThatObstacle)
+{
+  std::mt19937 rng(19);
+  const syn::LaneParams lp = testLane();
+  const double along = syn::laserAlong(lp, syn::ScanParams()) + 4.0;
+  syn::ObjectScene o;
+  syn::objectScene(lp, syn::board(lp, along, 0.5), 0.5, &rng, &o);
+  ASSERT_GE(o.on.size(), 6u);
+  for (std::size_t k = 2; k + 2 < o.on.size(); ++k)
+    o.scan.ranges[o.on[k]] = kNaNf;
+  const CorridorResult c = searchScene(CorridorObstacleFinder(), lp, o);
+  EXPECT_NEAR(c.obstacle_distance, along, 0.08);
+  EXPECT_EQ(c.unknown_beams, 0);
+  EXPECT_TRUE(std::isinf(c.unknown_distance));
+}
+
+TEST(CorridorObstacleFinder, RejectsBadConfig)
+{
+  CorridorConfig c;
+  c.corridor_margin = -0.1;
+  EXPECT_THROW(CorridorObstacleFinder f(c), std::invalid_argument);
+  c = CorridorConfig();
+  c.obstacle_min_points = 0;
+  EXPECT_EQ(c.validate(), "obstacle_min_points must be >= 1");
+  c = CorridorConfig();
+  c.obstacle_cluster_radius = 0.0;
+  EXPECT_EQ(c.validate(), "obstacle_cluster_radius must be > 0");
+  c = CorridorConfig();
+  c.obstacle_min_width = -0.1;
+  EXPECT_EQ(c.validate(), "obstacle_min_width must be >= 0");
+  c = CorridorConfig();
+  c.unknown_min_depth = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(c.validate(), "unknown_min_depth must be >= 0");
+}
