@@ -1,7 +1,8 @@
 /*
  * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
  */
-// Standalone row detector: loads orchard_perception/RowDetectorNodelet into this process.
+// Standalone row detector: loads orchard_perception/RowDetectorNodelet into this process
+// (exit status 2 on a bad parameter, 1 when the nodelet cannot be loaded).
 #include <ros/ros.h>
 
 #include <nodelet/loader.h>
@@ -14,7 +15,8 @@ int main(int argc, char** argv)
     ros::console::notifyLoggerLevelsChanged();
   nodelet::Loader loader;
   const nodelet::M_string remappings(ros::names::getRemappings());
-  const nodelet::V_string my_argv;
+  // A bad parameter ends this process with status 2 (the nodelet logs why).
+  const nodelet::V_string my_argv = { "--exit-on-bad-parameter" };
   if (!loader.load(ros::this_node::getName(), "orchard_perception/RowDetectorNodelet", remappings, my_argv))
     return 1;
   ros::spin();

@@ -1,8 +1,10 @@
 /*
  * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
  */
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
-#include <stdexcept>
+#include <string>
 
 #include <ros/ros.h>
 
@@ -15,6 +17,10 @@ namespace orchard_perception
 {
 /**
  * @brief Nodelet entry point of the row detector; all logic is in RowDetectorRos.
+ *
+ * A bad parameter is one FATAL line "<name>: parameter ~<param>: <problem>"
+ * and a failed load; loaded by row_detector_node (which passes
+ * --exit-on-bad-parameter) the process then exits with status 2.
  */
 class RowDetectorNodelet : public nodelet::Nodelet
 {
@@ -26,9 +32,16 @@ private:
       // Single-threaded handles: the scan callback and the diagnostics timer never overlap.
       impl_ = std::make_unique<RowDetectorRos>(getNodeHandle(), getPrivateNodeHandle());
     }
-    catch (const std::invalid_argument& e)
+    catch (const BadParameter& e)
     {
-      NODELET_FATAL("%s", e.what());
+      const std::string& name = getName();
+      NODELET_FATAL("%s: %s", name.c_str() + (name.rfind('/', 0) == 0 ? 1 : 0), e.what());
+      for (const std::string& a : getMyArgv())
+        if (a == "--exit-on-bad-parameter")
+        {
+          std::fflush(nullptr);
+          std::_Exit(2);
+        }
       throw;
     }
   }

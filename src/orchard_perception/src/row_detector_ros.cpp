@@ -14,105 +14,160 @@
 
 namespace orchard_perception
 {
+BadParameter::BadParameter(const std::string& name, const std::string& problem)
+  : std::invalid_argument("parameter ~" + name + ": " + problem), name_(name)
+{
+}
+
 namespace
 {
-[[noreturn]] void badParam(const ros::NodeHandle& pnh, const std::string& name, const std::string& why)
+std::string num(double v)
 {
-  throw std::invalid_argument("parameter " + pnh.resolveName(name) + ": " + why);
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%g", v);
+  return buf;
 }
 
-// Reads ~name into *value (left at its default when unset); a value of the wrong type is an error.
-template <typename T>
-void readParam(const ros::NodeHandle& pnh, const std::string& name, T* value)
+// Reads ~parameters; a value of the wrong type or out of its range is a BadParameter.
+class ParamReader
 {
-  if (pnh.hasParam(name) && !pnh.getParam(name, *value))
-    badParam(pnh, name, "wrong type");
-}
+public:
+  explicit ParamReader(const ros::NodeHandle& pnh) : pnh_(pnh) {}
 
-void readDouble(const ros::NodeHandle& pnh, const std::string& name, double* value, double lo, double hi,
-                bool lo_open = false)
-{
-  readParam(pnh, name, value);
-  if (!std::isfinite(*value) || *value < lo || *value > hi || (lo_open && *value == lo))
-    badParam(pnh, name,
-             "must be in " + std::string(lo_open ? "(" : "[") + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-}
+  // ~name into *value, left at its default when unset.
+  template <typename T>
+  void get(const std::string& name, T* value) const
+  {
+    if (pnh_.hasParam(name) && !pnh_.getParam(name, *value))
+      throw BadParameter(name, "wrong type");
+  }
 
-void readInt(const ros::NodeHandle& pnh, const std::string& name, int* value, int lo, int hi)
+  // A real in [lo, hi], or (lo, hi] with lo_open.
+  void real(const char* name, double* value, double lo, double hi, bool lo_open) const
+  {
+    get(name, value);
+    if (!std::isfinite(*value) || *value < lo || *value > hi || (lo_open && *value == lo))
+      throw BadParameter(name, "must be in " + std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + "], got " +
+                                   num(*value));
+  }
+
+  // An integer in [lo, hi].
+  void integer(const char* name, int* value, int lo, int hi) const
+  {
+    get(name, value);
+    if (*value < lo || *value > hi)
+      throw BadParameter(name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                                   std::to_string(*value));
+  }
+
+private:
+  const ros::NodeHandle& pnh_;
+};
+
+// A real ~parameter: the field it sets and its range, (lo, hi] when lo_open.
+struct RealParam
 {
-  readParam(pnh, name, value);
-  if (*value < lo || *value > hi)
-    badParam(pnh, name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-}
+  const char* name;
+  double* value;
+  double lo;
+  double hi;
+  bool lo_open;
+};
+
+// An integer ~parameter and its range [lo, hi].
+struct IntParam
+{
+  const char* name;
+  int* value;
+  int lo;
+  int hi;
+};
+
+constexpr bool kOpen = true;
+constexpr bool kClosed = false;
 }  // namespace
 
 RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
 {
+  const ParamReader p(pnh);
   RowDetectorConfig c;
   std::string method = "grid_hough";
-  readParam(pnh, "method", &method);
+  p.get("method", &method);
   if (!parseHoughMethod(method, &c.finder.method))
-    badParam(pnh, "method", "must be grid_hough or polar_hough, got '" + method + "'");
+    throw BadParameter("method", "must be grid_hough or polar_hough, got '" + method + "'");
 
   GridConfig& g = c.finder.grid;
+  LineFinderConfig& f = c.finder;
+  RefineConfig& rf = c.refine;
   double half_width = 5.0;
-  readDouble(pnh, "cell_size", &g.cell_size, 0.01, 1.0);
-  readDouble(pnh, "grid_x_min", &g.x_min, -50.0, 50.0);
   g.x_max = 12.0;
-  readDouble(pnh, "grid_x_max", &g.x_max, -50.0, 80.0);
+  // Read in this order; the first bad one is reported.
+  const RealParam reals[] = {
+    { "cell_size", &g.cell_size, 0.01, 1.0, kClosed },
+    { "grid_x_min", &g.x_min, -50.0, 50.0, kClosed },
+    { "grid_x_max", &g.x_max, -50.0, 80.0, kClosed },
+    { "grid_half_width", &half_width, 0.5, 50.0, kClosed },
+    { "max_heading_error", &f.direction_range, 0.01, M_PI_2, kClosed },
+    { "theta_resolution", &f.theta_resolution, 1e-4, 0.2, kClosed },
+    { "nms_offset", &f.nms_offset, 0.0, 10.0, kClosed },
+    { "nms_angle", &f.nms_angle, 0.0, M_PI_2, kClosed },
+    { "refine_initial_gate", &rf.initial_gate, 0.0, 5.0, kOpen },
+    { "refine_min_gate", &rf.min_gate, 0.0, 5.0, kOpen },
+    { "refine_gate_sigmas", &rf.gate_sigmas, 0.0, 100.0, kOpen },
+    { "surface_offset", &rf.surface_offset, 0.0, 1.0, kClosed },
+    { "min_row_width", &c.min_row_width, 0.0, 50.0, kOpen },
+    { "max_row_width", &c.max_row_width, 0.0, 100.0, kOpen },
+    { "expected_row_width", &c.expected_row_width, 0.0, 100.0, kClosed },
+    { "row_width_tolerance", &c.row_width_tolerance, 0.0, 10.0, kOpen },
+    { "row_width_alpha", &c.row_width_alpha, 0.0, 1.0, kOpen },
+    { "max_parallel_error", &c.max_parallel_error, 0.0, M_PI_2, kOpen },
+    { "min_row_distance", &c.min_row_distance, 0.0, 10.0, kClosed },
+    { "confidence_votes", &c.confidence_votes, 0.0, 100000.0, kOpen },
+    { "end_of_row_margin", &c.end_of_row_margin, 0.0, 50.0, kClosed },
+    { "corridor_margin", &c.corridor_margin, 0.0, 10.0, kClosed },
+    { "obstacle_cluster_radius", &c.obstacle_cluster_radius, 0.0, 10.0, kOpen },
+    { "obstacle_min_width", &c.obstacle_min_width, 0.0, 10.0, kClosed },
+    { "unknown_min_depth", &c.unknown_min_depth, 0.0, 100.0, kClosed },
+    { "consistency_offset", &c.consistency_offset, 0.0, 10.0, kOpen },
+    { "consistency_angle", &c.consistency_angle, 0.0, M_PI_2, kOpen },
+    { "consistency_offset_rate", &c.consistency_offset_rate, 0.0, 100.0, kClosed },
+    { "consistency_angle_rate", &c.consistency_angle_rate, 0.0, 100.0, kClosed },
+    { "consistency_max_age", &c.consistency_max_age, 0.0, 3600.0, kOpen },
+    { "consistency_min_confidence", &c.consistency_min_confidence, 0.0, 1.0, kClosed },
+  };
+  const IntParam ints[] = {
+    { "hough_threshold", &f.threshold, 2, 100000 },
+    { "max_lines", &f.max_lines, 2, 100 },
+    { "refine_iterations", &rf.iterations, 1, 50 },
+    { "relearn_after", &c.relearn_after, 1, 1000000 },
+    { "single_row_min_votes", &c.single_row_min_votes, 2, 100000 },
+    { "obstacle_min_points", &c.obstacle_min_points, 1, 1000 },
+    { "consistency_reject_limit", &c.consistency_reject_limit, 0, 1000 },
+  };
+  for (const RealParam& r : reals)
+    p.real(r.name, r.value, r.lo, r.hi, r.lo_open);
+  for (const IntParam& i : ints)
+    p.integer(i.name, i.value, i.lo, i.hi);
+
+  // Rules between parameters.
   if (g.x_max <= g.x_min)
-    badParam(pnh, "grid_x_max", "must be > ~grid_x_min");
-  readDouble(pnh, "grid_half_width", &half_width, 0.5, 50.0);
+    throw BadParameter("grid_x_max", "must be > ~grid_x_min");
   g.y_min = -half_width;
   g.y_max = half_width;
   if (!g.validate().empty())
-    badParam(pnh, "cell_size", g.validate());
-
-  readDouble(pnh, "max_heading_error", &c.finder.direction_range, 0.01, M_PI_2);
-  readDouble(pnh, "theta_resolution", &c.finder.theta_resolution, 1e-4, 0.2);
-  readInt(pnh, "hough_threshold", &c.finder.threshold, 2, 100000);
-  readDouble(pnh, "nms_offset", &c.finder.nms_offset, 0.0, 10.0);
-  readDouble(pnh, "nms_angle", &c.finder.nms_angle, 0.0, M_PI_2);
-  readInt(pnh, "max_lines", &c.finder.max_lines, 2, 100);
-
-  readDouble(pnh, "refine_initial_gate", &c.refine.initial_gate, 0.0, 5.0, true);
-  readDouble(pnh, "refine_min_gate", &c.refine.min_gate, 0.0, c.refine.initial_gate, true);
-  readDouble(pnh, "refine_gate_sigmas", &c.refine.gate_sigmas, 0.0, 100.0, true);
-  readInt(pnh, "refine_iterations", &c.refine.iterations, 1, 50);
-  readDouble(pnh, "surface_offset", &c.refine.surface_offset, 0.0, 1.0);
-
-  readDouble(pnh, "min_row_width", &c.min_row_width, 0.0, 50.0, true);
-  readDouble(pnh, "max_row_width", &c.max_row_width, 0.0, 100.0, true);
+    throw BadParameter("cell_size", g.validate());
+  if (rf.min_gate > rf.initial_gate)
+    throw BadParameter("refine_min_gate", "must be <= ~refine_initial_gate");
   if (c.max_row_width <= c.min_row_width)
-    badParam(pnh, "max_row_width", "must be > ~min_row_width");
-  readDouble(pnh, "expected_row_width", &c.expected_row_width, 0.0, 100.0);
+    throw BadParameter("max_row_width", "must be > ~min_row_width");
   if (c.expected_row_width != 0.0 &&
       (c.expected_row_width < c.min_row_width || c.expected_row_width > c.max_row_width))
-    badParam(pnh, "expected_row_width", "must be 0 (unknown) or within [~min_row_width, ~max_row_width]");
-  readDouble(pnh, "row_width_tolerance", &c.row_width_tolerance, 0.0, 10.0, true);
-  readDouble(pnh, "row_width_alpha", &c.row_width_alpha, 0.0, 1.0, true);
-  readInt(pnh, "relearn_after", &c.relearn_after, 1, 1000000);
-  readDouble(pnh, "max_parallel_error", &c.max_parallel_error, 0.0, M_PI_2, true);
-  readDouble(pnh, "min_row_distance", &c.min_row_distance, 0.0, 10.0);
-  readInt(pnh, "single_row_min_votes", &c.single_row_min_votes, 2, 100000);
-  readDouble(pnh, "confidence_votes", &c.confidence_votes, 0.0, 100000.0, true);
-  readDouble(pnh, "end_of_row_margin", &c.end_of_row_margin, 0.0, 50.0);
-  readDouble(pnh, "corridor_margin", &c.corridor_margin, 0.0, 10.0);
-  readInt(pnh, "obstacle_min_points", &c.obstacle_min_points, 1, 1000);
-  readDouble(pnh, "obstacle_cluster_radius", &c.obstacle_cluster_radius, 0.0, 10.0, true);
-  readDouble(pnh, "obstacle_min_width", &c.obstacle_min_width, 0.0, 10.0);
-  readDouble(pnh, "unknown_min_depth", &c.unknown_min_depth, 0.0, 100.0);
-  readDouble(pnh, "consistency_offset", &c.consistency_offset, 0.0, 10.0, true);
-  readDouble(pnh, "consistency_angle", &c.consistency_angle, 0.0, M_PI_2, true);
-  readDouble(pnh, "consistency_offset_rate", &c.consistency_offset_rate, 0.0, 100.0);
-  readDouble(pnh, "consistency_angle_rate", &c.consistency_angle_rate, 0.0, 100.0);
-  readDouble(pnh, "consistency_max_age", &c.consistency_max_age, 0.0, 3600.0, true);
-  readDouble(pnh, "consistency_min_confidence", &c.consistency_min_confidence, 0.0, 1.0);
-  readInt(pnh, "consistency_reject_limit", &c.consistency_reject_limit, 0, 1000);
-
+    throw BadParameter("expected_row_width", "must be 0 (unknown) or within [~min_row_width, ~max_row_width]");
+  // The ranges above imply the core's own rules; should one still fail, it
+  // names the configuration field.
   const std::string e = c.validate();
   if (!e.empty())
-    throw std::invalid_argument("parameters of " + pnh.getNamespace() + ": " + e);
+    throw BadParameter(e.substr(0, e.find(' ')), e.substr(e.find(' ') + 1));
   return c;
 }
 
@@ -121,17 +176,22 @@ RowDetectorRos::RowDetectorRos(ros::NodeHandle nh, ros::NodeHandle pnh)
 {
   const RowDetectorConfig config = readConfig(pnh_);
   method_name_ = houghMethodName(config.finder.method);
+  const ParamReader p(pnh_);
   reference_frame_ = "base_link";
-  readParam(pnh_, "reference_frame", &reference_frame_);
+  p.get("reference_frame", &reference_frame_);
   if (reference_frame_.empty())
-    badParam(pnh_, "reference_frame", "must not be empty");
-  readDouble(pnh_, "tf_recheck_period", &tf_recheck_period_, 0.0, 3600.0, true);
-  readDouble(pnh_, "marker_lifetime", &marker_lifetime_, 0.0, 60.0, true);
-  readDouble(pnh_, "marker_length", &marker_length_, 0.0, 100.0, true);
-  readDouble(pnh_, "min_rate", &min_rate_, 0.0, 1000.0, true);
-  readDouble(pnh_, "max_rate", &max_rate_, 0.0, 10000.0, true);
+    throw BadParameter("reference_frame", "must not be empty");
+  const RealParam reals[] = {
+    { "tf_recheck_period", &tf_recheck_period_, 0.0, 3600.0, kOpen },
+    { "marker_lifetime", &marker_lifetime_, 0.0, 60.0, kOpen },
+    { "marker_length", &marker_length_, 0.0, 100.0, kOpen },
+    { "min_rate", &min_rate_, 0.0, 1000.0, kOpen },
+    { "max_rate", &max_rate_, 0.0, 10000.0, kOpen },
+  };
+  for (const RealParam& r : reals)
+    p.real(r.name, r.value, r.lo, r.hi, r.lo_open);
   if (max_rate_ < min_rate_)
-    badParam(pnh_, "max_rate", "must be >= ~min_rate");
+    throw BadParameter("max_rate", "must be >= ~min_rate");
 
   detector_ = std::make_unique<RowDetector>(config);
   tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_, nh_);

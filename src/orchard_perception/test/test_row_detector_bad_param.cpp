@@ -1,59 +1,37 @@
 /*
  * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
  */
-// rostest: row_detector_node given a bad parameter exits non-zero at start-up
-// with exactly one line of output, and that line names the parameter.
-#include <sys/wait.h>
-
-#include <cstdio>
+// rostest: row_detector_node given a bad parameter exits with status 2 at
+// start-up, and prints exactly one line: a FATAL
+// "<node>: parameter ~<name>: <problem>".
+#include <regex>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include <gtest/gtest.h>
 
+#include "test_util.h"
+
 namespace
 {
-struct Run
-{
-  int exit_code = -1;
-  std::vector<std::string> lines;
-};
-
-Run runNode(const std::string& args)
-{
-  // ROS_MASTER_URI comes from rostest; a fresh name per run keeps earlier
-  // runs' private parameters out of the next one.
-  static int n = 0;
-  const std::string name = "bad_param_" + std::to_string(n++);
-  const std::string cmd = std::string(ROW_DETECTOR_NODE) + " __name:=" + name + " " + args + " 2>&1";
-  Run r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr)
-    return r;
-  char buf[1024];
-  while (fgets(buf, sizeof(buf), p) != nullptr)
-  {
-    std::string line(buf);
-    while (!line.empty() && (line.back() == '\n' || line.back() == '\r'))
-      line.pop_back();
-    if (!line.empty())
-      r.lines.push_back(line);
-  }
-  const int st = pclose(p);
-  r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-  return r;
-}
-
+// Runs the node under a fresh name (earlier runs' private parameters stay
+// out of the next one); ROS_MASTER_URI comes from rostest.
 void expectOneLineNaming(const std::string& args, const std::string& param)
 {
-  const Run r = runNode(args);
+  static int n = 0;
+  const std::string name = "bad_param_" + std::to_string(n++);
+  const orchard_perception::test::CommandResult r = orchard_perception::test::runCommand(
+      std::string(ROW_DETECTOR_NODE) + " __name:=" + name + " " + args);
   std::ostringstream all;
   for (const std::string& l : r.lines)
     all << "  | " << l << "\n";
-  EXPECT_NE(r.exit_code, 0) << args;
+  EXPECT_EQ(r.exit_code, 2) << args << "\n" << all.str();
   ASSERT_EQ(r.lines.size(), 1u) << args << "\n" << all.str();
-  EXPECT_NE(r.lines[0].find("/" + param + ":"), std::string::npos) << r.lines[0];
+  // rosconsole may colour the line.
+  const std::string line = std::regex_replace(r.lines[0], std::regex("\x1b\\[[0-9;]*m"), "");
+  const std::regex want("\\[FATAL\\] \\[[0-9.]+\\]: " + name + ": parameter ~" + param + ": \\S.*");
+  EXPECT_TRUE(std::regex_match(line, want)) << line;
 }
 
 TEST(BadParameter, MethodUnknown)
@@ -96,9 +74,24 @@ TEST(BadParameter, ConsistencyRejectLimitNegative)
   expectOneLineNaming("_consistency_reject_limit:=-2", "consistency_reject_limit");
 }
 
+TEST(BadParameter, HoughThresholdOfWrongType)
+{
+  expectOneLineNaming("_hough_threshold:=many", "hough_threshold");
+}
+
+TEST(BadParameter, RefineMinGateAboveInitialGate)
+{
+  expectOneLineNaming("_refine_initial_gate:=0.2 _refine_min_gate:=0.25", "refine_min_gate");
+}
+
 TEST(BadParameter, ReferenceFrameEmpty)
 {
   expectOneLineNaming("_reference_frame:=''", "reference_frame");
+}
+
+TEST(BadParameter, MaxRateBelowMinRate)
+{
+  expectOneLineNaming("_min_rate:=20.0 _max_rate:=10.0", "max_rate");
 }
 
 }  // namespace

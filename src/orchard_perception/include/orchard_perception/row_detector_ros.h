@@ -7,6 +7,7 @@
 #include <array>
 #include <limits>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <unordered_map>
 
@@ -27,6 +28,22 @@
 namespace orchard_perception
 {
 /**
+ * @brief A ~parameter the node cannot start with; what() is the one line
+ * "parameter ~<name>: <problem>".
+ */
+class BadParameter : public std::invalid_argument
+{
+public:
+  /// @param name the parameter's name, without "~". @param problem what is wrong, e.g. "must be in [0, 1], got 2".
+  BadParameter(const std::string& name, const std::string& problem);
+  /// @return the parameter's name, without "~".
+  const std::string& name() const { return name_; }
+
+private:
+  std::string name_;
+};
+
+/**
  * @brief ROS wrapper of RowDetector: parameters, tf, topics, diagnostics.
  *
  * Subscribes `scan`; publishes `row_estimate`, `row_markers` and `row_grid`
@@ -40,12 +57,12 @@ public:
   /**
    * @brief Reads and validates all parameters, then advertises and subscribes.
    * @param nh node handle for topics. @param pnh private handle for `~` parameters.
-   * @throws std::invalid_argument with one line naming the bad parameter.
+   * @throws BadParameter naming the first bad parameter.
    */
   RowDetectorRos(ros::NodeHandle nh, ros::NodeHandle pnh);
 
   /// @brief Reads the `~` parameters into a detector configuration (no ROS I/O besides the reads).
-  /// @throws std::invalid_argument naming the first bad parameter.
+  /// @throws BadParameter naming the first bad parameter.
   static RowDetectorConfig readConfig(const ros::NodeHandle& pnh);
 
 private:
