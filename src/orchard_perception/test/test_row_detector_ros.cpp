@@ -12,6 +12,7 @@
 #include <mutex>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 #include <ros/ros.h>
@@ -22,6 +23,7 @@
 #include <visualization_msgs/MarkerArray.h>
 
 #include "orchard_perception/RowEstimate.h"
+#include "test_util.h"
 
 namespace
 {
@@ -108,22 +110,19 @@ TEST(RowDetectorRos, PublishesEstimatesOfSyntheticScans)
   pnh.param("expect_no_tf", expect_no_tf, false);
   if (expect_no_tf)
   {
-    // Without the laser mount nothing may be published but diagnostics saying why.
-    // At least 3 s of scans, then until the diagnostics have said why (or the timeout).
-    const ros::WallTime start = ros::WallTime::now();
-    while (ros::WallTime::now() < start + ros::WallDuration(timeout))
-    {
-      {
-        std::lock_guard<std::mutex> l(g_mutex);
-        if (ros::WallTime::now() > start + ros::WallDuration(3.0) && g_scan_stamps.size() > 20 &&
-            g_diag_level == diagnostic_msgs::DiagnosticStatus::ERROR)
-          break;
-      }
-      ros::WallDuration(0.05).sleep();
-    }
+    // Without the laser mount nothing may be published but diagnostics saying
+    // why: until the detector itself reports 20 scans received, and no tf.
+    orchard_perception::test::waitFor(timeout, [] {
+      std::lock_guard<std::mutex> l(g_mutex);
+      const auto received = g_diag_values.find("Scans received");
+      return received != g_diag_values.end() && std::stoul(received->second) >= 20 &&
+             g_diag_level == diagnostic_msgs::DiagnosticStatus::ERROR;
+    });
     spinner.stop();
     std::lock_guard<std::mutex> l(g_mutex);
     EXPECT_FALSE(g_scan_stamps.empty());
+    ASSERT_EQ(g_diag_values.count("Scans received"), 1u);
+    EXPECT_GE(std::stoul(g_diag_values["Scans received"]), 20u);
     EXPECT_TRUE(g_estimates.empty());
     EXPECT_TRUE(g_diag_seen);
     EXPECT_EQ(g_diag_level, diagnostic_msgs::DiagnosticStatus::ERROR);
@@ -133,19 +132,12 @@ TEST(RowDetectorRos, PublishesEstimatesOfSyntheticScans)
   double unknown_from = 0.0;
   pnh.param("expect_unknown_from", unknown_from, 0.0);
   const bool expect_unknown = unknown_from > 0.0;
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(timeout);
-  while (ros::WallTime::now() < deadline)
-  {
-    {
-      std::lock_guard<std::mutex> l(g_mutex);
-      // With an unknown corridor, until the diagnostics have counted it.
-      const bool diag_done =
-          g_diag_seen && (!expect_unknown || g_diag_level == diagnostic_msgs::DiagnosticStatus::WARN);
-      if (g_estimates.size() >= 20 && g_marker_ns.size() >= 3 && g_images > 0 && diag_done)
-        break;
-    }
-    ros::WallDuration(0.05).sleep();
-  }
+  orchard_perception::test::waitFor(timeout, [expect_unknown] {
+    std::lock_guard<std::mutex> l(g_mutex);
+    // With an unknown corridor, until the diagnostics have counted it.
+    const bool diag_done = g_diag_seen && (!expect_unknown || g_diag_level == diagnostic_msgs::DiagnosticStatus::WARN);
+    return g_estimates.size() >= 20 && g_marker_ns.size() >= 3 && g_images > 0 && diag_done;
+  });
   spinner.stop();
 
   std::lock_guard<std::mutex> l(g_mutex);
