@@ -5,7 +5,6 @@
 #include "orchard_perception/consistency_gate.h"
 
 #include <cmath>
-#include <stdexcept>
 
 #include "orchard_perception/config_check.h"
 #include "orchard_perception/line_geometry.h"
@@ -15,21 +14,19 @@ namespace orchard_perception
 std::string ConsistencyGateConfig::validate() const
 {
   return ConfigCheck()
-      .greater("consistency_offset", consistency_offset, 0.0)
-      .greater("consistency_angle", consistency_angle, 0.0)
-      .atLeast("consistency_offset_rate", consistency_offset_rate, 0.0)
-      .atLeast("consistency_angle_rate", consistency_angle_rate, 0.0)
+      .greater({ { "consistency_offset", consistency_offset }, { "consistency_angle", consistency_angle } }, 0.0)
+      .atLeast({ { "consistency_offset_rate", consistency_offset_rate },
+                 { "consistency_angle_rate", consistency_angle_rate } },
+               0.0)
       .greater("consistency_max_age", consistency_max_age, 0.0)
       .within("consistency_min_confidence", consistency_min_confidence, 0.0, false, 1.0, false)
       .atLeast("consistency_reject_limit", consistency_reject_limit, 0)
       .error();
 }
 
-ConsistencyGate::ConsistencyGate(const ConsistencyGateConfig& config) : config_(config)
+ConsistencyGate::ConsistencyGate(const ConsistencyGateConfig& config)
+  : config_(validated(config, "ConsistencyGateConfig"))
 {
-  const std::string e = config_.validate();
-  if (!e.empty())
-    throw std::invalid_argument("ConsistencyGateConfig: " + e);
 }
 
 void ConsistencyGate::reset()

@@ -6,7 +6,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <stdexcept>
 
 #include "orchard_perception/config_check.h"
 
@@ -18,8 +17,7 @@ std::string CorridorConfig::validate() const
       .atLeast("corridor_margin", corridor_margin, 0.0)
       .atLeast("obstacle_min_points", obstacle_min_points, 1)
       .greater("obstacle_cluster_radius", obstacle_cluster_radius, 0.0)
-      .atLeast("obstacle_min_width", obstacle_min_width, 0.0)
-      .atLeast("unknown_min_depth", unknown_min_depth, 0.0)
+      .atLeast({ { "obstacle_min_width", obstacle_min_width }, { "unknown_min_depth", unknown_min_depth } }, 0.0)
       .error();
 }
 
@@ -90,11 +88,9 @@ double gridExit(const GridConfig& g, double ox, double oy, double ex, double ey)
 }
 }  // namespace
 
-CorridorObstacleFinder::CorridorObstacleFinder(const CorridorConfig& config) : config_(config)
+CorridorObstacleFinder::CorridorObstacleFinder(const CorridorConfig& config)
+  : config_(validated(config, "CorridorConfig"))
 {
-  const std::string e = config_.validate();
-  if (!e.empty())
-    throw std::invalid_argument("CorridorConfig: " + e);
 }
 
 CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_width, const ScanView& scan,

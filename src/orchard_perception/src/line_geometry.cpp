@@ -24,19 +24,25 @@ double wrapLineAngle(double a)
   return a;
 }
 
+namespace
+{
+// Sets l's direction to angle (rad, any branch) wrapped to (-pi/2, pi/2] and
+// its offset (m, along the left normal of the unwrapped direction).
+void setRowForm(double angle, double offset, Line* l)
+{
+  const double wrapped = wrapLineAngle(angle);
+  // Wrapping by an odd multiple of pi flips the left normal.
+  l->angle = wrapped;
+  l->offset = std::cos(wrapped - angle) < 0.0 ? -offset : offset;
+}
+}  // namespace
+
 Line fromNormalForm(const NormalLine& n)
 {
   // Direction is the normal turned clockwise; the left normal of that
   // direction is then (cos theta, sin theta), so offset = r.
   Line l;
-  double angle = n.theta - M_PI_2;
-  double offset = n.r;
-  const double wrapped = wrapLineAngle(angle);
-  // Wrapping by an odd multiple of pi flips the left normal.
-  if (std::cos(wrapped - angle) < 0.0)
-    offset = -offset;
-  l.angle = wrapped;
-  l.offset = offset;
+  setRowForm(n.theta - M_PI_2, n.r, &l);
   return l;
 }
 
@@ -71,12 +77,7 @@ Line transformLine(const Line& l, const Pose2D& child_in_parent)
   const double ny = std::cos(angle);
   // A point p on the line maps to R p + t; n_parent = R n_child, so the
   // offset grows by n_parent . t.
-  double offset = l.offset + nx * child_in_parent.x + ny * child_in_parent.y;
-  const double wrapped = wrapLineAngle(angle);
-  if (std::cos(wrapped - angle) < 0.0)
-    offset = -offset;
-  out.angle = wrapped;
-  out.offset = offset;
+  setRowForm(angle, l.offset + nx * child_in_parent.x + ny * child_in_parent.y, &out);
   return out;
 }
 

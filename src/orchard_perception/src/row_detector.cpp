@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <stdexcept>
 
 #include "orchard_perception/config_check.h"
 
@@ -35,14 +34,6 @@ std::string RowDetectorConfig::validate() const
 
 namespace
 {
-const RowDetectorConfig& checked(const RowDetectorConfig& c)
-{
-  const std::string e = c.validate();
-  if (!e.empty())
-    throw std::invalid_argument("RowDetectorConfig: " + e);
-  return c;
-}
-
 // The direction of a pair's centreline: halfway between its two row lines,
 // on the left line's branch.
 double pairHeading(const Line& left, const Line& right)
@@ -54,7 +45,7 @@ const std::vector<Line> kNoLines;
 }  // namespace
 
 RowDetector::RowDetector(const RowDetectorConfig& config)
-  : config_(checked(config))
+  : config_(validated(config, "RowDetectorConfig"))
   , finder_(config.finder)
   , width_(config)
   , gate_(config)

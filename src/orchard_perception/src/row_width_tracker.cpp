@@ -5,7 +5,6 @@
 #include "orchard_perception/row_width_tracker.h"
 
 #include <cmath>
-#include <stdexcept>
 
 #include "orchard_perception/config_check.h"
 
@@ -26,11 +25,8 @@ std::string RowWidthConfig::validate() const
       .error();
 }
 
-RowWidthTracker::RowWidthTracker(const RowWidthConfig& config) : config_(config)
+RowWidthTracker::RowWidthTracker(const RowWidthConfig& config) : config_(validated(config, "RowWidthConfig"))
 {
-  const std::string e = config_.validate();
-  if (!e.empty())
-    throw std::invalid_argument("RowWidthConfig: " + e);
   reset();
 }
 

@@ -7,6 +7,8 @@
 
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
+#include <stdexcept>
 #include <string>
 
 namespace orchard_perception
@@ -19,6 +21,27 @@ namespace orchard_perception
 class ConfigCheck
 {
 public:
+  /// @brief A field's name and value, for the checks that cover several fields.
+  struct Field
+  {
+    const char* name;
+    double value;
+  };
+
+  /// @brief Each of the fields must be finite and > lo.
+  ConfigCheck& greater(std::initializer_list<Field> fields, double lo)
+  {
+    for (const Field& f : fields)
+      greater(f.name, f.value, lo);
+    return *this;
+  }
+  /// @brief Each of the fields must be finite and >= lo.
+  ConfigCheck& atLeast(std::initializer_list<Field> fields, double lo)
+  {
+    for (const Field& f : fields)
+      atLeast(f.name, f.value, lo);
+    return *this;
+  }
   /// @brief The field must be finite and > lo.
   ConfigCheck& greater(const char* field, double value, double lo)
   {
@@ -70,6 +93,21 @@ private:
 
   std::string error_;
 };
+
+/**
+ * @brief A configuration that passed its validate(), for a constructor's initialiser list.
+ * @param config the configuration. @param what its type's name, for the message.
+ * @return config.
+ * @throws std::invalid_argument "<what>: <first failure>".
+ */
+template <typename Config>
+const Config& validated(const Config& config, const char* what)
+{
+  const std::string e = config.validate();
+  if (!e.empty())
+    throw std::invalid_argument(std::string(what) + ": " + e);
+  return config;
+}
 
 }  // namespace orchard_perception
 

@@ -159,8 +159,7 @@ private:
   std::vector<float> scratch_;
   // Polar accumulator and its angle table, reused between scans.
   std::vector<int> accumulator_;
-  std::vector<float> theta_cos_;
-  std::vector<float> theta_sin_;
+  std::vector<float> theta_cos_, theta_sin_;
   double polar_yaw_ = 0.0;
   double polar_theta0_ = 0.0;
   int polar_num_theta_ = 0;
