@@ -28,6 +28,25 @@ std::string num(double v)
   return buf;
 }
 
+// A real parameter's range: [lo, hi], or (lo, hi] when lo_open.
+struct Range
+{
+  double lo;
+  double hi;
+  bool lo_open;
+};
+
+Range closed(double lo, double hi)
+{
+  return { lo, hi, false };
+}
+
+// (0, hi].
+Range positiveUpTo(double hi)
+{
+  return { 0.0, hi, true };
+}
+
 // Reads ~parameters; a value of the wrong type or out of its range is a BadParameter.
 class ParamReader
 {
@@ -42,13 +61,13 @@ public:
       throw BadParameter(name, "wrong type");
   }
 
-  // A real in [lo, hi], or (lo, hi] with lo_open.
-  void real(const char* name, double* value, double lo, double hi, bool lo_open) const
+  // A real in its range.
+  void real(const char* name, double* value, const Range& r) const
   {
     get(name, value);
-    if (!std::isfinite(*value) || *value < lo || *value > hi || (lo_open && *value == lo))
-      throw BadParameter(name, "must be in " + std::string(lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + "], got " +
-                                   num(*value));
+    if (!std::isfinite(*value) || *value < r.lo || *value > r.hi || (r.lo_open && *value == r.lo))
+      throw BadParameter(name, "must be in " + std::string(r.lo_open ? "(" : "[") + num(r.lo) + ", " + num(r.hi) +
+                                   "], got " + num(*value));
   }
 
   // An integer in [lo, hi].
@@ -64,14 +83,12 @@ private:
   const ros::NodeHandle& pnh_;
 };
 
-// A real ~parameter: the field it sets and its range, (lo, hi] when lo_open.
+// A real ~parameter: the field it sets and its range.
 struct RealParam
 {
   const char* name;
   double* value;
-  double lo;
-  double hi;
-  bool lo_open;
+  Range range;
 };
 
 // An integer ~parameter and its range [lo, hi].
@@ -83,8 +100,6 @@ struct IntParam
   int hi;
 };
 
-constexpr bool kOpen = true;
-constexpr bool kClosed = false;
 }  // namespace
 
 RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
@@ -103,37 +118,37 @@ RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
   g.x_max = 12.0;
   // Read in this order; the first bad one is reported.
   const RealParam reals[] = {
-    { "cell_size", &g.cell_size, 0.01, 1.0, kClosed },
-    { "grid_x_min", &g.x_min, -50.0, 50.0, kClosed },
-    { "grid_x_max", &g.x_max, -50.0, 80.0, kClosed },
-    { "grid_half_width", &half_width, 0.5, 50.0, kClosed },
-    { "max_heading_error", &f.direction_range, 0.01, M_PI_2, kClosed },
-    { "theta_resolution", &f.theta_resolution, 1e-4, 0.2, kClosed },
-    { "nms_offset", &f.nms_offset, 0.0, 10.0, kClosed },
-    { "nms_angle", &f.nms_angle, 0.0, M_PI_2, kClosed },
-    { "refine_initial_gate", &rf.initial_gate, 0.0, 5.0, kOpen },
-    { "refine_min_gate", &rf.min_gate, 0.0, 5.0, kOpen },
-    { "refine_gate_sigmas", &rf.gate_sigmas, 0.0, 100.0, kOpen },
-    { "surface_offset", &rf.surface_offset, 0.0, 1.0, kClosed },
-    { "min_row_width", &c.min_row_width, 0.0, 50.0, kOpen },
-    { "max_row_width", &c.max_row_width, 0.0, 100.0, kOpen },
-    { "expected_row_width", &c.expected_row_width, 0.0, 100.0, kClosed },
-    { "row_width_tolerance", &c.row_width_tolerance, 0.0, 10.0, kOpen },
-    { "row_width_alpha", &c.row_width_alpha, 0.0, 1.0, kOpen },
-    { "max_parallel_error", &c.max_parallel_error, 0.0, M_PI_2, kOpen },
-    { "min_row_distance", &c.min_row_distance, 0.0, 10.0, kClosed },
-    { "confidence_votes", &c.confidence_votes, 0.0, 100000.0, kOpen },
-    { "end_of_row_margin", &c.end_of_row_margin, 0.0, 50.0, kClosed },
-    { "corridor_margin", &c.corridor_margin, 0.0, 10.0, kClosed },
-    { "obstacle_cluster_radius", &c.obstacle_cluster_radius, 0.0, 10.0, kOpen },
-    { "obstacle_min_width", &c.obstacle_min_width, 0.0, 10.0, kClosed },
-    { "unknown_min_depth", &c.unknown_min_depth, 0.0, 100.0, kClosed },
-    { "consistency_offset", &c.consistency_offset, 0.0, 10.0, kOpen },
-    { "consistency_angle", &c.consistency_angle, 0.0, M_PI_2, kOpen },
-    { "consistency_offset_rate", &c.consistency_offset_rate, 0.0, 100.0, kClosed },
-    { "consistency_angle_rate", &c.consistency_angle_rate, 0.0, 100.0, kClosed },
-    { "consistency_max_age", &c.consistency_max_age, 0.0, 3600.0, kOpen },
-    { "consistency_min_confidence", &c.consistency_min_confidence, 0.0, 1.0, kClosed },
+    { "cell_size", &g.cell_size, closed(0.01, 1.0) },
+    { "grid_x_min", &g.x_min, closed(-50.0, 50.0) },
+    { "grid_x_max", &g.x_max, closed(-50.0, 80.0) },
+    { "grid_half_width", &half_width, closed(0.5, 50.0) },
+    { "max_heading_error", &f.direction_range, closed(0.01, M_PI_2) },
+    { "theta_resolution", &f.theta_resolution, closed(1e-4, 0.2) },
+    { "nms_offset", &f.nms_offset, closed(0.0, 10.0) },
+    { "nms_angle", &f.nms_angle, closed(0.0, M_PI_2) },
+    { "refine_initial_gate", &rf.initial_gate, positiveUpTo(5.0) },
+    { "refine_min_gate", &rf.min_gate, positiveUpTo(5.0) },
+    { "refine_gate_sigmas", &rf.gate_sigmas, positiveUpTo(100.0) },
+    { "surface_offset", &rf.surface_offset, closed(0.0, 1.0) },
+    { "min_row_width", &c.min_row_width, positiveUpTo(50.0) },
+    { "max_row_width", &c.max_row_width, positiveUpTo(100.0) },
+    { "expected_row_width", &c.expected_row_width, closed(0.0, 100.0) },
+    { "row_width_tolerance", &c.row_width_tolerance, positiveUpTo(10.0) },
+    { "row_width_alpha", &c.row_width_alpha, positiveUpTo(1.0) },
+    { "max_parallel_error", &c.max_parallel_error, positiveUpTo(M_PI_2) },
+    { "min_row_distance", &c.min_row_distance, closed(0.0, 10.0) },
+    { "confidence_votes", &c.confidence_votes, positiveUpTo(100000.0) },
+    { "end_of_row_margin", &c.end_of_row_margin, closed(0.0, 50.0) },
+    { "corridor_margin", &c.corridor_margin, closed(0.0, 10.0) },
+    { "obstacle_cluster_radius", &c.obstacle_cluster_radius, positiveUpTo(10.0) },
+    { "obstacle_min_width", &c.obstacle_min_width, closed(0.0, 10.0) },
+    { "unknown_min_depth", &c.unknown_min_depth, closed(0.0, 100.0) },
+    { "consistency_offset", &c.consistency_offset, positiveUpTo(10.0) },
+    { "consistency_angle", &c.consistency_angle, positiveUpTo(M_PI_2) },
+    { "consistency_offset_rate", &c.consistency_offset_rate, closed(0.0, 100.0) },
+    { "consistency_angle_rate", &c.consistency_angle_rate, closed(0.0, 100.0) },
+    { "consistency_max_age", &c.consistency_max_age, positiveUpTo(3600.0) },
+    { "consistency_min_confidence", &c.consistency_min_confidence, closed(0.0, 1.0) },
   };
   const IntParam ints[] = {
     { "hough_threshold", &f.threshold, 2, 100000 },
@@ -145,7 +160,7 @@ RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
     { "consistency_reject_limit", &c.consistency_reject_limit, 0, 1000 },
   };
   for (const RealParam& r : reals)
-    p.real(r.name, r.value, r.lo, r.hi, r.lo_open);
+    p.real(r.name, r.value, r.range);
   for (const IntParam& i : ints)
     p.integer(i.name, i.value, i.lo, i.hi);
 
@@ -182,14 +197,14 @@ RowDetectorRos::RowDetectorRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   if (reference_frame_.empty())
     throw BadParameter("reference_frame", "must not be empty");
   const RealParam reals[] = {
-    { "tf_recheck_period", &tf_recheck_period_, 0.0, 3600.0, kOpen },
-    { "marker_lifetime", &marker_lifetime_, 0.0, 60.0, kOpen },
-    { "marker_length", &marker_length_, 0.0, 100.0, kOpen },
-    { "min_rate", &min_rate_, 0.0, 1000.0, kOpen },
-    { "max_rate", &max_rate_, 0.0, 10000.0, kOpen },
+    { "tf_recheck_period", &tf_recheck_period_, positiveUpTo(3600.0) },
+    { "marker_lifetime", &marker_lifetime_, positiveUpTo(60.0) },
+    { "marker_length", &marker_length_, positiveUpTo(100.0) },
+    { "min_rate", &min_rate_, positiveUpTo(1000.0) },
+    { "max_rate", &max_rate_, positiveUpTo(10000.0) },
   };
   for (const RealParam& r : reals)
-    p.real(r.name, r.value, r.lo, r.hi, r.lo_open);
+    p.real(r.name, r.value, r.range);
   if (max_rate_ < min_rate_)
     throw BadParameter("max_rate", "must be >= ~min_rate");
 
