@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -391,20 +392,17 @@ void LineFinder::votePolar(const Pose2D& laser_in_ref)
 
 void LineFinder::suppress()
 {
-  // Most votes first, ties in the order found (what a stable sort gives),
-  // sorted as indices in place: std::stable_sort would allocate a buffer.
+  // Most votes first, ties in the order found (what a stable sort gives):
+  // keys (fewer votes higher, then the index) sorted in place, where
+  // std::stable_sort would allocate a buffer.
   order_.resize(raw_.size());
   for (std::size_t i = 0; i < order_.size(); ++i)
-    order_[i] = static_cast<int>(i);
-  std::sort(order_.begin(), order_.end(), [this](int a, int b) {
-    const int va = raw_[static_cast<std::size_t>(a)].votes;
-    const int vb = raw_[static_cast<std::size_t>(b)].votes;
-    return va > vb || (va == vb && a < b);
-  });
+    order_[i] = (static_cast<std::uint64_t>(0x7fffffff - raw_[i].votes) << 32) | i;
+  std::sort(order_.begin(), order_.end());
   lines_.clear();
-  for (int idx : order_)
+  for (std::uint64_t key : order_)
   {
-    const Line& c = raw_[static_cast<std::size_t>(idx)];
+    const Line& c = raw_[static_cast<std::size_t>(key & 0xffffffffu)];
     bool keep = true;
     for (const Line& k : lines_)
     {

@@ -4,6 +4,7 @@
 #ifndef ORCHARD_PERCEPTION_LINE_FINDER_H
 #define ORCHARD_PERCEPTION_LINE_FINDER_H
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -154,7 +155,7 @@ private:
   ScanRasterizer rasterizer_;
   std::vector<cv::Vec3f> cv_lines_;
   std::vector<Line> raw_;
-  std::vector<int> order_;  // raw_ indices, most votes first
+  std::vector<std::uint64_t> order_;  // sort keys of raw_: (0x7fffffff - votes) << 32 | index
   std::vector<Line> lines_;
   std::vector<float> scratch_;
   // Polar accumulator and its angle table, reused between scans.
