@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include <opencv2/imgproc.hpp>
@@ -258,6 +259,7 @@ LineFinder::LineFinder(const LineFinderConfig& config) : config_(config), raster
     config_.rho_resolution = config_.grid.cell_size;
   cv_lines_.reserve(256);
   raw_.reserve(512);
+  order_.reserve(512);
   lines_.reserve(static_cast<std::size_t>(config_.max_lines));
   scratch_.reserve(2048);
 }
@@ -390,10 +392,17 @@ void LineFinder::votePolar(const Pose2D& laser_in_ref)
 
 void LineFinder::suppress()
 {
-  std::stable_sort(raw_.begin(), raw_.end(), [](const Line& a, const Line& b) { return a.votes > b.votes; });
+  // Most votes first, ties in the order found (what a stable sort gives):
+  // keys (fewer votes higher, then the index) sorted in place, where
+  // std::stable_sort would allocate a buffer.
+  order_.resize(raw_.size());
+  for (std::size_t i = 0; i < order_.size(); ++i)
+    order_[i] = (static_cast<std::uint64_t>(0x7fffffff - raw_[i].votes) << 32) | i;
+  std::sort(order_.begin(), order_.end());
   lines_.clear();
-  for (const Line& c : raw_)
+  for (std::uint64_t key : order_)
   {
+    const Line& c = raw_[static_cast<std::size_t>(key & 0xffffffffu)];
     bool keep = true;
     for (const Line& k : lines_)
     {

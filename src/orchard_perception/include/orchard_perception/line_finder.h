@@ -4,6 +4,7 @@
 #ifndef ORCHARD_PERCEPTION_LINE_FINDER_H
 #define ORCHARD_PERCEPTION_LINE_FINDER_H
 
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -113,7 +114,11 @@ LineExtent lineExtent(const std::vector<ScanPoint>& points, const Line& l, doubl
  *
  * This is the public line-fitting core (also usable for a wall in a
  * calibration scan): rasterise, vote, non-maximum suppression, lines in
- * metres/radians in the reference frame. All buffers are reused.
+ * metres/radians in the reference frame. All its buffers are reused: once
+ * they have grown, findLines() allocates nothing with HoughMethod::Polar, and
+ * with HoughMethod::Grid only what cv::HoughLines allocates inside each call
+ * (its accumulator, angle tables and peak list: about ten blocks a call on
+ * OpenCV 4.6, two calls when the heading range wraps past the image angle 0).
  */
 class LineFinder
 {
@@ -150,12 +155,12 @@ private:
   ScanRasterizer rasterizer_;
   std::vector<cv::Vec3f> cv_lines_;
   std::vector<Line> raw_;
+  std::vector<std::uint64_t> order_;  // sort keys of raw_: (0x7fffffff - votes) << 32 | index
   std::vector<Line> lines_;
   std::vector<float> scratch_;
   // Polar accumulator and its angle table, reused between scans.
   std::vector<int> accumulator_;
-  std::vector<float> theta_cos_;
-  std::vector<float> theta_sin_;
+  std::vector<float> theta_cos_, theta_sin_;
   double polar_yaw_ = 0.0;
   double polar_theta0_ = 0.0;
   int polar_num_theta_ = 0;
