@@ -15,7 +15,7 @@ theta_resolution: 0.008727    # rad (0.5 deg)
 hough_threshold: 4            # votes
 nms_offset: 0.4               # m, weaker peaks this close in offset ...
 nms_angle: 0.15               # rad, ... and angle to a stronger one are suppressed
-max_lines: 8                  # default 16
+max_lines: 16                 # lines kept after suppression
 
 # Least-squares refinement over the inliers of each row
 refine_initial_gate: 0.3      # m
