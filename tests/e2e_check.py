@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """End-to-end check of one simulated run (started by a tests/*.test file).
 
 Watches the simulator's referee (sim/status), the scan, the filtered

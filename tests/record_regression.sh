@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 # Regenerates the recorded-scan regression on purpose:
 #   1. drives tests/worlds/gap.yaml in the simulator (emulator + driver, 500k
 #      baud, 1.0 m/s, real time) and records the first ~30 s (sim) of scan

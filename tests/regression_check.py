@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Recorded-scan regression: publishes the static transforms of ~bag, replays
 its scan with `rosbag play --clock --pause`, stepped scan by scan, through the
 row detector and the AR filter that the .test file starts, and compares every

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 # Runs each package's benchmark script (src/<pkg>/bench/run_bench) on the
 # Release build, prints every figure as 'name value unit' and writes them to
 # build/bench/results.json as {"name": value, ...}.

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 # Builds the workspace (Release, tests enabled) with Debian's Python.
 set -euo pipefail
 source "$(dirname "$0")/env.sh"

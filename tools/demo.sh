@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 # make demo: the paper's speed trials (Barawid et al. 2007, Tables 1-2) in the
 # orchard simulator. For each of the six speeds the whole stack runs: the
 # simulator ray-casts the default world, the LMS emulator turns the ranges

@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 # Sourced by the tools/ scripts: Debian's interpreters first, the workspace's
 # devel space when it exists, and ROS logs inside the workspace.
 export PATH=/usr/bin:/bin:/usr/sbin:/sbin:$PATH

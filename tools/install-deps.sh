@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 # Installs the Debian packages listed in tools/debian-packages.txt that are
 # not installed yet. A second run finds nothing missing and returns at once.
 set -euo pipefail

@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Writes or reads JUnit XML so that every check lands in catkin_test_results.
 
   junit.py write OUT.xml SUITE CASE (pass|fail) [MESSAGE]

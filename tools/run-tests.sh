@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 # Runs every test of the workspace: the lint checks (tools/lint.sh), gtests and rostests
 # registered by the packages, pytest suites, the cross-package rostests in
 # tests/, and the decoder fuzz smoke. The verdict comes from
@@ -14,7 +16,7 @@ mkdir -p "$checks" logs
 junit() { /usr/bin/python3 tools/junit.py "$@"; }
 
 # The tree's habits (tools/lint.sh): each check is one test case.
-for check in catkin_lint flake8; do
+for check in catkin_lint flake8 clang-format licence; do
   echo "== lint: $check"
   if lint_out=$(tools/lint.sh "$check" 2>&1); then
     echo "$lint_out"

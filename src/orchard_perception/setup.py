@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 # Installs the orchard_perception Python package (catkin_python_setup).
 from setuptools import setup
 from catkin_pkg.python_setup import generate_distutils_setup

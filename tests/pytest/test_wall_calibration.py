@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """The simulator's wall world, recorded to a bag, through ``calibrate_lms --bag``.
 
 The laser sits at the paper's mount on the antenna (calibration.yaml's

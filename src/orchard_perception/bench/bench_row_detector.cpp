@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 // Times the whole RowDetector::detect() call (rasterise, Hough, selection,
 // refinement, end of row, obstacle) on synthetic two-row scans, pinned to one

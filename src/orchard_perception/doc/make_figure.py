@@ -1,4 +1,6 @@
 #!/usr/bin/env python3
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Draws doc/row_detection.png: how one scan becomes two row lines.
 
 Runs the detector's benchmark executable in its --dump mode (a synthetic

@@ -29,8 +29,7 @@ const double kInf = std::numeric_limits<double>::infinity();
 // coordinates (t along the lane, u across it, m) that lies inside the corridor
 // t > 0, |u| < half. False when the ray misses the corridor; else *depth is
 // the along-lane length of that part (m) and *nearest its smallest t (m).
-bool corridorPart(double t0, double u0, double at, double au, double s_max, double half, double* depth,
-                  double* nearest)
+bool corridorPart(double t0, double u0, double at, double au, double s_max, double half, double* depth, double* nearest)
 {
   const double eps = 1e-12;
   double lo = 0.0;
@@ -137,7 +136,8 @@ CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_wid
   int run = 0;
   double run_near = kInf;
 
-  auto endRun = [&]() {
+  auto endRun = [&]()
+  {
     if (run >= min_points)
     {
       gap_unknown += run;
@@ -146,13 +146,15 @@ CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_wid
     run = 0;
     run_near = kInf;
   };
-  auto commit = [&](int beams, double near) {
+  auto commit = [&](int beams, double near)
+  {
     if (beams <= 0)
       return;
     unknown += beams;
     unknown_near = std::min(unknown_near, near);
   };
-  auto close = [&]() {
+  auto close = [&]()
+  {
     bool obstacle = false;
     if (first != nullptr && n >= min_points)
     {
@@ -251,6 +253,5 @@ CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_wid
   }
   return out;
 }
-
 
 }  // namespace orchard_perception

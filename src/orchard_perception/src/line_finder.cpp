@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "orchard_perception/line_finder.h"
 
@@ -23,10 +24,7 @@ bool parseHoughMethod(const std::string& name, HoughMethod* method)
   return true;
 }
 
-std::string houghMethodName(HoughMethod method)
-{
-  return method == HoughMethod::Grid ? "grid_hough" : "polar_hough";
-}
+std::string houghMethodName(HoughMethod method) { return method == HoughMethod::Grid ? "grid_hough" : "polar_hough"; }
 
 std::string LineFinderConfig::validate() const
 {
@@ -283,7 +281,8 @@ void LineFinder::voteGrid()
     t_hi = t_lo + 2.0 * h;
     split = t_hi > M_PI;
   }
-  auto convert = [&](const std::vector<cv::Vec3f>& in) {
+  auto convert = [&](const std::vector<cv::Vec3f>& in)
+  {
     for (const cv::Vec3f& v : in)
     {
       const double rho = v[0];
@@ -376,8 +375,7 @@ void LineFinder::votePolar(const Pose2D& laser_in_ref)
     {
       const int v = row[k];
       // Local maximum with ties broken one way, as cv::HoughLines does.
-      if (v >= config_.threshold && v > row[k - 1] && v >= row[k + 1] && v > row[k - stride] &&
-          v >= row[k + stride])
+      if (v >= config_.threshold && v > row[k - 1] && v >= row[k + 1] && v > row[k - stride] && v >= row[k + stride])
       {
         NormalLine n;
         n.theta = polar_theta0_ + j * config_.theta_resolution;

@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "orchard_perception/line_geometry.h"
 
@@ -86,9 +87,6 @@ double signedDistance(const Line& l, double x, double y)
   return -std::sin(l.angle) * x + std::cos(l.angle) * y - l.offset;
 }
 
-double alongLine(const Line& l, double x, double y)
-{
-  return std::cos(l.angle) * x + std::sin(l.angle) * y;
-}
+double alongLine(const Line& l, double x, double y) { return std::cos(l.angle) * x + std::sin(l.angle) * y; }
 
 }  // namespace orchard_perception

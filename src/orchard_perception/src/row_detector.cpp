@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "orchard_perception/row_detector.h"
 
@@ -258,7 +259,8 @@ int RowDetector::chooseSingle(bool gated) const
   for (std::size_t i = 0; i < c.size(); ++i)
   {
     if (std::fabs(c[i].offset) >= config_.min_row_distance && c[i].votes >= config_.single_row_min_votes &&
-        support_[i] >= config_.single_row_min_support && (best < 0 || support_[i] > support_[static_cast<std::size_t>(best)]))
+        support_[i] >= config_.single_row_min_support &&
+        (best < 0 || support_[i] > support_[static_cast<std::size_t>(best)]))
     {
       if (gated && !(width_.known() && gate_.consistent(width_.centreOffset(c[i].offset), c[i].angle)))
         continue;
@@ -293,8 +295,7 @@ const RowEstimateResult& RowDetector::takePair(const Choice& c, const ScanView& 
   }
   // The refinement may still carry a consistent candidate off to other
   // returns (weeds or canopy beside a row): the refined centreline is checked too.
-  if (gate_.active() && !gate_.consistent(0.5 * (fl.offset + fr.offset), pairHeading(fl, fr)) &&
-      gate_.holdOutlier())
+  if (gate_.active() && !gate_.consistent(0.5 * (fl.offset + fr.offset), pairHeading(fl, fr)) && gate_.holdOutlier())
     return hold();
   RowEstimateResult& r = result_;
   r.left_valid = r.right_valid = true;
@@ -309,9 +310,8 @@ const RowEstimateResult& RowDetector::takePair(const Choice& c, const ScanView& 
 const RowEstimateResult& RowDetector::takeSingle(int single, const ScanView& scan, const Pose2D& laser_in_ref,
                                                  double stamp)
 {
-  const Line fl =
-      refineLine(finder_.rasterizer().points(), (*candidates_)[static_cast<std::size_t>(single)], config_.refine,
-                 &scratch_);
+  const Line fl = refineLine(finder_.rasterizer().points(), (*candidates_)[static_cast<std::size_t>(single)],
+                             config_.refine, &scratch_);
   if (gate_.active() && !gate_.consistent(width_.centreOffset(fl.offset), fl.angle) && gate_.holdOutlier())
     return hold();
   RowEstimateResult& r = result_;

@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 // Standalone row detector: loads orchard_perception/RowDetectorNodelet into this process
 // (exit status 2 on a bad parameter, 1 when the nodelet cannot be loaded).

@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #include "orchard_perception/row_detector_ros.h"
 
@@ -36,16 +37,10 @@ struct Range
   bool lo_open;
 };
 
-Range closed(double lo, double hi)
-{
-  return { lo, hi, false };
-}
+Range closed(double lo, double hi) { return { lo, hi, false }; }
 
 // (0, hi].
-Range positiveUpTo(double hi)
-{
-  return { 0.0, hi, true };
-}
+Range positiveUpTo(double hi) { return { 0.0, hi, true }; }
 
 // Reads ~parameters; a value of the wrong type or out of its range is a BadParameter.
 class ParamReader
@@ -75,8 +70,8 @@ public:
   {
     get(name, value);
     if (*value < lo || *value > hi)
-      throw BadParameter(name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
-                                   std::to_string(*value));
+      throw BadParameter(
+          name, "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(*value));
   }
 
 private:
@@ -175,8 +170,7 @@ RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
     throw BadParameter("refine_min_gate", "must be <= ~refine_initial_gate");
   if (c.max_row_width <= c.min_row_width)
     throw BadParameter("max_row_width", "must be > ~min_row_width");
-  if (c.expected_row_width != 0.0 &&
-      (c.expected_row_width < c.min_row_width || c.expected_row_width > c.max_row_width))
+  if (c.expected_row_width != 0.0 && (c.expected_row_width < c.min_row_width || c.expected_row_width > c.max_row_width))
     throw BadParameter("expected_row_width", "must be 0 (unknown) or within [~min_row_width, ~max_row_width]");
   // The ranges above imply the core's own rules; should one still fail, it
   // names the configuration field.
@@ -186,8 +180,7 @@ RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
   return c;
 }
 
-RowDetectorRos::RowDetectorRos(ros::NodeHandle nh, ros::NodeHandle pnh)
-  : nh_(nh), pnh_(pnh), updater_(nh, pnh)
+RowDetectorRos::RowDetectorRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), updater_(nh, pnh)
 {
   const RowDetectorConfig config = readConfig(pnh_);
   method_name_ = houghMethodName(config.finder.method);
@@ -276,8 +269,9 @@ const RowDetectorRos::Mount* RowDetectorRos::lookupMount(const std::string& fram
     m.checked = now;
     tf_error_.clear();
     if (std::fabs(roll) > 0.1 || std::fabs(pitch) > 0.1)
-      ROS_WARN_THROTTLE(10.0, "row_detector: laser frame %s is tilted (roll %.2f, pitch %.2f rad); the scan is "
-                              "treated as planar",
+      ROS_WARN_THROTTLE(10.0,
+                        "row_detector: laser frame %s is tilted (roll %.2f, pitch %.2f rad); the scan is "
+                        "treated as planar",
                         frame.c_str(), roll, pitch);
   }
   catch (const tf2::TransformException& e)
@@ -287,8 +281,8 @@ const RowDetectorRos::Mount* RowDetectorRos::lookupMount(const std::string& fram
     // A mount seen before stays usable: it is static, tf only went quiet.
     if (!m.ok)
     {
-      ROS_WARN_THROTTLE(5.0, "row_detector: no transform %s <- %s yet: %s", reference_frame_.c_str(),
-                        frame.c_str(), e.what());
+      ROS_WARN_THROTTLE(5.0, "row_detector: no transform %s <- %s yet: %s", reference_frame_.c_str(), frame.c_str(),
+                        e.what());
       return nullptr;
     }
     m.checked = now;
@@ -305,8 +299,8 @@ void RowDetectorRos::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
     // Corrupt input: counted, skipped.
     ++corrupt_;
     last_failure_.assign("corrupt scan (no ranges or bad angles)");
-    ROS_WARN_THROTTLE(5.0, "row_detector: skipping corrupt scan (%zu ranges, angle_increment %g)",
-                      msg->ranges.size(), static_cast<double>(msg->angle_increment));
+    ROS_WARN_THROTTLE(5.0, "row_detector: skipping corrupt scan (%zu ranges, angle_increment %g)", msg->ranges.size(),
+                      static_cast<double>(msg->angle_increment));
     return;
   }
   const Mount* mount = lookupMount(msg->header.frame_id);

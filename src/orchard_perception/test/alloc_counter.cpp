@@ -66,7 +66,4 @@ extern "C"
   }
 }
 
-std::uint64_t orchard_perception::test::allocationCount()
-{
-  return g_allocations;
-}
+std::uint64_t orchard_perception::test::allocationCount() { return g_allocations; }

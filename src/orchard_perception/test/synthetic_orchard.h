@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef ORCHARD_PERCEPTION_SYNTHETIC_ORCHARD_H
 #define ORCHARD_PERCEPTION_SYNTHETIC_ORCHARD_H
@@ -28,20 +29,20 @@ struct Circle
 
 struct LaneParams
 {
-  double lateral = 0.0;      // m, true (r_L - r_R)/2: signed perpendicular offset of the centreline, + left
-  double heading = 0.0;      // rad, true row direction in the reference frame
-  double row_width = 3.0;    // m, between the trunk centre lines
-  double tree_spacing = 1.0; // m
+  double lateral = 0.0;       // m, true (r_L - r_R)/2: signed perpendicular offset of the centreline, + left
+  double heading = 0.0;       // rad, true row direction in the reference frame
+  double row_width = 3.0;     // m, between the trunk centre lines
+  double tree_spacing = 1.0;  // m
   double trunk_radius = 0.08;
-  double along_start = -4.0; // m, first tree along the lane (from the reference point's foot)
-  double along_end = 40.0;   // m, last tree
-  double jitter = 0.0;       // m, std dev of each trunk's position
-  double missing_prob = 0.0; // chance a tree is missing
-  double canopy_prob = 0.0;  // chance a tree has a canopy circle seen by the scan
+  double along_start = -4.0;  // m, first tree along the lane (from the reference point's foot)
+  double along_end = 40.0;    // m, last tree
+  double jitter = 0.0;        // m, std dev of each trunk's position
+  double missing_prob = 0.0;  // chance a tree is missing
+  double canopy_prob = 0.0;   // chance a tree has a canopy circle seen by the scan
   double canopy_radius = 0.3;
   bool left_row = true;
   bool right_row = true;
-  int clutter = 0;           // number of small clutter returns (weeds) in the lane
+  int clutter = 0;  // number of small clutter returns (weeds) in the lane
   double clutter_radius = 0.02;
   double clutter_along_max = 12.0;
 };

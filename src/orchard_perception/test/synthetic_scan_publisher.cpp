@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 // Test helper node: publishes synthetic two-row orchard scans on `scan`.
 // Private params: ~lateral (m), ~heading (rad), ~row_width (m), ~resolution_deg,

@@ -71,7 +71,7 @@ TEST(ConsistencyGate, OldOrFutureReferenceIsForgotten)
   EXPECT_FALSE(g.open(10.51));  // older than consistency_max_age
   EXPECT_FALSE(g.open(10.1));   // forgotten, not only skipped
   g.accept(0.1, 0.0, 1.0, 10.0);
-  EXPECT_FALSE(g.open(9.9));    // a clock jump backwards
+  EXPECT_FALSE(g.open(9.9));  // a clock jump backwards
   EXPECT_FALSE(g.open(10.1));
 }
 

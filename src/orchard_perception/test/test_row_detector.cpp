@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 // Core tests on synthetic orchard scans (seeded). The tolerances asserted here
 // are the ones stated in README.md.
@@ -31,10 +32,10 @@ namespace
 const double kDeg = M_PI / 180.0;
 
 // Stated tolerances (README "Accuracy").
-const double kCleanLateral = 0.02;      // m
+const double kCleanLateral = 0.02;  // m
 const double kCleanHeading = 0.5 * kDeg;
-const double kEndOfRowTol = 0.35;       // m
-const double kObstacleTol = 0.15;       // m
+const double kEndOfRowTol = 0.35;  // m
+const double kObstacleTol = 0.15;  // m
 
 using syn::Scan;
 
@@ -217,14 +218,14 @@ TEST_P(BothMethods, CleanRowsWithinTwoCentimetresAndHalfDegree)
 struct Scenario
 {
   const char* name;
-  double canopy_prob;      // chance a tree shows a canopy circle (r = 0.3 m)
-  bool drop_row;           // after 3 scans, one row is out of view
+  double canopy_prob;  // chance a tree shows a canopy circle (r = 0.3 m)
+  bool drop_row;       // after 3 scans, one row is out of view
   // Stated tolerances: RMS and 95th percentile of the errors, and the share of
   // gross errors (|lateral| > 0.15 m or |heading| > 3 deg) an AR filter must ride out.
-  double lateral_rms;      // m
-  double lateral_p95;      // m
-  double heading_rms;      // rad
-  double heading_p95;      // rad
+  double lateral_rms;  // m
+  double lateral_p95;  // m
+  double heading_rms;  // rad
+  double heading_p95;  // rad
   double gross_share;
 };
 
@@ -304,11 +305,12 @@ TEST_P(Realistic, WithinStatedTolerances)
         if (std::fabs(el) > 0.15 || std::fabs(eh) > 3.0 * kDeg)
         {
           ++gross;
-          std::printf("  gross: res %.2f lane %d scan %d width %.2f truth (%.3f m, %.2f deg) got (%.3f m, %.2f deg) "
-                      "L%d (%.3f m, %.2f deg) R%d (%.3f m, %.2f deg) w %.2f\n",
-                      res, lane, k, w, lp.lateral, lp.heading / kDeg, r.lateral_error, r.heading_error / kDeg,
-                      r.left_valid, r.left_line.offset, r.left_line.angle / kDeg, r.right_valid, r.right_line.offset,
-                      r.right_line.angle / kDeg, r.row_width);
+          std::printf(
+              "  gross: res %.2f lane %d scan %d width %.2f truth (%.3f m, %.2f deg) got (%.3f m, %.2f deg) "
+              "L%d (%.3f m, %.2f deg) R%d (%.3f m, %.2f deg) w %.2f\n",
+              res, lane, k, w, lp.lateral, lp.heading / kDeg, r.lateral_error, r.heading_error / kDeg, r.left_valid,
+              r.left_line.offset, r.left_line.angle / kDeg, r.right_valid, r.right_line.offset,
+              r.right_line.angle / kDeg, r.row_width);
         }
         lat.push_back(std::fabs(el));
         head.push_back(std::fabs(eh));
@@ -328,10 +330,11 @@ TEST_P(Realistic, WithinStatedTolerances)
   const double p95_lat = percentile(lat, 0.95);
   const double p95_head = percentile(head, 0.95);
   const double gross_share = static_cast<double>(gross) / n;
-  std::printf("[ %s %s ] %d scans, %d invalid, %d gross: lateral rms %.4f p95 %.4f max %.4f m; heading rms %.3f p95 "
-              "%.3f max %.3f deg; %d valid with a weed against the scanner\n",
-              sc.name, houghMethodName(method).c_str(), n, invalid, gross, rms_lat, p95_lat, percentile(lat, 1.0),
-              rms_head / kDeg, p95_head / kDeg, percentile(head, 1.0) / kDeg, touching);
+  std::printf(
+      "[ %s %s ] %d scans, %d invalid, %d gross: lateral rms %.4f p95 %.4f max %.4f m; heading rms %.3f p95 "
+      "%.3f max %.3f deg; %d valid with a weed against the scanner\n",
+      sc.name, houghMethodName(method).c_str(), n, invalid, gross, rms_lat, p95_lat, percentile(lat, 1.0),
+      rms_head / kDeg, p95_head / kDeg, percentile(head, 1.0) / kDeg, touching);
   EXPECT_LE(static_cast<double>(invalid) / n, 0.05);
   EXPECT_LE(rms_lat, sc.lateral_rms);
   EXPECT_LE(p95_lat, sc.lateral_p95);
@@ -343,7 +346,8 @@ TEST_P(Realistic, WithinStatedTolerances)
 INSTANTIATE_TEST_SUITE_P(Scenarios, Realistic,
                          ::testing::Combine(::testing::Values(HoughMethod::Grid, HoughMethod::Polar),
                                             ::testing::Range(0, 4)),
-                         [](const ::testing::TestParamInfo<std::tuple<HoughMethod, int>>& info) {
+                         [](const ::testing::TestParamInfo<std::tuple<HoughMethod, int>>& info)
+                         {
                            return std::string(std::get<0>(info.param) == HoughMethod::Grid ? "grid_" : "polar_") +
                                   kScenarios[std::get<1>(info.param)].name;
                          });
@@ -394,11 +398,14 @@ TEST_P(BothMethods, ObstacleInTheLaneAtTheRightDistance)
     sp.resolution = 1.0 * kDeg;
     sp.noise = 0.025;
     // Place it on the centreline at `along` instead of at random.
-    std::vector<syn::Circle> circles = syn::makeLane([&] {
-      syn::LaneParams q = lp;
-      q.clutter = 0;
-      return q;
-    }(), &rng);
+    std::vector<syn::Circle> circles = syn::makeLane(
+        [&]
+        {
+          syn::LaneParams q = lp;
+          q.clutter = 0;
+          return q;
+        }(),
+        &rng);
     double dx, dy, nx, ny;
     syn::laneAxes(lp.heading, &dx, &dy, &nx, &ny);
     circles.push_back({ along * dx + lp.lateral * nx, along * dy + lp.lateral * ny, 0.3 });
@@ -806,8 +813,8 @@ TEST_P(BothMethods, LoneSpuriousLineGivesNoJump)
       worst_lat = std::max(worst_lat, std::fabs(r.lateral_error - q.lateral));
       worst_head = std::max(worst_head, std::fabs(r.heading_error - q.heading));
     }
-    std::printf("  consistency %s: %d valid, worst lateral %.3f m, heading %.2f deg\n", gated ? "on" : "off",
-                valid, worst_lat, worst_head / kDeg);
+    std::printf("  consistency %s: %d valid, worst lateral %.3f m, heading %.2f deg\n", gated ? "on" : "off", valid,
+                worst_lat, worst_head / kDeg);
     if (gated)
     {
       EXPECT_GE(valid, 19);
@@ -929,10 +936,7 @@ using syn::ObjectScene;
 using syn::objectScene;
 
 // Beam angle in the laser frame (castScan's beams start at -90 deg).
-double beamAngle(const ScanView& v, std::size_t i)
-{
-  return v.angle_min + static_cast<double>(i) * v.angle_increment;
-}
+double beamAngle(const ScanView& v, std::size_t i) { return v.angle_min + static_cast<double>(i) * v.angle_increment; }
 }  // namespace
 
 // An object in the lane whose every beam is unreadable (a retro-reflective
@@ -963,8 +967,8 @@ TEST_P(BothMethods, UnreadableObjectInTheLaneIsUnknown)
         o.scan.ranges[i] = kNaNf;
       const RowEstimateResult& r = det.detect(o.scan.view, o.sp.laser);
       ASSERT_TRUE(r.valid) << r.failure;
-      EXPECT_TRUE(std::isnan(r.obstacle_distance)) << "res " << res << " ahead " << ahead << ": "
-                                                   << r.obstacle_distance;
+      EXPECT_TRUE(std::isnan(r.obstacle_distance))
+          << "res " << res << " ahead " << ahead << ": " << r.obstacle_distance;
       EXPECT_EQ(r.unknown_beams, static_cast<int>(o.on.size())) << "res " << res << " ahead " << ahead;
       EXPECT_NEAR(r.unknown_distance, laserAlong(lp, o.sp), 0.05) << "res " << res << " ahead " << ahead;
     }
@@ -1109,7 +1113,8 @@ TEST_P(BothMethods, SidewaysUnreadableBeamsBesideTheScannerAreIgnored)
   syn::castScan(circles, sp, &rng, &s.ranges, &s.view, &hit);
   const std::vector<float> clean = s.ranges;
   // The beams that hit the left-row trunk whose centre is `ahead` m in front of the laser.
-  auto trunkBeams = [&](double ahead) {
+  auto trunkBeams = [&](double ahead)
+  {
     std::vector<std::size_t> beams;
     for (std::size_t i = 0; i < hit.size(); ++i)
     {
@@ -1207,8 +1212,8 @@ TEST_P(BothMethods, TooCloseIsUnreadableAndOutOfRangeIsClear)
     }
     else
     {
-      EXPECT_TRUE(std::isinf(r.obstacle_distance) && r.obstacle_distance > 0.0) << k.name << ": "
-                                                                               << r.obstacle_distance;
+      EXPECT_TRUE(std::isinf(r.obstacle_distance) && r.obstacle_distance > 0.0)
+          << k.name << ": " << r.obstacle_distance;
       EXPECT_EQ(r.unknown_beams, 0) << k.name;
       EXPECT_TRUE(std::isinf(r.unknown_distance)) << k.name;
     }
@@ -1239,10 +1244,11 @@ TEST_P(BothMethods, ObjectWithUnreadableMiddleIsOneObstacle)
           lp.heading = 2.5 * kDeg;
           const double along = syn::ScanParams().laser.x + ahead;
           ObjectScene o;
-          objectScene(lp, round ? std::vector<syn::Circle>{ laneCircle(lp, along + 0.3, 0.0, 0.3) } : board(lp, along, 0.5),
+          objectScene(lp,
+                      round ? std::vector<syn::Circle>{ laneCircle(lp, along + 0.3, 0.0, 0.3) } : board(lp, along, 0.5),
                       res, &rng, &o);
-          const std::string what = std::string(round ? "round" : "board") + " res " + std::to_string(res) +
-                                   " ahead " + std::to_string(ahead) + " keep " + std::to_string(keep);
+          const std::string what = std::string(round ? "round" : "board") + " res " + std::to_string(res) + " ahead " +
+                                   std::to_string(ahead) + " keep " + std::to_string(keep);
           ASSERT_GE(o.on.size(), 2 * keep + 2) << what;
           // The edges alone are no obstacle: their chord is under obstacle_min_width.
           ASSERT_LT(2.0 * (ahead + 0.3) * std::sin(0.5 * res * kDeg * (static_cast<double>(keep) - 1.0)), min_width);
@@ -1434,8 +1440,7 @@ TEST(LineFinder, AllocatesOnlyInsideCvHoughLines)
         finder.rasterizer().grid().copyTo(grid);
         const double h = c.finder.direction_range;
         const std::uint64_t h0 = orchard_perception::test::allocationCount();
-        cv::HoughLines(grid, peaks, 1.0, c.finder.theta_resolution, c.finder.threshold, 0, 0, M_PI_2 - h,
-                       M_PI_2 + h);
+        cv::HoughLines(grid, peaks, 1.0, c.finder.theta_resolution, c.finder.threshold, 0, 0, M_PI_2 - h, M_PI_2 + h);
         hough = orchard_perception::test::allocationCount() - h0;
         EXPECT_GT(hough, 0u);
       }

@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 // rostest: row_detector_node given a bad parameter exits with status 2 at
 // start-up, and prints exactly one line: a FATAL
@@ -21,8 +22,8 @@ void expectOneLineNaming(const std::string& args, const std::string& param)
 {
   static int n = 0;
   const std::string name = "bad_param_" + std::to_string(n++);
-  const orchard_perception::test::CommandResult r = orchard_perception::test::runCommand(
-      std::string(ROW_DETECTOR_NODE) + " __name:=" + name + " " + args);
+  const orchard_perception::test::CommandResult r =
+      orchard_perception::test::runCommand(std::string(ROW_DETECTOR_NODE) + " __name:=" + name + " " + args);
   std::ostringstream all;
   for (const std::string& l : r.lines)
     all << "  | " << l << "\n";
@@ -34,65 +35,38 @@ void expectOneLineNaming(const std::string& args, const std::string& param)
   EXPECT_TRUE(std::regex_match(line, want)) << line;
 }
 
-TEST(BadParameter, MethodUnknown)
-{
-  expectOneLineNaming("_method:=hough3d", "method");
-}
+TEST(BadParameter, MethodUnknown) { expectOneLineNaming("_method:=hough3d", "method"); }
 
-TEST(BadParameter, CellSizeOfWrongType)
-{
-  expectOneLineNaming("_cell_size:=fine", "cell_size");
-}
+TEST(BadParameter, CellSizeOfWrongType) { expectOneLineNaming("_cell_size:=fine", "cell_size"); }
 
 TEST(BadParameter, RowWidthsInverted)
 {
   expectOneLineNaming("_min_row_width:=4.0 _max_row_width:=3.0", "max_row_width");
 }
 
-TEST(BadParameter, ObstacleMinWidthNegative)
-{
-  expectOneLineNaming("_obstacle_min_width:=-0.1", "obstacle_min_width");
-}
+TEST(BadParameter, ObstacleMinWidthNegative) { expectOneLineNaming("_obstacle_min_width:=-0.1", "obstacle_min_width"); }
 
-TEST(BadParameter, UnknownMinDepthNegative)
-{
-  expectOneLineNaming("_unknown_min_depth:=-0.5", "unknown_min_depth");
-}
+TEST(BadParameter, UnknownMinDepthNegative) { expectOneLineNaming("_unknown_min_depth:=-0.5", "unknown_min_depth"); }
 
-TEST(BadParameter, UnknownMinDepthOfWrongType)
-{
-  expectOneLineNaming("_unknown_min_depth:=deep", "unknown_min_depth");
-}
+TEST(BadParameter, UnknownMinDepthOfWrongType) { expectOneLineNaming("_unknown_min_depth:=deep", "unknown_min_depth"); }
 
-TEST(BadParameter, ConsistencyOffsetZero)
-{
-  expectOneLineNaming("_consistency_offset:=0.0", "consistency_offset");
-}
+TEST(BadParameter, ConsistencyOffsetZero) { expectOneLineNaming("_consistency_offset:=0.0", "consistency_offset"); }
 
 TEST(BadParameter, ConsistencyRejectLimitNegative)
 {
   expectOneLineNaming("_consistency_reject_limit:=-2", "consistency_reject_limit");
 }
 
-TEST(BadParameter, HoughThresholdOfWrongType)
-{
-  expectOneLineNaming("_hough_threshold:=many", "hough_threshold");
-}
+TEST(BadParameter, HoughThresholdOfWrongType) { expectOneLineNaming("_hough_threshold:=many", "hough_threshold"); }
 
 TEST(BadParameter, RefineMinGateAboveInitialGate)
 {
   expectOneLineNaming("_refine_initial_gate:=0.2 _refine_min_gate:=0.25", "refine_min_gate");
 }
 
-TEST(BadParameter, ReferenceFrameEmpty)
-{
-  expectOneLineNaming("_reference_frame:=''", "reference_frame");
-}
+TEST(BadParameter, ReferenceFrameEmpty) { expectOneLineNaming("_reference_frame:=''", "reference_frame"); }
 
-TEST(BadParameter, MaxRateBelowMinRate)
-{
-  expectOneLineNaming("_min_rate:=20.0 _max_rate:=10.0", "max_rate");
-}
+TEST(BadParameter, MaxRateBelowMinRate) { expectOneLineNaming("_min_rate:=20.0 _max_rate:=10.0", "max_rate"); }
 
 }  // namespace
 

@@ -265,13 +265,12 @@ std::string record(const std::string& label, const RowDetector& det, const RowEs
   o << label << " valid=" << r.valid << " left_valid=" << r.left_valid << " right_valid=" << r.right_valid
     << " lateral_error=" << hex(r.lateral_error) << " heading_error=" << hex(r.heading_error)
     << " left_distance=" << hex(r.left_distance) << " right_distance=" << hex(r.right_distance)
-    << " left_angle=" << hex(r.left_angle) << " right_angle=" << hex(r.right_angle)
-    << " row_width=" << hex(r.row_width) << " confidence=" << hex(r.confidence)
-    << " end_of_row_distance=" << hex(r.end_of_row_distance) << " obstacle_distance=" << hex(r.obstacle_distance)
-    << " unknown_distance=" << hex(r.unknown_distance) << " unknown_beams=" << r.unknown_beams
-    << " left_line=" << lineText(r.left_line) << " right_line=" << lineText(r.right_line)
-    << " centre_line=" << lineText(r.centre_line) << " learned_width=" << hex(det.learnedRowWidth())
-    << " candidates=" << det.candidates().size();
+    << " left_angle=" << hex(r.left_angle) << " right_angle=" << hex(r.right_angle) << " row_width=" << hex(r.row_width)
+    << " confidence=" << hex(r.confidence) << " end_of_row_distance=" << hex(r.end_of_row_distance)
+    << " obstacle_distance=" << hex(r.obstacle_distance) << " unknown_distance=" << hex(r.unknown_distance)
+    << " unknown_beams=" << r.unknown_beams << " left_line=" << lineText(r.left_line)
+    << " right_line=" << lineText(r.right_line) << " centre_line=" << lineText(r.centre_line)
+    << " learned_width=" << hex(det.learnedRowWidth()) << " candidates=" << det.candidates().size();
   for (std::size_t i = 0; i < det.candidates().size(); ++i)
   {
     // Hough candidates are unrefined: no inliers, no rms.
@@ -300,8 +299,8 @@ std::vector<std::string> runAll()
         c.finder.method = m;
         c.expected_row_width = prior;
         RowDetector det(c);
-        const std::string run = houghMethodName(m) + (stamped ? "/stamped" : "/unstamped") +
-                                (prior > 0.0 ? "/prior" : "/no_prior");
+        const std::string run =
+            houghMethodName(m) + (stamped ? "/stamped" : "/unstamped") + (prior > 0.0 ? "/prior" : "/no_prior");
         double t = 100.0;
         for (std::size_t k = 0; k < scenes.size(); ++k)
         {

@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 // rostest client: the row detector (node or nodelet) runs on synthetic scans
 // with a static laser mount; checks row_estimate, row_markers, row_grid and
@@ -112,12 +113,14 @@ TEST(RowDetectorRos, PublishesEstimatesOfSyntheticScans)
   {
     // Without the laser mount nothing may be published but diagnostics saying
     // why: until the detector itself reports 20 scans received, and no tf.
-    orchard_perception::test::waitFor(timeout, [] {
-      std::lock_guard<std::mutex> l(g_mutex);
-      const auto received = g_diag_values.find("Scans received");
-      return received != g_diag_values.end() && std::stoul(received->second) >= 20 &&
-             g_diag_level == diagnostic_msgs::DiagnosticStatus::ERROR;
-    });
+    orchard_perception::test::waitFor(timeout,
+                                      []
+                                      {
+                                        std::lock_guard<std::mutex> l(g_mutex);
+                                        const auto received = g_diag_values.find("Scans received");
+                                        return received != g_diag_values.end() && std::stoul(received->second) >= 20 &&
+                                               g_diag_level == diagnostic_msgs::DiagnosticStatus::ERROR;
+                                      });
     spinner.stop();
     std::lock_guard<std::mutex> l(g_mutex);
     EXPECT_FALSE(g_scan_stamps.empty());
@@ -132,12 +135,16 @@ TEST(RowDetectorRos, PublishesEstimatesOfSyntheticScans)
   double unknown_from = 0.0;
   pnh.param("expect_unknown_from", unknown_from, 0.0);
   const bool expect_unknown = unknown_from > 0.0;
-  orchard_perception::test::waitFor(timeout, [expect_unknown] {
-    std::lock_guard<std::mutex> l(g_mutex);
-    // With an unknown corridor, until the diagnostics have counted it.
-    const bool diag_done = g_diag_seen && (!expect_unknown || g_diag_level == diagnostic_msgs::DiagnosticStatus::WARN);
-    return g_estimates.size() >= 20 && g_marker_ns.size() >= 3 && g_images > 0 && diag_done;
-  });
+  orchard_perception::test::waitFor(
+      timeout,
+      [expect_unknown]
+      {
+        std::lock_guard<std::mutex> l(g_mutex);
+        // With an unknown corridor, until the diagnostics have counted it.
+        const bool diag_done =
+            g_diag_seen && (!expect_unknown || g_diag_level == diagnostic_msgs::DiagnosticStatus::WARN);
+        return g_estimates.size() >= 20 && g_marker_ns.size() >= 3 && g_images > 0 && diag_done;
+      });
   spinner.stop();
 
   std::lock_guard<std::mutex> l(g_mutex);

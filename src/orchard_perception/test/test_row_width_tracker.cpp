@@ -98,8 +98,8 @@ TEST(RowWidthTracker, CentrelineFromOneRow)
 {
   RowWidthTracker t;
   t.addPair(3.0);
-  EXPECT_DOUBLE_EQ(t.centreOffset(1.7), 0.2);    // left row 1.7 m left: centre 0.2 m left
-  EXPECT_DOUBLE_EQ(t.centreOffset(-1.2), 0.3);   // right row 1.2 m right: centre 0.3 m left
+  EXPECT_DOUBLE_EQ(t.centreOffset(1.7), 0.2);   // left row 1.7 m left: centre 0.2 m left
+  EXPECT_DOUBLE_EQ(t.centreOffset(-1.2), 0.3);  // right row 1.2 m right: centre 0.3 m left
 }
 
 TEST(RowWidthTracker, ResetGoesBackToThePrior)

@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 // fit_wall_lines: the strongest straight line in each LaserScan of a bag, for
 // the wall calibration (calibrate_lms --bag). Uses the row detector's Hough
@@ -37,13 +38,14 @@ struct Options
   double max_range = 15.0;  // m, returns beyond are ignored
   double cell = 0.05;       // m, Hough grid cell
   std::string method = "grid_hough";
-  int min_inliers = 20;     // a line with fewer refined inliers is not a wall
+  int min_inliers = 20;  // a line with fewer refined inliers is not a wall
 };
 
 int usage(const std::string& why)
 {
-  std::fprintf(stderr, "fit_wall_lines: error: %s (usage: fit_wall_lines [--topic T] [--max-range M] "
-                       "[--cell M] [--method grid_hough|polar_hough] [--min-inliers N] BAG)\n",
+  std::fprintf(stderr,
+               "fit_wall_lines: error: %s (usage: fit_wall_lines [--topic T] [--max-range M] "
+               "[--cell M] [--method grid_hough|polar_hough] [--min-inliers N] BAG)\n",
                why.c_str());
   return 2;
 }
@@ -129,8 +131,8 @@ int main(int argc, char** argv)
       sensor_msgs::LaserScan::ConstPtr scan = m.instantiate<sensor_msgs::LaserScan>();
       if (!scan)
       {
-        std::fprintf(stderr, "fit_wall_lines: error: %s on %s is %s, expected sensor_msgs/LaserScan\n",
-                     opt.bag.c_str(), opt.topic.c_str(), m.getDataType().c_str());
+        std::fprintf(stderr, "fit_wall_lines: error: %s on %s is %s, expected sensor_msgs/LaserScan\n", opt.bag.c_str(),
+                     opt.topic.c_str(), m.getDataType().c_str());
         return 2;
       }
       ++scans;
@@ -151,13 +153,12 @@ int main(int argc, char** argv)
       if (kappa >= M_PI)
         kappa -= M_PI;
       const double stamp = scan->header.stamp.isZero() ? m.getTime().toSec() : scan->header.stamp.toSec();
-      std::printf("%.6f,%.5f,%.5f,%d,%d,%.5f\n", stamp, std::fabs(l.offset), kappa * 180.0 / M_PI, l.votes,
-                  l.inliers, l.rms);
+      std::printf("%.6f,%.5f,%.5f,%d,%d,%.5f\n", stamp, std::fabs(l.offset), kappa * 180.0 / M_PI, l.votes, l.inliers,
+                  l.rms);
       ++found;
     }
     bag.close();
-    std::fprintf(stderr, "fit_wall_lines: %zu scans on %s, %zu with a wall line\n", scans, opt.topic.c_str(),
-                 found);
+    std::fprintf(stderr, "fit_wall_lines: %zu scans on %s, %zu with a wall line\n", scans, opt.topic.c_str(), found);
   }
   catch (const std::exception& e)
   {

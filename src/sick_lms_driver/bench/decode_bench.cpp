@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 // B0h stream decode throughput: streaming decoder + B0h decode + REP 117
 // mapping to metres, over a stream of 180 deg / 0.5 deg telegrams in mm.
 // Prints "lms_decode_mb_per_s <v> MB/s" and "lms_decode_vs_500k_line_rate <r> x".
@@ -42,14 +46,16 @@ int main()
     for (std::size_t off = 0; off < stream.size(); off += chunk)
     {
       const std::size_t n = std::min(chunk, stream.size() - off);
-      dec.feedAll(stream.data() + off, n, [&](DecodeEvent ev, const TelegramView& t) {
-        if (ev != DecodeEvent::kTelegram || !decodeScan(t, 0x00, &scan))
-          return;
-        scanToMetres(scan, metres);
-        if (std::isfinite(metres[180]))
-          checksum += metres[180];
-        ++telegrams;
-      });
+      dec.feedAll(stream.data() + off, n,
+                  [&](DecodeEvent ev, const TelegramView& t)
+                  {
+                    if (ev != DecodeEvent::kTelegram || !decodeScan(t, 0x00, &scan))
+                      return;
+                    scanToMetres(scan, metres);
+                    if (std::isfinite(metres[180]))
+                      checksum += metres[180];
+                    ++telegrams;
+                  });
     }
     const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     best = std::min(best, dt);

@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 // libFuzzer harness: the streaming decoder (both roles, any chunking, with
 // and without a pending request) and every reply decoder and the scan
 // assembler on what it delivers. Invariants violated -> abort.
@@ -82,20 +86,24 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size)
   while (off < size)
   {
     const std::size_t n = std::min(chunk, size - off);
-    host.feedAll(data + off, n, [&](DecodeEvent ev, const TelegramView& t) {
-      if (ev == DecodeEvent::kTelegram)
-        decodeReplies(t, assemblers);
-      if (ev == DecodeEvent::kAck || ev == DecodeEvent::kNak)
-        host.setRequestPending(pending);
-    });
+    host.feedAll(data + off, n,
+                 [&](DecodeEvent ev, const TelegramView& t)
+                 {
+                   if (ev == DecodeEvent::kTelegram)
+                     decodeReplies(t, assemblers);
+                   if (ev == DecodeEvent::kAck || ev == DecodeEvent::kNak)
+                     host.setRequestPending(pending);
+                 });
     check(host.buffered() <= kMaxFrameBytes);
-    device.feedAll(data + off, n, [&](DecodeEvent ev, const TelegramView& t) {
-      if (ev == DecodeEvent::kTelegram)
-      {
-        check(verifyFrame(t.bytes(), t.size()));
-        check(t.dataSize() + kFrameOverhead + 1 == t.size());
-      }
-    });
+    device.feedAll(data + off, n,
+                   [&](DecodeEvent ev, const TelegramView& t)
+                   {
+                     if (ev == DecodeEvent::kTelegram)
+                     {
+                       check(verifyFrame(t.bytes(), t.size()));
+                       check(t.dataSize() + kFrameOverhead + 1 == t.size());
+                     }
+                   });
     check(device.buffered() <= kMaxFrameBytes);
     off += n;
   }

@@ -1,4 +1,6 @@
 #!/usr/bin/env bash
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 # Build the LMS 2xx decoder fuzzer (libFuzzer + ASan + UBSan) and run it.
 #   src/sick_lms_driver/fuzz/run.sh SECONDS
 # Build output goes to $LMS_FUZZ_BUILD_DIR (default: <repo>/build/fuzz).

@@ -16,9 +16,7 @@ ArrivalClock::Clock::duration toDuration(double s)
 }
 }  // namespace
 
-ArrivalClock::ArrivalClock(double byte_seconds) : marks_(kMarks), byte_seconds_(byte_seconds)
-{
-}
+ArrivalClock::ArrivalClock(double byte_seconds) : marks_(kMarks), byte_seconds_(byte_seconds) {}
 
 uint64_t ArrivalClock::addChunk(std::size_t size, Clock::time_point read)
 {

@@ -13,14 +13,8 @@ namespace
 std::atomic<bool> g_bad_parameter{ false };
 }  // namespace
 
-void noteBadParameter()
-{
-  g_bad_parameter = true;
-}
+void noteBadParameter() { g_bad_parameter = true; }
 
-bool badParameterNoted()
-{
-  return g_bad_parameter.load();
-}
+bool badParameterNoted() { return g_bad_parameter.load(); }
 
 }  // namespace sick_lms_driver

@@ -115,8 +115,8 @@ Outcome ConnectSequence::switchBaud(int baud)
   const uint8_t adr = static_cast<uint8_t>(config_.address);
   ReplyFrame r;
   // The A0h of a baud change still comes at the old rate.
-  Outcome o = link_.request(makeBaudSwitch(static_cast<uint32_t>(baud), adr), kReplySwitchMode,
-                            config_.mode_timeout, &r, config_.retries);
+  Outcome o = link_.request(makeBaudSwitch(static_cast<uint32_t>(baud), adr), kReplySwitchMode, config_.mode_timeout,
+                            &r, config_.retries);
   if (o == Outcome::kDeviceLost || o == Outcome::kStopping)
     return o;
   ModeSwitchReply m;

@@ -17,10 +17,7 @@ namespace
 {
 using Clock = ArrivalClock::Clock;
 
-double secondsBetween(Clock::time_point a, Clock::time_point b)
-{
-  return std::chrono::duration<double>(b - a).count();
-}
+double secondsBetween(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 constexpr double kReadSlice = 0.1;  // longest single wait while streaming, so stop() is prompt [s]
 }  // namespace
@@ -40,8 +37,7 @@ std::string validateConfig(const LmsDriverConfig& c)
     return "baud: must be one of 9600|19200|38400|500000, got " + std::to_string(c.baud);
   if (c.angle != 100 && c.angle != 180)
     return "angle: must be 100 or 180, got " + std::to_string(c.angle);
-  if (!sameResolution(c.resolution, 1.0) && !sameResolution(c.resolution, 0.5) &&
-      !sameResolution(c.resolution, 0.25))
+  if (!sameResolution(c.resolution, 1.0) && !sameResolution(c.resolution, 0.5) && !sameResolution(c.resolution, 0.25))
   {
     std::ostringstream s;
     s << "resolution: must be 1.0, 0.5 or 0.25, got " << c.resolution;
@@ -74,10 +70,7 @@ LmsDriver::LmsDriver(const LmsDriverConfig& config, ScanCallback on_scan)
   out_scan_.ranges.reserve(kMaxScanValues);
 }
 
-LmsDriver::~LmsDriver()
-{
-  stop();
-}
+LmsDriver::~LmsDriver() { stop(); }
 
 void LmsDriver::start()
 {
@@ -180,10 +173,7 @@ void LmsDriver::onRequestTimeout()
   ++status_.timeouts;
 }
 
-void LmsDriver::onError(const std::string& error)
-{
-  setError(error);
-}
+void LmsDriver::onError(const std::string& error) { setError(error); }
 
 void LmsDriver::onFacts(const DeviceFacts& f)
 {
@@ -191,10 +181,7 @@ void LmsDriver::onFacts(const DeviceFacts& f)
   static_cast<DeviceFacts&>(status_) = f;
 }
 
-void LmsDriver::onConfiguring()
-{
-  setState(DriverState::kConfiguring);
-}
+void LmsDriver::onConfiguring() { setState(DriverState::kConfiguring); }
 
 void LmsDriver::onStreamStart(bool starting, uint8_t measuring_mode)
 {

@@ -16,10 +16,7 @@ namespace
 {
 using Clock = LmsLink::Clock;
 
-double secondsBetween(Clock::time_point a, Clock::time_point b)
-{
-  return std::chrono::duration<double>(b - a).count();
-}
+double secondsBetween(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
 
 Clock::duration toDuration(double s)
 {
@@ -82,10 +79,7 @@ Outcome LmsLink::open(const std::string& path, int baud)
   return Outcome::kOk;
 }
 
-void LmsLink::close()
-{
-  port_.close();
-}
+void LmsLink::close() { port_.close(); }
 
 Outcome LmsLink::setBaud(int baud)
 {
@@ -181,10 +175,7 @@ Outcome LmsLink::requestOnce(const Frame& frame, uint8_t reply_code, double repl
   struct EndRequest
   {
     LmsLink* link;
-    ~EndRequest()
-    {
-      link->endRequest();
-    }
+    ~EndRequest() { link->endRequest(); }
   } end{ this };
 
   const IoStatus w = port_.write(frame.data(), frame.size, kWriteTimeout);

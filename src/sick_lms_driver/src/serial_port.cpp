@@ -39,15 +39,9 @@ const char* toString(IoStatus status)
   return i < sizeof(kNames) / sizeof(kNames[0]) ? kNames[i] : "?";
 }
 
-SerialPort::~SerialPort()
-{
-  close();
-}
+SerialPort::~SerialPort() { close(); }
 
-bool SerialPort::isSupportedBaud(int baud)
-{
-  return isLmsBaud(baud);
-}
+bool SerialPort::isSupportedBaud(int baud) { return isLmsBaud(baud); }
 
 void SerialPort::open(const std::string& path, int baud)
 {

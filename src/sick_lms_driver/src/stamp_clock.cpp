@@ -8,9 +8,7 @@
 
 namespace sick_lms_driver
 {
-StampClock::StampClock(bool measure_rate) : measure_rate_(measure_rate)
-{
-}
+StampClock::StampClock(bool measure_rate) : measure_rate_(measure_rate) {}
 
 void StampClock::restartAt(const Sample& s)
 {

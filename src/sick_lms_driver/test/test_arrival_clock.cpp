@@ -24,14 +24,8 @@ void* operator new(std::size_t n)
     return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept
-{
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept
-{
-  std::free(p);
-}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace
 {
@@ -42,10 +36,7 @@ Clock::time_point at(double s)
   return Clock::time_point(std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(s)));
 }
 
-double seconds(Clock::time_point t)
-{
-  return std::chrono::duration<double>(t.time_since_epoch()).count();
-}
+double seconds(Clock::time_point t) { return std::chrono::duration<double>(t.time_since_epoch()).count(); }
 
 TEST(ArrivalClock, BytesOfAChunkAreOneByteTimeApartUpToTheRead)
 {

@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 // Codec tests: CRC, framing, builders and reply decoders against the
 // verified vectors of the LMS 2xx telegram listing.
 #include <gtest/gtest.h>
@@ -66,10 +70,12 @@ std::vector<uint8_t> bytes(const Frame& f) { return std::vector<uint8_t>(f.bytes
 std::vector<std::vector<uint8_t>> decodeAll(TelegramDecoder& dec, const std::vector<uint8_t>& in)
 {
   std::vector<std::vector<uint8_t>> out;
-  dec.feedAll(in.data(), in.size(), [&](DecodeEvent ev, const TelegramView& t) {
-    if (ev == DecodeEvent::kTelegram)
-      out.emplace_back(t.bytes(), t.bytes() + t.size());
-  });
+  dec.feedAll(in.data(), in.size(),
+              [&](DecodeEvent ev, const TelegramView& t)
+              {
+                if (ev == DecodeEvent::kTelegram)
+                  out.emplace_back(t.bytes(), t.bytes() + t.size());
+              });
   return out;
 }
 
@@ -264,7 +270,8 @@ TEST(Replies, EncodeReplyMatchesVectors)
   const uint8_t bb[] = { 0xBB, 0x01, 0xB4, 0x00, 0x32, 0x00 };
   EXPECT_EQ(bytes(encodeReply(0, bb, sizeof(bb), 0x10)), hex("02 80 07 00 BB 01 B4 00 32 00 10 03 9D"));
   std::vector<uint8_t> ba = hex("BA \"LMS200;301063;V02.10 \"");
-  EXPECT_EQ(bytes(encodeReply(0, ba.data(), ba.size(), 0x10)), hex("02 80 17 00 BA \"LMS200;301063;V02.10 \" 10 22 61"));
+  EXPECT_EQ(bytes(encodeReply(0, ba.data(), ba.size(), 0x10)),
+            hex("02 80 17 00 BA \"LMS200;301063;V02.10 \" 10 22 61"));
 }
 
 TEST(HotPath, StreamDecodeAllocatesNothing)
@@ -278,8 +285,8 @@ TEST(HotPath, StreamDecodeAllocatesNothing)
       w[i] = static_cast<uint16_t>((i * 37 + k) % 8200);
     const bool partial = k % 2 == 1;
     const uint8_t raster = static_cast<uint8_t>((k / 2) % 4);
-    const Frame f = partial ? encodeScan(0, w.data(), raster == 0 ? 181 : 180, Units::kCm, true, raster, nullptr, 0x10) :
-                              encodeScan(0, w.data(), 361, Units::kMm, false, 0, nullptr, 0x10);
+    const Frame f = partial ? encodeScan(0, w.data(), raster == 0 ? 181 : 180, Units::kCm, true, raster, nullptr, 0x10)
+                            : encodeScan(0, w.data(), 361, Units::kMm, false, 0, nullptr, 0x10);
     stream.insert(stream.end(), f.bytes.begin(), f.bytes.begin() + f.size);
     stream.insert(stream.end(), { 0x02, 0x80, 0x15, 0x06, 0x33 });
   }
@@ -292,7 +299,8 @@ TEST(HotPath, StreamDecodeAllocatesNothing)
   for (std::size_t off = 0; off < stream.size(); off += 97)
   {
     dec.feedAll(stream.data() + off, std::min<std::size_t>(97, stream.size() - off),
-                [&](DecodeEvent ev, const TelegramView& t) {
+                [&](DecodeEvent ev, const TelegramView& t)
+                {
                   if (ev != DecodeEvent::kTelegram || !decodeScan(t, 0x00, &scan))
                     return;
                   ++decoded;

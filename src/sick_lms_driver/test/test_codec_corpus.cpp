@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 // Codec tests on recorded real-device telegrams, on corrupted streams and on
 // scan assembly.
 #include <gtest/gtest.h>
@@ -54,16 +58,18 @@ struct Collected
 
 void collect(TelegramDecoder& dec, const uint8_t* p, std::size_t n, Collected* c)
 {
-  dec.feedAll(p, n, [&](DecodeEvent ev, const TelegramView& t) {
-    switch (ev)
-    {
-      case DecodeEvent::kTelegram: c->telegrams.emplace_back(t.bytes(), t.bytes() + t.size()); break;
-      case DecodeEvent::kAck: ++c->acks; break;
-      case DecodeEvent::kNak: ++c->naks; break;
-      case DecodeEvent::kCrcError: ++c->crc_events; break;
-      default: break;
-    }
-  });
+  dec.feedAll(p, n,
+              [&](DecodeEvent ev, const TelegramView& t)
+              {
+                switch (ev)
+                {
+                  case DecodeEvent::kTelegram: c->telegrams.emplace_back(t.bytes(), t.bytes() + t.size()); break;
+                  case DecodeEvent::kAck: ++c->acks; break;
+                  case DecodeEvent::kNak: ++c->naks; break;
+                  case DecodeEvent::kCrcError: ++c->crc_events; break;
+                  default: break;
+                }
+              });
 }
 
 TelegramView view(const Bytes& b) { return TelegramView(b.data(), b.size(), true); }
@@ -202,8 +208,7 @@ TEST(Corpus, EveryReplyTypeDecodes)
         ++modes;
         break;
       }
-      default:
-        ADD_FAILURE() << "unexpected reply code " << int(t.command());
+      default: ADD_FAILURE() << "unexpected reply code " << int(t.command());
     }
   }
   EXPECT_EQ(scans, 60);
@@ -593,8 +598,9 @@ TEST(Assembler, CompleteScansAndRejects)
 {
   ScanAssembler a;
   AssembledScan out;
-  for (const auto& c : { std::make_tuple(181, 180.0, 1u), std::make_tuple(361, 180.0, 2u), std::make_tuple(101, 100.0, 1u),
-                         std::make_tuple(201, 100.0, 2u), std::make_tuple(401, 100.0, 4u) })
+  for (const auto& c :
+       { std::make_tuple(181, 180.0, 1u), std::make_tuple(361, 180.0, 2u), std::make_tuple(101, 100.0, 1u),
+         std::make_tuple(201, 100.0, 2u), std::make_tuple(401, 100.0, 4u) })
   {
     const std::size_t n = std::get<0>(c);
     std::vector<uint16_t> w(n, 8183);

@@ -31,31 +31,17 @@ struct Recorder : LinkListener, ConnectObserver
   uint8_t measuring_mode = 0xFF;
   std::vector<std::string> errors;
 
-  void onStatusByte(uint8_t) override
-  {
-  }
-  void onTelegram(const TelegramView&, LmsLink::Clock::time_point) override
-  {
-  }
-  void onDecoderStats(const DecoderStats&) override
-  {
-  }
-  void onRequestTimeout() override
-  {
-  }
-  void onError(const std::string& e) override
-  {
-    errors.push_back(e);
-  }
+  void onStatusByte(uint8_t) override {}
+  void onTelegram(const TelegramView&, LmsLink::Clock::time_point) override {}
+  void onDecoderStats(const DecoderStats&) override {}
+  void onRequestTimeout() override {}
+  void onError(const std::string& e) override { errors.push_back(e); }
   void onFacts(const DeviceFacts& f) override
   {
     facts = f;
     ++facts_updates;
   }
-  void onConfiguring() override
-  {
-    configuring = true;
-  }
+  void onConfiguring() override { configuring = true; }
   void onStreamStart(bool starting, uint8_t mode) override
   {
     stream_starts.push_back(starting);
@@ -141,10 +127,12 @@ TEST_F(ConnectTest, StopDuringBaudDetectionEndsItPromptly)
   startEmulator(opt);
   cfg_.port = link_path_;
   ConnectSequence seq(cfg_, link_, stop_, rec_);
-  std::thread stopper([this] {
-    test::waitFor([this] { return emu_->stats().mismatched_bytes > 0; }, 2.0);
-    stop_.request();
-  });
+  std::thread stopper(
+      [this]
+      {
+        test::waitFor([this] { return emu_->stats().mismatched_bytes > 0; }, 2.0);
+        stop_.request();
+      });
   const auto t0 = test::Steady::now();
   const Outcome o = seq.connect();
   stopper.join();

@@ -85,35 +85,17 @@ TEST(BadParameter, BaudNotAnLmsRate)
       << r.lines[0];
 }
 
-TEST(BadParameter, BaudOfWrongType)
-{
-  expectOneLineNaming("_serial_baud:=fast", "serial_baud");
-}
+TEST(BadParameter, BaudOfWrongType) { expectOneLineNaming("_serial_baud:=fast", "serial_baud"); }
 
-TEST(BadParameter, EmptyPort)
-{
-  expectOneLineNaming("_serial_port:=''", "serial_port");
-}
+TEST(BadParameter, EmptyPort) { expectOneLineNaming("_serial_port:=''", "serial_port"); }
 
-TEST(BadParameter, Angle)
-{
-  expectOneLineNaming("_angle:=90", "angle");
-}
+TEST(BadParameter, Angle) { expectOneLineNaming("_angle:=90", "angle"); }
 
-TEST(BadParameter, Resolution)
-{
-  expectOneLineNaming("_resolution:=0.3", "resolution");
-}
+TEST(BadParameter, Resolution) { expectOneLineNaming("_resolution:=0.3", "resolution"); }
 
-TEST(BadParameter, Units)
-{
-  expectOneLineNaming("_units:=inch", "units");
-}
+TEST(BadParameter, Units) { expectOneLineNaming("_units:=inch", "units"); }
 
-TEST(BadParameter, Address)
-{
-  expectOneLineNaming("_address:=300", "address");
-}
+TEST(BadParameter, Address) { expectOneLineNaming("_address:=300", "address"); }
 
 TEST(BadParameter, TimeOffsetNotANumber)
 {
@@ -186,10 +168,7 @@ public:
     }
     return lines_;
   }
-  bool running() const
-  {
-    return pid_ > 0 && waitpid(pid_, nullptr, WNOHANG) == 0;
-  }
+  bool running() const { return pid_ > 0 && waitpid(pid_, nullptr, WNOHANG) == 0; }
 
 private:
   pid_t pid_ = -1;

@@ -35,14 +35,8 @@ void* operator new(std::size_t n)
     return p;
   throw std::bad_alloc();
 }
-void operator delete(void* p) noexcept
-{
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept
-{
-  std::free(p);
-}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace sick_lms_driver;
 using sick_lms_driver::test::waitFor;
@@ -51,10 +45,7 @@ namespace
 {
 using Clock = std::chrono::steady_clock;
 
-double since(Clock::time_point t0)
-{
-  return test::secondsSince(t0);
-}
+double since(Clock::time_point t0) { return test::secondsSince(t0); }
 
 /// Collects scans from the driver thread.
 struct Sink
@@ -312,7 +303,8 @@ TEST_F(DriverEmulatorTest, ReconnectTimingWithinTwoSecondsOfReplug)
       << "the loss went unnoticed";
   const double noticed = since(unplugged);
   const std::size_t before = sink_.count();
-  const auto replugged = unplugged + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(unplug_s));
+  const auto replugged =
+      unplugged + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(unplug_s));
   ASSERT_TRUE(waitFor([&] { return sink_.count() > before; }, unplug_s + 3.0)) << driver_->status().last_error;
   const double back = std::chrono::duration<double>(Clock::now() - replugged).count();
   EXPECT_LT(back, 2.0);
@@ -387,14 +379,16 @@ TEST_F(DriverEmulatorTest, StreamingAllocatesNothingPerTelegram)
   constexpr std::size_t kScans = 60;
   std::array<uint64_t, kScans> counts{};
   std::atomic<std::size_t> seen{ 0 };
-  driver_.reset(new LmsDriver(cfg, [&](const LmsScan&) {
-    const std::size_t i = seen.load();
-    if (i < kScans)
-    {
-      counts[i] = t_allocations;
-      seen.store(i + 1);
-    }
-  }));
+  driver_.reset(new LmsDriver(cfg,
+                              [&](const LmsScan&)
+                              {
+                                const std::size_t i = seen.load();
+                                if (i < kScans)
+                                {
+                                  counts[i] = t_allocations;
+                                  seen.store(i + 1);
+                                }
+                              }));
   driver_->start();
   ASSERT_TRUE(waitFor([&] { return seen.load() >= kScans; }, 8.0)) << driver_->status().last_error;
   // From the fifth scan on (the stream is settled) nothing is allocated between scans.

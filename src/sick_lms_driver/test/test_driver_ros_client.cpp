@@ -113,7 +113,8 @@ TEST(DriverAgainstEmulator, Check)
     // Scans encoded before the emulator got the scene are all +Inf: wait for the scene.
     std::size_t first_scene = 0;
     ASSERT_TRUE(spinUntil(
-        [&first_scene] {
+        [&first_scene]
+        {
           for (std::size_t k = 0; k < g_obs.scans.size(); ++k)
             for (float r : g_obs.scans[k].ranges)
               if (std::isfinite(r))
@@ -196,7 +197,8 @@ TEST(DriverAgainstEmulator, Check)
   {
     // Wait for a gap of more than 0.5 s in the stream and for scans after it.
     std::size_t gap_at = 0;
-    auto findGap = [&gap_at] {
+    auto findGap = [&gap_at]
+    {
       for (std::size_t i = 1; i < g_obs.scan_wall.size(); ++i)
         if ((g_obs.scan_wall[i] - g_obs.scan_wall[i - 1]).toSec() > 0.5)
         {
@@ -244,8 +246,8 @@ TEST(DriverAgainstEmulator, ReconnectCounterAfterUnplug)
 {
   if (g_check != "unplug")
     return;
-  ASSERT_TRUE(spinUntil(
-      [] { return !g_obs.status.empty() && numeric(g_obs.status.back().second, "Reconnects") >= 1.0; }, 6.0))
+  ASSERT_TRUE(
+      spinUntil([] { return !g_obs.status.empty() && numeric(g_obs.status.back().second, "Reconnects") >= 1.0; }, 6.0))
       << "Reconnects did not rise on /diagnostics";
   std::lock_guard<std::mutex> l(g_obs.m);
   EXPECT_EQ(value(g_obs.status.back().second, "State"), "streaming");

@@ -48,21 +48,19 @@ struct Request
 struct Rule
 {
   uint8_t cmd = 0;
-  int occurrence = 1;  // 1 = the first one
-  bool nak = false;    // answer 15h instead of forwarding
+  int occurrence = 1;    // 1 = the first one
+  bool nak = false;      // answer 15h instead of forwarding
   bool swallow = false;  // forward nothing, answer nothing
 };
 
 class Tap
 {
 public:
-  Tap(std::string device_link, std::string host_link) : device_link_(std::move(device_link)), host_link_(std::move(host_link))
+  Tap(std::string device_link, std::string host_link)
+    : device_link_(std::move(device_link)), host_link_(std::move(host_link))
   {
   }
-  ~Tap()
-  {
-    stop();
-  }
+  ~Tap() { stop(); }
 
   bool start(std::vector<Rule> rules)
   {
@@ -101,10 +99,7 @@ public:
   }
 
   /// Cuts the line (both directions) while @p on: like a broken RS-422 cable, no EIO.
-  void mute(bool on)
-  {
-    muted_ = on;
-  }
+  void mute(bool on) { muted_ = on; }
 
   /// Times the tap answered with a NAK or swallowed a request.
   std::vector<Clock::time_point> faultTimes()
@@ -130,10 +125,12 @@ private:
         // The host may have changed rate just before writing these bytes.
         syncBaud();
         if (n > 0 && !muted_)
-          dec.feedAll(buf.data(), static_cast<std::size_t>(n), [this](DecodeEvent ev, const TelegramView& t) {
-            if (ev == DecodeEvent::kTelegram)
-              onRequest(t);
-          });
+          dec.feedAll(buf.data(), static_cast<std::size_t>(n),
+                      [this](DecodeEvent ev, const TelegramView& t)
+                      {
+                        if (ev == DecodeEvent::kTelegram)
+                          onRequest(t);
+                      });
       }
       if (p[1].revents & POLLIN)
       {
@@ -229,9 +226,11 @@ protected:
     driver_->stop();
     // The final 20h 25h crosses the tap after stop() returned.
     waitFor(
-        [this] {
+        [this]
+        {
           const std::vector<Request> r = tap_.requests();
-          return !r.empty() && r.back().cmd == kCmdSwitchMode && r.back().data == std::vector<uint8_t>{ kModeOnRequest };
+          return !r.empty() && r.back().cmd == kCmdSwitchMode &&
+                 r.back().data == std::vector<uint8_t>{ kModeOnRequest };
         },
         1.0);
     requests_ = tap_.requests();
@@ -286,9 +285,9 @@ TEST_F(SequenceTest, StartUpSequenceFromAFreshUnit)
   // Desired rate first (no answer from a unit at 9600), then 9600, where it answers;
   // the switch goes out at 9600, everything after at 38400. The unit's default variant
   // is 180/0.5, so 3Bh is needed; its units are already cm, so no 77h.
-  const std::vector<std::string> expected{ "20/25@38400", "31@38400", "31@38400", "20/25@9600", "31@9600",
-                                           "20/40@9600",  "31@38400", "3A@38400", "3B@38400",  "74@38400",
-                                           "20/24@38400", "20/25@38400" };
+  const std::vector<std::string> expected{ "20/25@38400", "31@38400",   "31@38400",    "20/25@9600",
+                                           "31@9600",     "20/40@9600", "31@38400",    "3A@38400",
+                                           "3B@38400",    "74@38400",   "20/24@38400", "20/25@38400" };
   EXPECT_EQ(summary(), expected) << joined();
   EXPECT_EQ(count(kCmdPermanentBaud), 0);
   EXPECT_EQ(count(kCmdWriteConfig), 0);
@@ -379,7 +378,6 @@ TEST_F(SequenceTest, MissingAckIsRetriedAfterTheAckWindow)
   EXPECT_EQ(status_.timeouts, 1u);
 }
 
-
 TEST_F(SequenceTest, SilentLineIsDetectedAndRecovered)
 {
   ASSERT_TRUE(tap_.start({}));
@@ -416,7 +414,6 @@ TEST_F(SequenceTest, SilentLineIsDetectedAndRecovered)
   EXPECT_GE(st.timeouts, 2u);
   std::printf("[ silence  ] stall noticed after %.3f s; scans again %.3f s after the line came back\n", noticed, back);
 }
-
 
 TEST_F(SequenceTest, FindsAUnitStillStreamingAtAnotherRate)
 {

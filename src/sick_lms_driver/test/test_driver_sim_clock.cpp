@@ -37,10 +37,7 @@ int g_scans = 20;
 Steady::time_point g_t0;
 
 /// The simulator's continuous time at wall time @p t [s]; /clock carries it in steps.
-double simAt(Steady::time_point t)
-{
-  return kSimStart + g_scale * std::chrono::duration<double>(t - g_t0).count();
-}
+double simAt(Steady::time_point t) { return kSimStart + g_scale * std::chrono::duration<double>(t - g_t0).count(); }
 
 struct Received
 {
@@ -85,16 +82,17 @@ TEST(DriverOnSimTime, StampAgeIsWireTimeInSimSeconds)
     const double age = r.sim - r.stamp;
     EXPECT_GT(r.stamp, 0.0) << "scan " << k;
     EXPECT_LE(r.stamp, r.sim) << "scan " << k << " stamped after its reception";
-    EXPECT_GE(age, min_age) << "scan " << k << ": simulated age " << age << " s, the wall age is "
-                            << g_wire_time << " s or more, i.e. at least " << min_age << " s at x" << g_scale;
+    EXPECT_GE(age, min_age) << "scan " << k << ": simulated age " << age << " s, the wall age is " << g_wire_time
+                            << " s or more, i.e. at least " << min_age << " s at x" << g_scale;
     EXPECT_LE(age, max_age) << "scan " << k << ": simulated age " << age << " s";
     sum += age;
     lo = std::min(lo, age);
     hi = std::max(hi, age);
   }
-  std::printf("[ sim age  ] %zu scans: stamp age at reception %.3f..%.3f s (mean %.3f) simulated; "
-              "accepted %.3f..%.3f s (wire time %.4f s x %.1f)\n",
-              g_received.size(), lo, hi, sum / g_received.size(), min_age, max_age, g_wire_time, g_scale);
+  std::printf(
+      "[ sim age  ] %zu scans: stamp age at reception %.3f..%.3f s (mean %.3f) simulated; "
+      "accepted %.3f..%.3f s (wire time %.4f s x %.1f)\n",
+      g_received.size(), lo, hi, sum / g_received.size(), min_age, max_age, g_wire_time, g_scale);
 }
 
 }  // namespace
@@ -124,17 +122,19 @@ int main(int argc, char** argv)
   ros::Publisher clock_pub = nh.advertise<rosgraph_msgs::Clock>("/clock", 10);
   g_t0 = Steady::now();
   std::atomic<bool> run{ true };
-  std::thread clock_thread([&run, &clock_pub] {
-    rosgraph_msgs::Clock c;
-    Steady::time_point next = g_t0;
-    while (run)
-    {
-      c.clock.fromSec(simAt(Steady::now()));
-      clock_pub.publish(c);
-      next += std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(g_clock_period));
-      std::this_thread::sleep_until(next);
-    }
-  });
+  std::thread clock_thread(
+      [&run, &clock_pub]
+      {
+        rosgraph_msgs::Clock c;
+        Steady::time_point next = g_t0;
+        while (run)
+        {
+          c.clock.fromSec(simAt(Steady::now()));
+          clock_pub.publish(c);
+          next += std::chrono::duration_cast<Steady::duration>(std::chrono::duration<double>(g_clock_period));
+          std::this_thread::sleep_until(next);
+        }
+      });
   ros::Subscriber sub = nh.subscribe("scan", 100, scanCb);
   ros::AsyncSpinner spinner(1);
   spinner.start();

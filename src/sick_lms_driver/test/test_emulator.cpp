@@ -36,10 +36,7 @@ using test::Event;
 using test::findTelegram;
 using Client = test::HostClient;
 
-double now()
-{
-  return test::steadySeconds();
-}
+double now() { return test::steadySeconds(); }
 
 std::string linkPath(const char* name) { return test::uniquePath(std::string("emu_") + name); }
 
@@ -61,22 +58,24 @@ double measureRate(Client& c, double seconds, std::vector<ScanData>* scans = nul
 {
   double first = -1, last = -1;
   int n = 0;
-  c.readFor(seconds + 1.0, [&](const Event& e) {
-    if (e.type != DecodeEvent::kTelegram || e.code() != kReplyValues)
-      return false;
-    if (scans)
-    {
-      ScanData s;
-      EXPECT_TRUE(decodeScan(e.view(), mode, &s));
-      scans->push_back(s);
-    }
-    if (first < 0)
-      first = e.t;
-    else
-      ++n;
-    last = e.t;
-    return last - first >= seconds;
-  });
+  c.readFor(seconds + 1.0,
+            [&](const Event& e)
+            {
+              if (e.type != DecodeEvent::kTelegram || e.code() != kReplyValues)
+                return false;
+              if (scans)
+              {
+                ScanData s;
+                EXPECT_TRUE(decodeScan(e.view(), mode, &s));
+                scans->push_back(s);
+              }
+              if (first < 0)
+                first = e.t;
+              else
+                ++n;
+              last = e.t;
+              return last - first >= seconds;
+            });
   return (n > 0 && last > first) ? n / (last - first) : 0.0;
 }
 
@@ -165,19 +164,23 @@ TEST_F(EmulatorTest, NakOnBadCrcSilenceOnWrongAddressIncorrectCommand)
   f.bytes[f.size - 1] ^= 0x01;
   std::vector<Event> ev;
   client_.send(f);
-  client_.readFor(0.3, [&](const Event& e) {
-    ev.push_back(e);
-    return false;
-  });
+  client_.readFor(0.3,
+                  [&](const Event& e)
+                  {
+                    ev.push_back(e);
+                    return false;
+                  });
   ASSERT_EQ(ev.size(), 1u);
   EXPECT_EQ(ev[0].type, DecodeEvent::kNak);
 
   ev.clear();
   client_.send(makeStatusRequest(7));
-  client_.readFor(0.3, [&](const Event& e) {
-    ev.push_back(e);
-    return false;
-  });
+  client_.readFor(0.3,
+                  [&](const Event& e)
+                  {
+                    ev.push_back(e);
+                    return false;
+                  });
   EXPECT_TRUE(ev.empty());
 
   const uint8_t bogus[] = { 0x55 };
@@ -344,18 +347,22 @@ TEST_F(EmulatorTest, ResetGives91hThen90h)
   switchBaud(client_, 38400);
   std::vector<Event> ev;
   client_.send(makeReset());
-  client_.readFor(0.3, [&](const Event& e) {
-    ev.push_back(e);
-    return e.type == DecodeEvent::kTelegram && e.code() == kReplyResetAck;
-  });
+  client_.readFor(0.3,
+                  [&](const Event& e)
+                  {
+                    ev.push_back(e);
+                    return e.type == DecodeEvent::kTelegram && e.code() == kReplyResetAck;
+                  });
   ASSERT_NE(findTelegram(ev, kReplyResetAck), nullptr);
   // The unit comes back at 9600 and says so with 90h.
   ASSERT_TRUE(client_.setBaud(9600));
   ev.clear();
-  client_.readFor(2.0, [&](const Event& e) {
-    ev.push_back(e);
-    return e.type == DecodeEvent::kTelegram && e.code() == kReplyPowerOn;
-  });
+  client_.readFor(2.0,
+                  [&](const Event& e)
+                  {
+                    ev.push_back(e);
+                    return e.type == DecodeEvent::kTelegram && e.code() == kReplyPowerOn;
+                  });
   const Event* p = findTelegram(ev, kReplyPowerOn);
   ASSERT_NE(p, nullptr);
   std::string type;

@@ -33,10 +33,7 @@ namespace
 
 using test::HostClient;
 
-double now()
-{
-  return test::steadySeconds();
-}
+double now() { return test::steadySeconds(); }
 
 pid_t spawn(const std::vector<std::string>& args)
 {
@@ -125,8 +122,8 @@ TEST(EmulatorCli, BadArgumentsExitWithUsage)
 TEST(EmulatorCli, UnplugAtReLinksAndCorruptEveryCounts)
 {
   const std::string path = link("unplug");
-  const pid_t pid = spawn({ "--link", path, "--baud", "500000", "--unplug-at", "0.8", "--unplug-for", "0.5",
-                            "--corrupt-every", "2" });
+  const pid_t pid = spawn(
+      { "--link", path, "--baud", "500000", "--unplug-at", "0.8", "--unplug-for", "0.5", "--corrupt-every", "2" });
   ASSERT_TRUE(test::waitForPath(path, true, 5.0));
   HostClient host;
   ASSERT_TRUE(host.open(path, 500000));
@@ -134,10 +131,12 @@ TEST(EmulatorCli, UnplugAtReLinksAndCorruptEveryCounts)
   // Stream until the unplug: every second telegram has a bad CRC.
   ASSERT_FALSE(host.ask(makeStartContinuous(), kReplySwitchMode).empty());
   uint64_t scans = 0;
-  const bool line_ok = host.readFor(3.0, [&scans](const test::Event& e) {
-    scans += (e.type == DecodeEvent::kTelegram && e.code() == kReplyValues) ? 1 : 0;
-    return false;
-  });
+  const bool line_ok = host.readFor(3.0,
+                                    [&scans](const test::Event& e)
+                                    {
+                                      scans += (e.type == DecodeEvent::kTelegram && e.code() == kReplyValues) ? 1 : 0;
+                                      return false;
+                                    });
   EXPECT_FALSE(line_ok) << "no hang-up within 3 s";
   EXPECT_GT(scans, 5u);
   EXPECT_NEAR(static_cast<double>(host.stats().crc_errors), static_cast<double>(scans), scans * 0.3 + 2);

@@ -38,10 +38,7 @@ struct BufferEnd : WireEnd
     bytes.insert(bytes.end(), b, b + k);
     return k;
   }
-  uint32_t hostBaud() const override
-  {
-    return baud;
-  }
+  uint32_t hostBaud() const override { return baud; }
 };
 
 /// A device on a virtual clock, and a host decoding what it sends.
@@ -98,40 +95,24 @@ public:
     host_.clear();
   }
 
-  double now() const
-  {
-    return t_;
-  }
-  std::vector<Event>& events()
-  {
-    return events_;
-  }
-  DeviceModel& device()
-  {
-    return device_;
-  }
-  BufferEnd& end()
-  {
-    return end_;
-  }
-  EmulatorStats stats() const
-  {
-    return counters_.snapshot();
-  }
-  const DecoderStats& hostStats() const
-  {
-    return host_.stats();
-  }
+  double now() const { return t_; }
+  std::vector<Event>& events() { return events_; }
+  DeviceModel& device() { return device_; }
+  BufferEnd& end() { return end_; }
+  EmulatorStats stats() const { return counters_.snapshot(); }
+  const DecoderStats& hostStats() const { return host_.stats(); }
 
 private:
   void decode(std::size_t from)
   {
-    host_.feedAll(end_.bytes.data() + from, end_.bytes.size() - from, [this](DecodeEvent ev, const TelegramView& v) {
-      Event e{ ev, {}, t_ };
-      if (ev == DecodeEvent::kTelegram)
-        e.bytes.assign(v.bytes(), v.bytes() + v.size());
-      events_.push_back(e);
-    });
+    host_.feedAll(end_.bytes.data() + from, end_.bytes.size() - from,
+                  [this](DecodeEvent ev, const TelegramView& v)
+                  {
+                    Event e{ ev, {}, t_ };
+                    if (ev == DecodeEvent::kTelegram)
+                      e.bytes.assign(v.bytes(), v.bytes() + v.size());
+                    events_.push_back(e);
+                  });
   }
 
   EmulatorOptions opt_;
@@ -145,9 +126,11 @@ private:
 
 int countScans(const std::vector<Event>& ev, double from, double to)
 {
-  return static_cast<int>(std::count_if(ev.begin(), ev.end(), [&](const Event& e) {
-    return e.type == DecodeEvent::kTelegram && e.code() == kReplyValues && e.t >= from && e.t < to;
-  }));
+  return static_cast<int>(std::count_if(ev.begin(), ev.end(),
+                                        [&](const Event& e) {
+                                          return e.type == DecodeEvent::kTelegram && e.code() == kReplyValues &&
+                                                 e.t >= from && e.t < to;
+                                        }));
 }
 
 TEST(EmulatorDevice, StatusIsAckedThenAnsweredInItsWireTime)

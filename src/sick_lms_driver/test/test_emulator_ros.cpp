@@ -32,10 +32,7 @@ namespace
 
 std::string g_link;
 
-bool waitForLink(bool present, double timeout)
-{
-  return test::waitForPath(g_link, present, timeout);
-}
+bool waitForLink(bool present, double timeout) { return test::waitForPath(g_link, present, timeout); }
 
 /// One full scan (30h 01h) decoded to counts; empty on timeout.
 std::vector<uint16_t> requestScan(test::HostClient& host)

@@ -33,33 +33,18 @@ struct Recorder : LinkListener
   int timeouts = 0;
   std::vector<std::string> errors;
 
-  void onStatusByte(uint8_t s) override
-  {
-    statuses.push_back(s);
-  }
+  void onStatusByte(uint8_t s) override { statuses.push_back(s); }
   void onTelegram(const TelegramView& t, LmsLink::Clock::time_point first) override
   {
     telegrams.emplace_back(t.bytes(), t.bytes() + t.size());
     first_bytes.push_back(first);
   }
-  void onDecoderStats(const DecoderStats& s) override
-  {
-    stats = s;
-  }
-  void onRequestTimeout() override
-  {
-    ++timeouts;
-  }
-  void onError(const std::string& e) override
-  {
-    errors.push_back(e);
-  }
+  void onDecoderStats(const DecoderStats& s) override { stats = s; }
+  void onRequestTimeout() override { ++timeouts; }
+  void onError(const std::string& e) override { errors.push_back(e); }
 };
 
-std::vector<uint8_t> bytesOf(const Frame& f)
-{
-  return std::vector<uint8_t>(f.bytes.begin(), f.bytes.begin() + f.size);
-}
+std::vector<uint8_t> bytesOf(const Frame& f) { return std::vector<uint8_t>(f.bytes.begin(), f.bytes.begin() + f.size); }
 
 std::vector<uint8_t> reply(const std::vector<uint8_t>& payload, uint8_t status = 0x10)
 {
@@ -70,13 +55,8 @@ std::vector<uint8_t> reply(const std::vector<uint8_t>& payload, uint8_t status =
 class ScriptedDevice
 {
 public:
-  explicit ScriptedDevice(PtyPair& pty) : pty_(pty)
-  {
-  }
-  ~ScriptedDevice()
-  {
-    stop();
-  }
+  explicit ScriptedDevice(PtyPair& pty) : pty_(pty) {}
+  ~ScriptedDevice() { stop(); }
   void start(std::deque<std::vector<uint8_t>> answers)
   {
     answers_ = std::move(answers);
@@ -89,10 +69,7 @@ public:
     if (thread_.joinable())
       thread_.join();
   }
-  int requests() const
-  {
-    return requests_.load();
-  }
+  int requests() const { return requests_.load(); }
 
 private:
   void loop()
@@ -101,17 +78,19 @@ private:
     while (run_)
     {
       const std::vector<uint8_t> in = pty_.read(1, 0.01);
-      dec.feedAll(in.data(), in.size(), [this](DecodeEvent ev, const TelegramView&) {
-        if (ev != DecodeEvent::kTelegram)
-          return;
-        ++requests_;
-        if (answers_.empty())
-          return;
-        const std::vector<uint8_t> a = answers_.front();
-        answers_.pop_front();
-        if (!a.empty())
-          pty_.write(a);
-      });
+      dec.feedAll(in.data(), in.size(),
+                  [this](DecodeEvent ev, const TelegramView&)
+                  {
+                    if (ev != DecodeEvent::kTelegram)
+                      return;
+                    ++requests_;
+                    if (answers_.empty())
+                      return;
+                    const std::vector<uint8_t> a = answers_.front();
+                    answers_.pop_front();
+                    if (!a.empty())
+                      pty_.write(a);
+                  });
     }
   }
 
@@ -199,10 +178,12 @@ TEST_F(LinkTest, StopEndsAWaitWithStopping)
 {
   // ACK, but the reply never comes: the link waits for it until the stop.
   device_.start({ { kAck } });
-  std::thread stopper([this] {
-    test::waitFor([this] { return device_.requests() > 0; }, 2.0);
-    stop_.request();
-  });
+  std::thread stopper(
+      [this]
+      {
+        test::waitFor([this] { return device_.requests() > 0; }, 2.0);
+        stop_.request();
+      });
   EXPECT_EQ(link_.request(makeStatusRequest(), kReplyStatus, 30.0, nullptr, 3), Outcome::kStopping);
   stopper.join();
   EXPECT_EQ(device_.requests(), 1);

@@ -47,10 +47,7 @@ protected:
     ::close(slave_);
     slave_ = -1;
   }
-  void TearDown() override
-  {
-    closeMaster();
-  }
+  void TearDown() override { closeMaster(); }
   void closeMaster()
   {
     if (master_ >= 0)
@@ -182,11 +179,13 @@ TEST_F(PtyTest, ReadReturnsAsSoonAsDataArrives)
 {
   SerialPort port;
   port.open(slave_path_, 38400);
-  std::thread writer([this] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    uint8_t b = 0x06;
-    (void)!::write(master_, &b, 1);
-  });
+  std::thread writer(
+      [this]
+      {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        uint8_t b = 0x06;
+        (void)!::write(master_, &b, 1);
+      });
   uint8_t b[8];
   std::size_t n = 0;
   auto t0 = std::chrono::steady_clock::now();
@@ -203,10 +202,12 @@ TEST_F(PtyTest, HangUpWhileWaitingIsReportedPromptly)
 {
   SerialPort port;
   port.open(slave_path_, 38400);
-  std::thread unplug([this] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(80));
-    closeMaster();
-  });
+  std::thread unplug(
+      [this]
+      {
+        std::this_thread::sleep_for(std::chrono::milliseconds(80));
+        closeMaster();
+      });
   uint8_t b[8];
   std::size_t n = 0;
   auto t0 = std::chrono::steady_clock::now();

@@ -28,15 +28,9 @@ struct SimClock
   double origin = 1000.0;
 
   /// The simulator's own (continuous) time at steady time @p t.
-  double truth(double t) const
-  {
-    return origin + rate * t;
-  }
+  double truth(double t) const { return origin + rate * t; }
   /// The newest /clock a subscriber holds at steady time @p t.
-  double now(double t) const
-  {
-    return period > 0.0 ? truth(std::floor(t / period) * period) : truth(t);
-  }
+  double now(double t) const { return period > 0.0 ? truth(std::floor(t / period) * period) : truth(t); }
 };
 
 /// Feeds one reading per @p dt steady s over [t0, t1) and checks every outcome with @p check.
@@ -79,17 +73,20 @@ TEST(StampClock, MeasuredRateIsOneOnASteadyEqualClock)
   StampClock c(true);
   SimClock sim;
   int stamped = 0;
-  run(&c, [&](double t) { return sim.now(t); }, 0.0, 3.0, 0.1, [&](double t, double now, Result r, double back) {
-    if (t < StampClock::kMinBaseline - 1e-9)
-    {
-      EXPECT_EQ(r, Result::kNoRate) << "t " << t;
-      return;
-    }
-    ASSERT_EQ(r, Result::kStamped) << "t " << t;
-    EXPECT_NEAR(back, kAge, 1e-9);
-    EXPECT_LE(now - back, now);
-    ++stamped;
-  });
+  run(
+      &c, [&](double t) { return sim.now(t); }, 0.0, 3.0, 0.1,
+      [&](double t, double now, Result r, double back)
+      {
+        if (t < StampClock::kMinBaseline - 1e-9)
+        {
+          EXPECT_EQ(r, Result::kNoRate) << "t " << t;
+          return;
+        }
+        ASSERT_EQ(r, Result::kStamped) << "t " << t;
+        EXPECT_NEAR(back, kAge, 1e-9);
+        EXPECT_LE(now - back, now);
+        ++stamped;
+      });
   double rate = 0.0;
   ASSERT_TRUE(c.rate(&rate));
   EXPECT_NEAR(rate, 1.0, 1e-9);
@@ -103,17 +100,20 @@ TEST(StampClock, MeasuredRateIsThreeOnAClockRunningThreeTimesFaster)
   SimClock sim;
   sim.rate = 3.0;
   int stamped = 0;
-  run(&c, [&](double t) { return sim.now(t); }, 0.0, 3.0, 0.0968, [&](double t, double, Result r, double back) {
-    if (r == Result::kNoRate)
-    {
-      EXPECT_LT(t, StampClock::kMinBaseline + 0.0968) << "no rate at t " << t;
-      return;
-    }
-    ASSERT_EQ(r, Result::kStamped);
-    // The stamp is where the event happened on the stamp clock.
-    EXPECT_NEAR(back, 3.0 * kAge, 1e-9);
-    ++stamped;
-  });
+  run(
+      &c, [&](double t) { return sim.now(t); }, 0.0, 3.0, 0.0968,
+      [&](double t, double, Result r, double back)
+      {
+        if (r == Result::kNoRate)
+        {
+          EXPECT_LT(t, StampClock::kMinBaseline + 0.0968) << "no rate at t " << t;
+          return;
+        }
+        ASSERT_EQ(r, Result::kStamped);
+        // The stamp is where the event happened on the stamp clock.
+        EXPECT_NEAR(back, 3.0 * kAge, 1e-9);
+        ++stamped;
+      });
   EXPECT_GE(stamped, 25);
   double rate = 0.0;
   ASSERT_TRUE(c.rate(&rate));
@@ -130,21 +130,24 @@ TEST(StampClock, QuantisedClockStaysWithinOneStep)
   sim.period = 0.005;
   const double step = sim.rate * sim.period;
   int stamped = 0;
-  run(&c, [&](double t) { return sim.now(t); }, 0.0013, 6.0, 0.0971, [&](double t, double now, Result r, double back) {
-    if (r == Result::kNoRate)
-      return;
-    ASSERT_EQ(r, Result::kStamped);
-    ++stamped;
-    EXPECT_GE(back, 0.0);
-    double rate = 0.0;
-    ASSERT_TRUE(c.rate(&rate));
-    // Two readings each up to one step old, >= 0.5 s apart.
-    const double rate_error = step / StampClock::kMinBaseline;
-    EXPECT_NEAR(rate, 3.0, rate_error + 1e-9);
-    // The stamp lies within one step (plus the rate error over the age) of the true time.
-    const double truth = sim.truth(t - kAge);
-    EXPECT_NEAR(now - back, truth, step + rate_error * kAge + 1e-9) << "t " << t;
-  });
+  run(
+      &c, [&](double t) { return sim.now(t); }, 0.0013, 6.0, 0.0971,
+      [&](double t, double now, Result r, double back)
+      {
+        if (r == Result::kNoRate)
+          return;
+        ASSERT_EQ(r, Result::kStamped);
+        ++stamped;
+        EXPECT_GE(back, 0.0);
+        double rate = 0.0;
+        ASSERT_TRUE(c.rate(&rate));
+        // Two readings each up to one step old, >= 0.5 s apart.
+        const double rate_error = step / StampClock::kMinBaseline;
+        EXPECT_NEAR(rate, 3.0, rate_error + 1e-9);
+        // The stamp lies within one step (plus the rate error over the age) of the true time.
+        const double truth = sim.truth(t - kAge);
+        EXPECT_NEAR(now - back, truth, step + rate_error * kAge + 1e-9) << "t " << t;
+      });
   EXPECT_GE(stamped, 50);
   EXPECT_EQ(c.jumps(), 0u);
 }
@@ -153,25 +156,28 @@ TEST(StampClock, StalledClockStampsAtNowAndRecovers)
 {
   // Running at 3x, paused for 2 s, running again: a stalled clock is no jump.
   StampClock c(true);
-  auto clock = [](double t) {
+  auto clock = [](double t)
+  {
     if (t < 2.0)
       return 1000.0 + 3.0 * t;
     if (t < 4.0)
       return 1006.0;
     return 1006.0 + 3.0 * (t - 4.0);
   };
-  run(&c, clock, 0.0, 7.0, 0.1, [&](double t, double now, Result r, double back) {
-    if (t < StampClock::kMinBaseline - 1e-9)
-      return;
-    ASSERT_EQ(r, Result::kStamped) << "t " << t;
-    EXPECT_GE(back, 0.0);
-    EXPECT_LE(back, 3.0 * kAge + 1e-9);
-    if (t > 2.5 + 1e-9 && t < 4.0)
-      EXPECT_NEAR(back, 0.0, 1e-9) << "t " << t << ": the clock has not moved for 0.5 s";
-    if (t > 4.5 + 1e-9)
-      EXPECT_NEAR(back, 3.0 * kAge, 1e-9) << "t " << t;
-    EXPECT_GT(now - back, 0.0);
-  });
+  run(&c, clock, 0.0, 7.0, 0.1,
+      [&](double t, double now, Result r, double back)
+      {
+        if (t < StampClock::kMinBaseline - 1e-9)
+          return;
+        ASSERT_EQ(r, Result::kStamped) << "t " << t;
+        EXPECT_GE(back, 0.0);
+        EXPECT_LE(back, 3.0 * kAge + 1e-9);
+        if (t > 2.5 + 1e-9 && t < 4.0)
+          EXPECT_NEAR(back, 0.0, 1e-9) << "t " << t << ": the clock has not moved for 0.5 s";
+        if (t > 4.5 + 1e-9)
+          EXPECT_NEAR(back, 3.0 * kAge, 1e-9) << "t " << t;
+        EXPECT_GT(now - back, 0.0);
+      });
   EXPECT_EQ(c.jumps(), 0u);
 }
 
@@ -181,24 +187,26 @@ TEST(StampClock, BackwardStepRestartsTheRate)
   StampClock c(true);
   auto clock = [](double t) { return t < 2.0 ? 1000.0 + 3.0 * t : 1.0 + 3.0 * (t - 2.0); };
   double last_stamp_before = 0.0;
-  run(&c, clock, 0.0, 5.0, 0.1, [&](double t, double now, Result r, double back) {
-    if (t < 2.0 - 1e-9)
-    {
-      if (r == Result::kStamped)
-        last_stamp_before = now - back;
-      return;
-    }
-    // Neither the old history (a negative rate: a stamp in the future) nor a guess.
-    if (t < 2.0 + StampClock::kMinBaseline - 1e-9)
-    {
-      EXPECT_EQ(r, Result::kNoRate) << "t " << t;
-      return;
-    }
-    ASSERT_EQ(r, Result::kStamped) << "t " << t;
-    EXPECT_NEAR(back, 3.0 * kAge, 1e-9) << "t " << t;
-    EXPECT_LE(now - back, now);
-    EXPECT_GT(now - back, 0.0);
-  });
+  run(&c, clock, 0.0, 5.0, 0.1,
+      [&](double t, double now, Result r, double back)
+      {
+        if (t < 2.0 - 1e-9)
+        {
+          if (r == Result::kStamped)
+            last_stamp_before = now - back;
+          return;
+        }
+        // Neither the old history (a negative rate: a stamp in the future) nor a guess.
+        if (t < 2.0 + StampClock::kMinBaseline - 1e-9)
+        {
+          EXPECT_EQ(r, Result::kNoRate) << "t " << t;
+          return;
+        }
+        ASSERT_EQ(r, Result::kStamped) << "t " << t;
+        EXPECT_NEAR(back, 3.0 * kAge, 1e-9) << "t " << t;
+        EXPECT_LE(now - back, now);
+        EXPECT_GT(now - back, 0.0);
+      });
   EXPECT_GT(last_stamp_before, 1000.0);
   EXPECT_EQ(c.jumps(), 1u);
 }
@@ -208,15 +216,17 @@ TEST(StampClock, BackwardStepNearZeroNeverStampsAtOrBeforeZero)
   StampClock c(true);
   auto clock = [](double t) { return t < 2.0 ? 1000.0 + 3.0 * t : 0.01 + 0.1 * (t - 2.0); };
   int no_clock = 0;
-  run(&c, clock, 0.0, 6.0, 0.1, [&](double t, double now, Result r, double back) {
-    if (r == Result::kStamped)
-    {
-      EXPECT_GT(now - back, 0.0) << "t " << t;
-      EXPECT_LE(now - back, now) << "t " << t;
-    }
-    if (r == Result::kNoClock)
-      ++no_clock;
-  });
+  run(&c, clock, 0.0, 6.0, 0.1,
+      [&](double t, double now, Result r, double back)
+      {
+        if (r == Result::kStamped)
+        {
+          EXPECT_GT(now - back, 0.0) << "t " << t;
+          EXPECT_LE(now - back, now) << "t " << t;
+        }
+        if (r == Result::kNoClock)
+          ++no_clock;
+      });
   // Once the rate is known (0.5 s after the reset) the clock reads 0.06 s and holds the
   // 0.019 s age: never a stamp at or before zero, and no scan refused for want of a clock.
   EXPECT_EQ(no_clock, 0);
@@ -233,12 +243,14 @@ TEST(StampClock, ForwardJumpRestartsTheRate)
 {
   StampClock c(true);
   auto clock = [](double t) { return t < 2.0 ? 1000.0 + 3.0 * t : 1600.0 + 3.0 * t; };
-  run(&c, clock, 0.0, 4.0, 0.1, [&](double t, double, Result r, double back) {
-    if (t > 2.0 - 1e-9 && t < 2.0 + StampClock::kMinBaseline - 1e-9)
-      EXPECT_EQ(r, Result::kNoRate) << "t " << t;
-    if (r == Result::kStamped)
-      EXPECT_NEAR(back, 3.0 * kAge, 1e-9) << "t " << t << ": the jump leaked into the rate";
-  });
+  run(&c, clock, 0.0, 4.0, 0.1,
+      [&](double t, double, Result r, double back)
+      {
+        if (t > 2.0 - 1e-9 && t < 2.0 + StampClock::kMinBaseline - 1e-9)
+          EXPECT_EQ(r, Result::kNoRate) << "t " << t;
+        if (r == Result::kStamped)
+          EXPECT_NEAR(back, 3.0 * kAge, 1e-9) << "t " << t << ": the jump leaked into the rate";
+      });
   EXPECT_EQ(c.jumps(), 1u);
 }
 
@@ -247,17 +259,19 @@ TEST(StampClock, NoClockUntilTheFirstClockMessage)
   // Sim time before /clock reads 0; its start is no jump and no sample before it counts.
   StampClock c(true);
   auto clock = [](double t) { return t < 1.0 ? 0.0 : 500.0 + 3.0 * (t - 1.0); };
-  run(&c, clock, 0.0, 3.0, 0.1, [&](double t, double, Result r, double back) {
-    if (t < 1.0 - 1e-9)
-      EXPECT_EQ(r, Result::kNoClock) << "t " << t;
-    else if (t < 1.0 + StampClock::kMinBaseline - 1e-9)
-      EXPECT_EQ(r, Result::kNoRate) << "t " << t;
-    else
-    {
-      ASSERT_EQ(r, Result::kStamped) << "t " << t;
-      EXPECT_NEAR(back, 3.0 * kAge, 1e-9);
-    }
-  });
+  run(&c, clock, 0.0, 3.0, 0.1,
+      [&](double t, double, Result r, double back)
+      {
+        if (t < 1.0 - 1e-9)
+          EXPECT_EQ(r, Result::kNoClock) << "t " << t;
+        else if (t < 1.0 + StampClock::kMinBaseline - 1e-9)
+          EXPECT_EQ(r, Result::kNoRate) << "t " << t;
+        else
+        {
+          ASSERT_EQ(r, Result::kStamped) << "t " << t;
+          EXPECT_NEAR(back, 3.0 * kAge, 1e-9);
+        }
+      });
   EXPECT_EQ(c.jumps(), 0u);
 }
 

@@ -36,16 +36,10 @@ namespace test
 using Steady = std::chrono::steady_clock;
 
 /// Seconds on the steady clock since @p t0 [s].
-inline double secondsSince(Steady::time_point t0)
-{
-  return std::chrono::duration<double>(Steady::now() - t0).count();
-}
+inline double secondsSince(Steady::time_point t0) { return std::chrono::duration<double>(Steady::now() - t0).count(); }
 
 /// The steady clock as seconds [s].
-inline double steadySeconds()
-{
-  return std::chrono::duration<double>(Steady::now().time_since_epoch()).count();
-}
+inline double steadySeconds() { return std::chrono::duration<double>(Steady::now().time_since_epoch()).count(); }
 
 /**
  * Polls @p cond every @p poll_s [s] until it holds or @p timeout_s [s] passed.
@@ -96,10 +90,7 @@ class PtyPair
 {
 public:
   PtyPair() = default;
-  ~PtyPair()
-  {
-    closeMaster();
-  }
+  ~PtyPair() { closeMaster(); }
   PtyPair(const PtyPair&) = delete;
   PtyPair& operator=(const PtyPair&) = delete;
 
@@ -130,16 +121,10 @@ public:
   }
 
   /// The master fd (-1 once closed).
-  int master() const
-  {
-    return master_;
-  }
+  int master() const { return master_; }
 
   /// Path of the slave end.
-  const std::string& slavePath() const
-  {
-    return slave_path_;
-  }
+  const std::string& slavePath() const { return slave_path_; }
 
   /// Writes @p bytes to the master; true if all went.
   bool write(const std::vector<uint8_t>& bytes)
@@ -177,15 +162,9 @@ struct Event
   std::vector<uint8_t> bytes;  ///< the telegram (kTelegram only)
   double t;                    ///< steady seconds when its chunk was read [s]
   /// The telegram as a view (CRC already checked).
-  TelegramView view() const
-  {
-    return TelegramView(bytes.data(), bytes.size(), true);
-  }
+  TelegramView view() const { return TelegramView(bytes.data(), bytes.size(), true); }
   /// Command byte of the telegram (0 for ACK/NAK).
-  uint8_t code() const
-  {
-    return bytes.size() > 4 ? bytes[4] : 0;
-  }
+  uint8_t code() const { return bytes.size() > 4 ? bytes[4] : 0; }
 };
 
 /// The first telegram with @p code among @p events (null if none).
@@ -201,10 +180,7 @@ inline const Event* findTelegram(const std::vector<Event>& events, uint8_t code)
 class HostClient
 {
 public:
-  ~HostClient()
-  {
-    close();
-  }
+  ~HostClient() { close(); }
 
   /// Opens @p path raw at @p baud [Bd].
   bool open(const std::string& path, int baud)
@@ -271,14 +247,16 @@ public:
       if (n <= 0)
         return false;
       const double t = steadySeconds();
-      decoder_.feedAll(buf, static_cast<std::size_t>(n), [&](DecodeEvent ev, const TelegramView& v) {
-        if (finished)
-          return;
-        Event e{ ev, {}, t };
-        if (ev == DecodeEvent::kTelegram)
-          e.bytes.assign(v.bytes(), v.bytes() + v.size());
-        finished = done(e);
-      });
+      decoder_.feedAll(buf, static_cast<std::size_t>(n),
+                       [&](DecodeEvent ev, const TelegramView& v)
+                       {
+                         if (finished)
+                           return;
+                         Event e{ ev, {}, t };
+                         if (ev == DecodeEvent::kTelegram)
+                           e.bytes.assign(v.bytes(), v.bytes() + v.size());
+                         finished = done(e);
+                       });
     }
     return true;
   }
@@ -289,10 +267,12 @@ public:
     std::vector<Event> ev;
     if (!send(f))
       return ev;
-    readFor(timeout_s, [&](const Event& e) {
-      ev.push_back(e);
-      return e.type == DecodeEvent::kTelegram && e.code() == code;
-    });
+    readFor(timeout_s,
+            [&](const Event& e)
+            {
+              ev.push_back(e);
+              return e.type == DecodeEvent::kTelegram && e.code() == code;
+            });
     return ev;
   }
 
@@ -305,16 +285,10 @@ public:
   }
 
   /// The decoder's counters.
-  const DecoderStats& stats() const
-  {
-    return decoder_.stats();
-  }
+  const DecoderStats& stats() const { return decoder_.stats(); }
 
   /// The tty fd (-1 if closed).
-  int fd() const
-  {
-    return fd_;
-  }
+  int fd() const { return fd_; }
 
 private:
   int fd_ = -1;

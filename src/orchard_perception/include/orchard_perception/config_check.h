@@ -60,8 +60,10 @@ public:
   /// @brief The field must be finite and in the interval from lo to hi, each end open or closed.
   ConfigCheck& within(const char* field, double value, double lo, bool lo_open, double hi, bool hi_open)
   {
-    const bool ok = std::isfinite(value) && (lo_open ? value > lo : value >= lo) && (hi_open ? value < hi : value <= hi);
-    return require(ok, field, std::string("in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]"));
+    const bool ok =
+        std::isfinite(value) && (lo_open ? value > lo : value >= lo) && (hi_open ? value < hi : value <= hi);
+    return require(ok, field,
+                   std::string("in ") + (lo_open ? "(" : "[") + num(lo) + ", " + num(hi) + (hi_open ? ")" : "]"));
   }
   /**
    * @brief A rule of its own: when ok is false, "<field> must be <rule>".

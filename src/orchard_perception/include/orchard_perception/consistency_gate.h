@@ -22,13 +22,13 @@ namespace orchard_perception
  */
 struct ConsistencyGateConfig
 {
-  double consistency_offset = 0.25;       ///< m
-  double consistency_angle = 0.07;        ///< rad (4 deg)
-  double consistency_offset_rate = 0.5;   ///< m/s
-  double consistency_angle_rate = 0.5;    ///< rad/s
-  double consistency_max_age = 0.5;       ///< s
+  double consistency_offset = 0.25;      ///< m
+  double consistency_angle = 0.07;       ///< rad (4 deg)
+  double consistency_offset_rate = 0.5;  ///< m/s
+  double consistency_angle_rate = 0.5;   ///< rad/s
+  double consistency_max_age = 0.5;      ///< s
   double consistency_min_confidence = 0.25;
-  int consistency_reject_limit = 3;       ///< scans
+  int consistency_reject_limit = 3;  ///< scans
 
   /// @brief Empty string when usable, else the name of the first bad field and why.
   std::string validate() const;

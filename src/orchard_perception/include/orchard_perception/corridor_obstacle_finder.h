@@ -19,8 +19,8 @@ namespace orchard_perception
  */
 struct CorridorConfig
 {
-  double corridor_margin = 0.3;     ///< m, the obstacle corridor stays this far inside each row line
-  int obstacle_min_points = 2;      ///< returns an obstacle cluster needs at least
+  double corridor_margin = 0.3;  ///< m, the obstacle corridor stays this far inside each row line
+  int obstacle_min_points = 2;   ///< returns an obstacle cluster needs at least
   /// m, a larger range jump between consecutive corridor returns splits clusters.
   double obstacle_cluster_radius = 0.15;
   /// m, a corridor cluster is an obstacle when its width (chord across the

@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef ORCHARD_PERCEPTION_LINE_FINDER_H
 #define ORCHARD_PERCEPTION_LINE_FINDER_H
@@ -36,15 +37,15 @@ std::string houghMethodName(HoughMethod method);
 struct LineFinderConfig
 {
   HoughMethod method = HoughMethod::Grid;
-  GridConfig grid;                    ///< region of interest and cell size, in the reference frame
-  double direction = 0.0;             ///< rad, expected line direction in the reference frame
-  double direction_range = 0.35;      ///< rad, lines within +-this of direction are searched (<= pi/2: all)
+  GridConfig grid;                               ///< region of interest and cell size, in the reference frame
+  double direction = 0.0;                        ///< rad, expected line direction in the reference frame
+  double direction_range = 0.35;                 ///< rad, lines within +-this of direction are searched (<= pi/2: all)
   double theta_resolution = 0.5 * M_PI / 180.0;  ///< rad, Hough angle step
-  double rho_resolution = 0.0;        ///< m, Hough distance step; 0: one cell (grid.cell_size)
-  int threshold = 4;                  ///< minimum votes of a line
-  double nms_offset = 0.4;            ///< m, weaker peaks closer than this in offset ...
-  double nms_angle = 0.15;            ///< rad, ... and in angle to a stronger one are suppressed
-  int max_lines = 16;                 ///< lines kept after suppression, strongest first
+  double rho_resolution = 0.0;                   ///< m, Hough distance step; 0: one cell (grid.cell_size)
+  int threshold = 4;                             ///< minimum votes of a line
+  double nms_offset = 0.4;                       ///< m, weaker peaks closer than this in offset ...
+  double nms_angle = 0.15;                       ///< rad, ... and in angle to a stronger one are suppressed
+  int max_lines = 16;                            ///< lines kept after suppression, strongest first
 
   /// @brief Empty string when usable, else the name of the first bad field and why.
   std::string validate() const;
@@ -55,11 +56,11 @@ struct LineFinderConfig
  */
 struct RefineConfig
 {
-  double initial_gate = 0.3;  ///< m, points this close to the Hough line seed the fit
-  double min_gate = 0.03;     ///< m, the robust gate never shrinks below this
-  double gate_sigmas = 4.0;   ///< the gate is this many robust sigmas (1.4826 MAD) of the residuals
-  int iterations = 4;         ///< re-gating passes
-  int min_inliers = 3;        ///< fewer inliers: the Hough line is kept unrefined
+  double initial_gate = 0.3;      ///< m, points this close to the Hough line seed the fit
+  double min_gate = 0.03;         ///< m, the robust gate never shrinks below this
+  double gate_sigmas = 4.0;       ///< the gate is this many robust sigmas (1.4826 MAD) of the residuals
+  int iterations = 4;             ///< re-gating passes
+  int min_inliers = 3;            ///< fewer inliers: the Hough line is kept unrefined
   double max_angle_change = 0.1;  ///< rad, a fit turning further than this is rejected
   /// m, each return is moved this far along its beam before fitting: the mean
   /// depth of a round trunk's visible face behind its centre is pi/4 of the

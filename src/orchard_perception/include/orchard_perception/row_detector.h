@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef ORCHARD_PERCEPTION_ROW_DETECTOR_H
 #define ORCHARD_PERCEPTION_ROW_DETECTOR_H
@@ -55,17 +56,17 @@ struct RowEstimateResult
   static constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
   static constexpr double kInf = std::numeric_limits<double>::infinity();
 
-  bool valid = false;          ///< a centreline was found
-  bool left_valid = false;     ///< the left (+y) row was seen
-  bool right_valid = false;    ///< the right (-y) row was seen
-  double lateral_error = kNaN; ///< m, (r_L - r_R) / 2: signed perpendicular offset of the centreline, + left
-  double heading_error = kNaN; ///< rad, row direction in (-pi/2, pi/2], + rows turn left
-  double left_distance = kNaN; ///< m, r_L >= 0
-  double right_distance = kNaN;///< m, r_R >= 0
-  double left_angle = kNaN;    ///< rad
-  double right_angle = kNaN;   ///< rad
-  double row_width = kNaN;     ///< m, measured, or the learned value with one row
-  double confidence = 0.0;     ///< 0..1
+  bool valid = false;                 ///< a centreline was found
+  bool left_valid = false;            ///< the left (+y) row was seen
+  bool right_valid = false;           ///< the right (-y) row was seen
+  double lateral_error = kNaN;        ///< m, (r_L - r_R) / 2: signed perpendicular offset of the centreline, + left
+  double heading_error = kNaN;        ///< rad, row direction in (-pi/2, pi/2], + rows turn left
+  double left_distance = kNaN;        ///< m, r_L >= 0
+  double right_distance = kNaN;       ///< m, r_R >= 0
+  double left_angle = kNaN;           ///< rad
+  double right_angle = kNaN;          ///< rad
+  double row_width = kNaN;            ///< m, measured, or the learned value with one row
+  double confidence = 0.0;            ///< 0..1
   double end_of_row_distance = kNaN;  ///< m along the lane; +Inf when the rows go on past the view
   /// m along the lane to the nearest obstacle; +Inf when clear; NaN when
   /// invalid, or, with valid true, when the corridor cannot be seen (see unknown_distance).
@@ -74,8 +75,8 @@ struct RowEstimateResult
   /// (the nearest point of the unreadable rays inside it); +Inf when the
   /// corridor is readable, NaN when invalid.
   double unknown_distance = kNaN;
-  int unknown_beams = 0;       ///< unreadable beams that made the corridor unknown (0 when readable)
-  std::string failure;         ///< empty when valid, else why not
+  int unknown_beams = 0;  ///< unreadable beams that made the corridor unknown (0 when readable)
+  std::string failure;    ///< empty when valid, else why not
 
   Line left_line;    ///< the left row line (when left_valid)
   Line right_line;   ///< the right row line (when right_valid)
@@ -165,7 +166,7 @@ private:
   RowEstimateResult result_;
   const std::vector<Line>* candidates_;
   std::vector<float> scratch_;
-  std::vector<int> support_;  // per candidate: along-line bins holding returns
+  std::vector<int> support_;    // per candidate: along-line bins holding returns
   bool pair_rejected_ = false;  // the last choosePair() turned down a pair for its width
 };
 

@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef ORCHARD_PERCEPTION_ROW_DETECTOR_ROS_H
 #define ORCHARD_PERCEPTION_ROW_DETECTOR_ROS_H

@@ -15,12 +15,12 @@ namespace orchard_perception
  */
 struct RowWidthConfig
 {
-  double expected_row_width = 3.0;  ///< m, prior row width; 0: unknown until both rows are seen
-  double min_row_width = 1.5;       ///< m, narrower pairs are never rows
-  double max_row_width = 8.0;       ///< m, wider pairs are never rows
-  double row_width_tolerance = 0.5; ///< m, a pair further than this from the learned width is rejected
-  double row_width_alpha = 0.1;     ///< weight of a new pair in the learned width (exponential average)
-  int relearn_after = 20;           ///< consecutive rejected pairs after which the width is learned afresh
+  double expected_row_width = 3.0;   ///< m, prior row width; 0: unknown until both rows are seen
+  double min_row_width = 1.5;        ///< m, narrower pairs are never rows
+  double max_row_width = 8.0;        ///< m, wider pairs are never rows
+  double row_width_tolerance = 0.5;  ///< m, a pair further than this from the learned width is rejected
+  double row_width_alpha = 0.1;      ///< weight of a new pair in the learned width (exponential average)
+  int relearn_after = 20;            ///< consecutive rejected pairs after which the width is learned afresh
 
   /// @brief Empty string when usable, else the name of the first bad field and why.
   std::string validate() const;

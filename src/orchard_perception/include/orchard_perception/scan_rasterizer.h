@@ -1,5 +1,6 @@
 /*
- * Copyright (c) 2026, orchard_nav maintainers. BSD-3-Clause.
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
  */
 #ifndef ORCHARD_PERCEPTION_SCAN_RASTERIZER_H
 #define ORCHARD_PERCEPTION_SCAN_RASTERIZER_H
@@ -28,9 +29,9 @@ struct ScanView
 {
   const float* ranges = nullptr;  ///< m, count values
   std::size_t count = 0;
-  double angle_min = 0.0;        ///< rad
-  double angle_increment = 0.0;  ///< rad
-  double range_min = 0.0;        ///< m
+  double angle_min = 0.0;                                      ///< rad
+  double angle_increment = 0.0;                                ///< rad
+  double range_min = 0.0;                                      ///< m
   double range_max = std::numeric_limits<double>::infinity();  ///< m
 };
 
@@ -58,13 +59,13 @@ struct GridConfig
  */
 struct ScanPoint
 {
-  float x;            ///< m, reference frame
-  float y;            ///< m, reference frame
-  float range;        ///< m, d_i as measured in the laser frame
-  float ux;           ///< unit ray direction from the laser, reference frame
+  float x;      ///< m, reference frame
+  float y;      ///< m, reference frame
+  float range;  ///< m, d_i as measured in the laser frame
+  float ux;     ///< unit ray direction from the laser, reference frame
   float uy;
-  std::uint32_t beam; ///< index of the beam in the scan
-  bool in_grid;       ///< true when the point fell inside the grid extent
+  std::uint32_t beam;  ///< index of the beam in the scan
+  bool in_grid;        ///< true when the point fell inside the grid extent
 };
 
 /**

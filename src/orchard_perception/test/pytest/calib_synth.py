@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """Synthetic wall observations from a known scanner mount (shared by the tests)."""
 import math
 

@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """The bag input (orchard_perception.calibration.bag): poses, wall lines, their pairing.
 
 The recordings come from bag_synth; the wall lines from the C++ fit_wall_lines

@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """calibrate_lms: arguments, malformed input, exit status, the YAML it writes, the plot."""
 import argparse
 

@@ -1,3 +1,5 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
 """The solver: recovery of a known mount, sign conventions, outliers, degenerate input."""
 import math
 

@@ -33,16 +33,10 @@ public:
   explicit ArrivalClock(double byte_seconds = 10.0 / 38400.0);
 
   /// Sets the time one byte takes on the line [s]; applies to later look-ups.
-  void setByteSeconds(double byte_seconds)
-  {
-    byte_seconds_ = byte_seconds;
-  }
+  void setByteSeconds(double byte_seconds) { byte_seconds_ = byte_seconds; }
 
   /// The time one byte takes on the line [s].
-  double byteSeconds() const
-  {
-    return byte_seconds_;
-  }
+  double byteSeconds() const { return byte_seconds_; }
 
   /**
    * Marks a chunk of @p size bytes that read() returned at @p read.
@@ -51,10 +45,7 @@ public:
   uint64_t addChunk(std::size_t size, Clock::time_point read);
 
   /// Bytes received so far (the stream offset of the next byte).
-  uint64_t received() const
-  {
-    return received_;
-  }
+  uint64_t received() const { return received_; }
 
   /**
    * Estimated arrival of the byte at stream @p offset: one byte time before the next

@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 /// \file commands.h
 /// \brief Builders for the host->LMS request telegrams a driver needs.
 ///
@@ -18,16 +22,16 @@ namespace sick_lms_driver
 /// \brief Request command codes (the reply code is the command + 0x80, except 10h).
 enum Command : uint8_t
 {
-  kCmdReset = 0x10,              ///< 10h init & reset -> 91h, then 90h after the reset
-  kCmdSwitchMode = 0x20,         ///< 20h switch operating mode -> A0h
-  kCmdRequestValues = 0x30,      ///< 30h request measured values -> B0h
-  kCmdStatus = 0x31,             ///< 31h status -> B1h
-  kCmdErrorLog = 0x32,           ///< 32h error/test messages -> B2h
-  kCmdType = 0x3A,               ///< 3Ah type string -> BAh
-  kCmdVariant = 0x3B,            ///< 3Bh set variant (angle, resolution) -> BBh
-  kCmdPermanentBaud = 0x66,      ///< 66h permanent baud (never sent by the driver) -> E6h
-  kCmdReadConfig = 0x74,         ///< 74h read configuration -> F4h
-  kCmdWriteConfig = 0x77,        ///< 77h write configuration (installation mode) -> F7h
+  kCmdReset = 0x10,          ///< 10h init & reset -> 91h, then 90h after the reset
+  kCmdSwitchMode = 0x20,     ///< 20h switch operating mode -> A0h
+  kCmdRequestValues = 0x30,  ///< 30h request measured values -> B0h
+  kCmdStatus = 0x31,         ///< 31h status -> B1h
+  kCmdErrorLog = 0x32,       ///< 32h error/test messages -> B2h
+  kCmdType = 0x3A,           ///< 3Ah type string -> BAh
+  kCmdVariant = 0x3B,        ///< 3Bh set variant (angle, resolution) -> BBh
+  kCmdPermanentBaud = 0x66,  ///< 66h permanent baud (never sent by the driver) -> E6h
+  kCmdReadConfig = 0x74,     ///< 74h read configuration -> F4h
+  kCmdWriteConfig = 0x77,    ///< 77h write configuration (installation mode) -> F7h
 };
 
 /// \brief Reply codes.
@@ -50,24 +54,24 @@ enum Reply : uint8_t
 /// \brief 20h sub-commands (operating modes).
 enum OperatingMode : uint8_t
 {
-  kModeInstallation = 0x00,     ///< installation mode (8-byte password follows)
-  kModeDiagnostic = 0x10,       ///< diagnostic mode
-  kModeMinPerSegment = 0x20,    ///< minimum per segment, continuous
-  kModeContinuous = 0x24,       ///< all values continuously (B0h stream)
-  kModeOnRequest = 0x25,        ///< values only on request (power-on default; stops streaming)
-  kModePartialScans = 0x2A,     ///< interlaced partial scans, one rotation per telegram
-  kModeTestPassword = 0x30,     ///< test password (8-byte password follows)
-  kModeBaud38400 = 0x40,        ///< switch to 38400 Bd
-  kModeBaud19200 = 0x41,        ///< switch to 19200 Bd
-  kModeBaud9600 = 0x42,         ///< switch to 9600 Bd
-  kModeBaud500k = 0x48,         ///< switch to 500000 Bd (RS-422 only)
+  kModeInstallation = 0x00,   ///< installation mode (8-byte password follows)
+  kModeDiagnostic = 0x10,     ///< diagnostic mode
+  kModeMinPerSegment = 0x20,  ///< minimum per segment, continuous
+  kModeContinuous = 0x24,     ///< all values continuously (B0h stream)
+  kModeOnRequest = 0x25,      ///< values only on request (power-on default; stops streaming)
+  kModePartialScans = 0x2A,   ///< interlaced partial scans, one rotation per telegram
+  kModeTestPassword = 0x30,   ///< test password (8-byte password follows)
+  kModeBaud38400 = 0x40,      ///< switch to 38400 Bd
+  kModeBaud19200 = 0x41,      ///< switch to 19200 Bd
+  kModeBaud9600 = 0x42,       ///< switch to 9600 Bd
+  kModeBaud500k = 0x48,       ///< switch to 500000 Bd (RS-422 only)
 };
 
 /// \brief 30h parameter bytes.
 enum ValuesRequest : uint8_t
 {
-  kValuesFullScan = 0x01,     ///< all values of one scan
-  kValuesInterlaced = 0x08,   ///< the partial scan currently being measured (181/180 values)
+  kValuesFullScan = 0x01,    ///< all values of one scan
+  kValuesInterlaced = 0x08,  ///< the partial scan currently being measured (181/180 values)
 };
 
 /// \brief Default installation-mode password.

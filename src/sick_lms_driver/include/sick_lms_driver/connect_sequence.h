@@ -17,13 +17,13 @@ namespace sick_lms_driver
 /// What the connect sequence learnt about the device.
 struct DeviceFacts
 {
-  int baud = 0;                 ///< rate the device answers at [Bd]
-  std::string type;             ///< BAh type string (empty until 3Ah answered)
-  std::string software_version; ///< from B1h
-  int angle = 0;                ///< scanning angle [deg]
-  double resolution = 0.0;      ///< resolution [deg]
-  Units units = Units::kCm;     ///< range units
-  bool permanent_baud = false;  ///< the B1h permanent-baud flag
+  int baud = 0;                  ///< rate the device answers at [Bd]
+  std::string type;              ///< BAh type string (empty until 3Ah answered)
+  std::string software_version;  ///< from B1h
+  int angle = 0;                 ///< scanning angle [deg]
+  double resolution = 0.0;       ///< resolution [deg]
+  Units units = Units::kCm;      ///< range units
+  bool permanent_baud = false;   ///< the B1h permanent-baud flag
 };
 
 /// What the connect sequence reports while it runs (from the driver thread).
@@ -96,9 +96,7 @@ class Backoff
 {
 public:
   /// @param min_s first pause [s]; @param max_s longest pause [s]
-  Backoff(double min_s, double max_s) : min_(min_s), max_(max_s), next_(min_s)
-  {
-  }
+  Backoff(double min_s, double max_s) : min_(min_s), max_(max_s), next_(min_s) {}
 
   /**
    * The pause before the next attempt [s]; advances the doubling.

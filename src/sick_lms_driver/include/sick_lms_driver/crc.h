@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 /// \file crc.h
 /// \brief The SICK LMS 2xx telegram checksum ("CRC16" of the telegram listing, section 9).
 #ifndef SICK_LMS_DRIVER_CRC_H

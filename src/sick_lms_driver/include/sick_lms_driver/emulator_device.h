@@ -62,10 +62,7 @@ public:
 
   /// \brief Write what the line carries by \p now [s] to \p end.
   /// \return when to pump again [s]
-  double pump(double now, WireEnd& end)
-  {
-    return pacer_.pump(now, end);
-  }
+  double pump(double now, WireEnd& end) { return pacer_.pump(now, end); }
 
   /// \brief Replace the range source (default OrchardScene). Thread-safe.
   void setRangeSource(std::shared_ptr<RangeSource> source);
@@ -81,57 +78,33 @@ public:
   double nextUnplugAt() const;
 
   /// \return the device's rate [Bd] (thread-safe)
-  uint32_t baud() const
-  {
-    return baud_.load();
-  }
+  uint32_t baud() const { return baud_.load(); }
 
   /// \return the stream the device sends
-  StreamMode stream() const
-  {
-    return stream_;
-  }
+  StreamMode stream() const { return stream_; }
 
   /// \return the operating mode (20h sub-command) the device is in; 00h in installation mode
   uint8_t operatingMode() const;
 
   /// \return the scanning angle [deg]
-  uint16_t angle() const
-  {
-    return angle_deg_;
-  }
+  uint16_t angle() const { return angle_deg_; }
 
   /// \return the angular resolution [1/100 deg]
-  uint16_t resolutionCentideg() const
-  {
-    return resolution_centideg_;
-  }
+  uint16_t resolutionCentideg() const { return resolution_centideg_; }
 
   /// \return the configuration block (units, measuring mode, real-time indices)
-  const ConfigBlock& config() const
-  {
-    return config_;
-  }
+  const ConfigBlock& config() const { return config_; }
 
   /// \return the permanent-baud flag (66h)
-  bool permanentBaud() const
-  {
-    return permanent_baud_;
-  }
+  bool permanentBaud() const { return permanent_baud_; }
 
   /// \return the status byte sent with every telegram
   static uint8_t statusByte();
 
 private:
   // WireListener
-  uint32_t deviceBaud() const override
-  {
-    return baud_.load();
-  }
-  void switchBaud(uint32_t baud) override
-  {
-    baud_.store(baud);
-  }
+  uint32_t deviceBaud() const override { return baud_.load(); }
+  void switchBaud(uint32_t baud) override { baud_.store(baud); }
   void powerOnAfter(double now) override;
 
   void reply(const std::vector<uint8_t>& payload, double now, uint32_t baud_after = 0, bool power_on_after = false);

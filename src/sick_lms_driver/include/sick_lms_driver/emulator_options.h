@@ -61,11 +61,11 @@ struct EmulatorOptions
   uint8_t address = 0;                      ///< unit address
   uint32_t corrupt_every = 0;               ///< corrupt the CRC of every Nth B0h telegram (0 off)
   double drop_bytes = 0.0;                  ///< probability of dropping each sent byte [0..1]
-  uint32_t garbage_every = 0;               ///< inject a burst of garbage (with stray 06/15) before every Nth telegram (0 off)
-  double unplug_at = -1.0;                  ///< unplug this long after start [s] (< 0 off)
-  double unplug_for = 1.0;                  ///< duration of that unplug [s]
-  uint32_t seed = 1;                        ///< random seed (faults, noise)
-  bool send_power_on = false;               ///< send 90h at start-up (a freshly powered unit)
+  uint32_t garbage_every = 0;  ///< inject a burst of garbage (with stray 06/15) before every Nth telegram (0 off)
+  double unplug_at = -1.0;     ///< unplug this long after start [s] (< 0 off)
+  double unplug_for = 1.0;     ///< duration of that unplug [s]
+  uint32_t seed = 1;           ///< random seed (faults, noise)
+  bool send_power_on = false;  ///< send 90h at start-up (a freshly powered unit)
 };
 
 /// \brief Emulator counters (thread-safe snapshot via Lms2xxEmulator::stats()).

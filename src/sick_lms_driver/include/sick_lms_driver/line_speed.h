@@ -15,10 +15,7 @@ namespace sick_lms_driver
 constexpr std::array<int, 4> kLmsBauds = { 9600, 19200, 38400, 500000 };
 
 /// Seconds one 8N1 byte (10 bits) takes on a line at @p baud [Bd] [s].
-constexpr double byteTime(double baud)
-{
-  return 10.0 / baud;
-}
+constexpr double byteTime(double baud) { return 10.0 / baud; }
 
 /// True for 9600, 19200, 38400 and 500000 Bd.
 bool isLmsBaud(int baud);

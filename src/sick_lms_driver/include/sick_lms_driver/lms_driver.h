@@ -39,15 +39,15 @@ const char* toString(DriverState state);
 /// One complete scan in REP 103/117 terms.
 struct LmsScan
 {
-  std::vector<float> ranges;  ///< [m]; +Inf = no return (beyond max range), NaN = invalid code
-  double angle_min = 0.0;     ///< angle of ranges[0] [rad], 0 ahead, counter-clockwise positive
-  double angle_increment = 0.0;  ///< [rad]
-  double scan_time = 0.0;        ///< time from one scan to the next one of the device [s]
-  double time_increment = 0.0;   ///< time between two beams [s]; 0 if the beams of one scan come
-                                 ///< from different mirror rotations (0.5/0.25 deg)
-  double range_max = 0.0;        ///< largest valid range in these units [m]
+  std::vector<float> ranges;                        ///< [m]; +Inf = no return (beyond max range), NaN = invalid code
+  double angle_min = 0.0;                           ///< angle of ranges[0] [rad], 0 ahead, counter-clockwise positive
+  double angle_increment = 0.0;                     ///< [rad]
+  double scan_time = 0.0;                           ///< time from one scan to the next one of the device [s]
+  double time_increment = 0.0;                      ///< time between two beams [s]; 0 if the beams of one scan come
+                                                    ///< from different mirror rotations (0.5/0.25 deg)
+  double range_max = 0.0;                           ///< largest valid range in these units [m]
   ArrivalClock::Clock::time_point first_byte_time;  ///< arrival of the telegram's first byte
-  uint8_t status = 0;                             ///< device status byte of the telegram
+  uint8_t status = 0;                               ///< device status byte of the telegram
 };
 
 /// Counters and device facts for diagnostics. A snapshot; counters are monotonic. The device
@@ -56,17 +56,17 @@ struct LmsScan
 struct LmsDriverStatus : DeviceFacts
 {
   DriverState state = DriverState::kStopped;
-  uint64_t scans = 0;             ///< scans delivered to the callback
-  uint64_t crc_errors = 0;        ///< telegrams dropped for a bad CRC
-  uint64_t naks = 0;              ///< NAKs received for our requests
-  uint64_t resyncs = 0;           ///< times the decoder lost and regained frame sync
-  uint64_t bytes_discarded = 0;   ///< garbage bytes skipped
-  uint64_t timeouts = 0;          ///< request timeouts and stream stalls
-  uint64_t reconnects = 0;        ///< connections re-established after a loss
-  uint64_t connection_losses = 0; ///< losses (EIO/EOF/hang-up, or stalls)
-  bool status_valid = false;      ///< a status byte has been seen
-  uint8_t device_status = 0;      ///< last status byte (bit 7 pollution, bit 6 implausible, bits 0-2 level)
-  std::string last_error;         ///< why the last connection attempt or stream ended
+  uint64_t scans = 0;                ///< scans delivered to the callback
+  uint64_t crc_errors = 0;           ///< telegrams dropped for a bad CRC
+  uint64_t naks = 0;                 ///< NAKs received for our requests
+  uint64_t resyncs = 0;              ///< times the decoder lost and regained frame sync
+  uint64_t bytes_discarded = 0;      ///< garbage bytes skipped
+  uint64_t timeouts = 0;             ///< request timeouts and stream stalls
+  uint64_t reconnects = 0;           ///< connections re-established after a loss
+  uint64_t connection_losses = 0;    ///< losses (EIO/EOF/hang-up, or stalls)
+  bool status_valid = false;         ///< a status byte has been seen
+  uint8_t device_status = 0;         ///< last status byte (bit 7 pollution, bit 6 implausible, bits 0-2 level)
+  std::string last_error;            ///< why the last connection attempt or stream ended
   double seconds_since_scan = -1.0;  ///< age of the newest scan [s] (-1: none yet)
 };
 
@@ -110,20 +110,14 @@ public:
   LmsDriverStatus status() const;
 
   /// The configuration in use.
-  const LmsDriverConfig& config() const
-  {
-    return config_;
-  }
+  const LmsDriverConfig& config() const { return config_; }
 
   /**
    * Checks a configuration (see validateConfig()).
    * @return the name of the first bad setting ("baud", "angle", "resolution",
    *         "address", "port"), with the reason after a colon; empty if all are valid
    */
-  static std::string validate(const LmsDriverConfig& config)
-  {
-    return validateConfig(config);
-  }
+  static std::string validate(const LmsDriverConfig& config) { return validateConfig(config); }
 
   /// Largest valid range for the units [m]: 81.82 (cm) or 8.182 (mm).
   static double rangeMax(Units units);

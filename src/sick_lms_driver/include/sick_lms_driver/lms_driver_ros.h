@@ -80,12 +80,12 @@ private:
   StampClock stamp_clock_;
   /// Scans dropped because the ROS clock could not stamp them (sim time before /clock,
   /// or its rate not yet measured).
-  std::atomic<uint64_t> unstamped_scans_{0};
+  std::atomic<uint64_t> unstamped_scans_{ 0 };
   /// The ROS clock's rate used for the newest scan [ROS s per steady s]; NaN while unknown.
-  std::atomic<double> clock_rate_{std::numeric_limits<double>::quiet_NaN()};
-  std::atomic<uint64_t> clock_jumps_{0};
+  std::atomic<double> clock_rate_{ std::numeric_limits<double>::quiet_NaN() };
+  std::atomic<uint64_t> clock_jumps_{ 0 };
   /// Steady-clock age of the newest published scan's first byte at its callback [s]; NaN before one.
-  std::atomic<double> computed_latency_{std::numeric_limits<double>::quiet_NaN()};
+  std::atomic<double> computed_latency_{ std::numeric_limits<double>::quiet_NaN() };
   /// The parameter names the serial port and rate were read from (new or deprecated).
   std::string port_param_ = "serial_port";
   std::string baud_param_ = "serial_baud";

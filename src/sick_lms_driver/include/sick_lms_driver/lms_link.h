@@ -40,16 +40,10 @@ public:
   void request();
 
   /// Clears a stop request (before a new start).
-  void clear()
-  {
-    stop_ = false;
-  }
+  void clear() { stop_ = false; }
 
   /// True once request() was called (and not cleared).
-  bool requested() const
-  {
-    return stop_.load();
-  }
+  bool requested() const { return stop_.load(); }
 
   /**
    * Waits @p seconds [s] or until the stop is requested.
@@ -68,10 +62,7 @@ struct ReplyFrame
 {
   std::vector<uint8_t> bytes;  ///< STX .. CRC of the matching reply
   /// The reply as a telegram view (CRC already checked).
-  TelegramView view() const
-  {
-    return TelegramView(bytes.data(), bytes.size(), true);
-  }
+  TelegramView view() const { return TelegramView(bytes.data(), bytes.size(), true); }
 };
 
 /// What LmsLink reports while it reads (called from the reading thread).
@@ -129,10 +120,7 @@ public:
   void close();
 
   /// True while the port is open.
-  bool isOpen() const
-  {
-    return port_.isOpen();
-  }
+  bool isOpen() const { return port_.isOpen(); }
 
   /**
    * Sets the host UART to @p baud [Bd] (and the byte time of the arrival clock).
@@ -144,20 +132,14 @@ public:
   void flushInput();
 
   /// Wait for an ACK after a request's last byte [s].
-  void setAckTimeout(double seconds)
-  {
-    ack_timeout_ = seconds;
-  }
+  void setAckTimeout(double seconds) { ack_timeout_ = seconds; }
 
   /**
    * While probing rates, timeouts are expected (not reported) and more garbage than
    * a frame without one valid telegram ends a request at once: a device streaming at
    * another rate, whose noise would sooner or later contain a 06h that looks like an ACK.
    */
-  void setProbing(bool probing)
-  {
-    probing_ = probing;
-  }
+  void setProbing(bool probing) { probing_ = probing; }
 
   /**
    * Reads what arrives within @p timeout_s [s] (at most 0.1 s) and dispatches it.
@@ -178,22 +160,13 @@ public:
   void quiesce();
 
   /// The arrival clock of the received stream.
-  const ArrivalClock& arrival() const
-  {
-    return arrival_;
-  }
+  const ArrivalClock& arrival() const { return arrival_; }
 
   /// The decoder's counters.
-  const DecoderStats& decoderStats() const
-  {
-    return decoder_.stats();
-  }
+  const DecoderStats& decoderStats() const { return decoder_.stats(); }
 
   /// Path of the port (as given to open()).
-  const std::string& path() const
-  {
-    return path_;
-  }
+  const std::string& path() const { return path_; }
 
 private:
   Outcome requestOnce(const Frame& frame, uint8_t reply_code, double reply_timeout, ReplyFrame* reply);

@@ -41,16 +41,10 @@ public:
   void close(bool remove_link);
 
   /// \return true while the master is open
-  bool isOpen() const
-  {
-    return master_ >= 0;
-  }
+  bool isOpen() const { return master_ >= 0; }
 
   /// \return the master fd, for poll() (-1 when closed)
-  int fd() const
-  {
-    return master_;
-  }
+  int fd() const { return master_; }
 
   /// \brief Read what the host sent (non-blocking).
   /// \return bytes read; 0 if none (or closed)
@@ -63,10 +57,7 @@ public:
   std::string slaveName() const;
 
   /// \return the link path
-  const std::string& linkPath() const
-  {
-    return link_;
-  }
+  const std::string& linkPath() const { return link_; }
 
 private:
   std::string link_;

@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 /// \file replies.h
 /// \brief Decoders for the LMS->host reply telegrams and REP 117 range mapping.
 ///
@@ -75,12 +79,12 @@ constexpr std::size_t kMaxValuesPerTelegram = 401;
 /// \brief Decoded count word (B0h block A).
 struct CountWord
 {
-  uint16_t raw = 0;        ///< the word as sent
-  uint16_t count = 0;      ///< bits 0-9: number of values
-  uint8_t raster = 0;      ///< bits 11-12: partial-scan index 0..3 = x.00/x.25/x.50/x.75 deg
-  bool partial = false;    ///< bit 13: interlaced partial scan
-  Units units = Units::kCm;///< bits 14-15 (00 cm, 01 mm)
-  bool units_valid = true; ///< false if bits 14-15 are the reserved 1x
+  uint16_t raw = 0;          ///< the word as sent
+  uint16_t count = 0;        ///< bits 0-9: number of values
+  uint8_t raster = 0;        ///< bits 11-12: partial-scan index 0..3 = x.00/x.25/x.50/x.75 deg
+  bool partial = false;      ///< bit 13: interlaced partial scan
+  Units units = Units::kCm;  ///< bits 14-15 (00 cm, 01 mm)
+  bool units_valid = true;   ///< false if bits 14-15 are the reserved 1x
 };
 
 /// \brief Split a raw count word into its fields.
@@ -94,16 +98,16 @@ int rangeBitsForMode(uint8_t measuring_mode);
 /// \brief A decoded B0h telegram (fixed storage, no heap).
 struct ScanData
 {
-  CountWord count_word;                                    ///< block A
-  std::array<uint16_t, kMaxValuesPerTelegram> raw{};       ///< value words as sent
-  std::array<uint16_t, kMaxValuesPerTelegram> counts{};    ///< range part (raw & range mask) [counts]
-  std::array<uint8_t, kMaxValuesPerTelegram> flags{};      ///< bits above the range part, shifted down
-  std::size_t size = 0;                                    ///< number of values (= count_word.count)
-  int range_bits = 13;                                     ///< range bits used to split the words
-  bool has_indices = false;                                ///< real-time indices present
-  uint8_t scan_index = 0;                                  ///< block C: rotation counter mod 256
-  uint8_t telegram_index = 0;                              ///< block D: telegram counter mod 256
-  uint8_t status = 0;                                      ///< status byte
+  CountWord count_word;                                  ///< block A
+  std::array<uint16_t, kMaxValuesPerTelegram> raw{};     ///< value words as sent
+  std::array<uint16_t, kMaxValuesPerTelegram> counts{};  ///< range part (raw & range mask) [counts]
+  std::array<uint8_t, kMaxValuesPerTelegram> flags{};    ///< bits above the range part, shifted down
+  std::size_t size = 0;                                  ///< number of values (= count_word.count)
+  int range_bits = 13;                                   ///< range bits used to split the words
+  bool has_indices = false;                              ///< real-time indices present
+  uint8_t scan_index = 0;                                ///< block C: rotation counter mod 256
+  uint8_t telegram_index = 0;                            ///< block D: telegram counter mod 256
+  uint8_t status = 0;                                    ///< status byte
 };
 
 /// \brief Decode B0h.
@@ -118,14 +122,14 @@ bool decodeScan(const TelegramView& t, uint8_t measuring_mode, ScanData* out);
 /// \brief Special range codes, relative to the range mask M = 2^bits - 1.
 enum class RangeCode : uint8_t
 {
-  kValid,           ///< an ordinary distance
-  kBeyondMax,       ///< M-8 (8183 / 0x3FF7 / 32759): value > maximum, no return -> +Inf
-  kNoStopSignal,    ///< M   (8191): not valid -> NaN
-  kDazzling,        ///< M-1 (8190): dazzling -> NaN
-  kOverflow,        ///< M-2 (8189): operation overflow -> NaN
-  kSnrTooSmall,     ///< M-4 (8187): signal-to-noise too small -> NaN
-  kChannelError,    ///< M-5 (8186): error reading channel 1 -> NaN
-  kReserved,        ///< other codes above M-8 -> NaN
+  kValid,         ///< an ordinary distance
+  kBeyondMax,     ///< M-8 (8183 / 0x3FF7 / 32759): value > maximum, no return -> +Inf
+  kNoStopSignal,  ///< M   (8191): not valid -> NaN
+  kDazzling,      ///< M-1 (8190): dazzling -> NaN
+  kOverflow,      ///< M-2 (8189): operation overflow -> NaN
+  kSnrTooSmall,   ///< M-4 (8187): signal-to-noise too small -> NaN
+  kChannelError,  ///< M-5 (8186): error reading channel 1 -> NaN
+  kReserved,      ///< other codes above M-8 -> NaN
 };
 
 /// \brief Classify a range count.
@@ -173,31 +177,31 @@ uint16_t baudToBaudCode(uint32_t baud);
 /// \brief B1h status block (LEN 0x9A: code + 152 data + status); offsets from the B1h byte.
 struct StatusReply
 {
-  std::string software_version;            ///< 1-7, e.g. "V02.19 "
-  uint8_t operating_mode = 0;              ///< 8, a 20h sub-command (25h, 24h, ...)
-  uint8_t device_status = 0;               ///< 9, > 0 means defective
-  std::string serial;                      ///< 10-17 manufacturer/serial code
-  uint8_t variant_type = 0;                ///< 18, 00 standard type 6
-  std::array<uint16_t, 8> pollution{};     ///< 19-34 pollution values [counts]
-  std::array<uint16_t, 4> ref_pollution{}; ///< 35-42 reference pollution [counts]
+  std::string software_version;                   ///< 1-7, e.g. "V02.19 "
+  uint8_t operating_mode = 0;                     ///< 8, a 20h sub-command (25h, 24h, ...)
+  uint8_t device_status = 0;                      ///< 9, > 0 means defective
+  std::string serial;                             ///< 10-17 manufacturer/serial code
+  uint8_t variant_type = 0;                       ///< 18, 00 standard type 6
+  std::array<uint16_t, 8> pollution{};            ///< 19-34 pollution values [counts]
+  std::array<uint16_t, 4> ref_pollution{};        ///< 35-42 reference pollution [counts]
   std::array<uint16_t, 8> calib_pollution{};      ///< 43-58
   std::array<uint16_t, 4> calib_ref_pollution{};  ///< 59-66
-  uint16_t motor_revolutions = 0;          ///< 67-68 [us per 1/90 rotation]
-  uint8_t measuring_mode = 0;              ///< 102 (77h block D)
-  uint16_t scan_angle_deg = 0;             ///< 107-108 [deg]
-  uint16_t resolution_centideg = 0;        ///< 109-110 [1/100 deg]
-  uint8_t restart_mode = 0;                ///< 111
-  uint16_t restart_time = 0;               ///< 112-113
-  uint16_t baud_code = 0;                  ///< 116-117 raw code
-  uint32_t baud = 0;                       ///< decoded baud_code [Bd], 0 if unknown
-  uint8_t evaluation_number = 0;           ///< 118
-  bool permanent_baud = false;             ///< 119, the 66h flag
-  uint8_t lms_address = 0;                 ///< 120
-  uint8_t active_field_set = 0;            ///< 121
-  Units units = Units::kCm;                ///< 122 (0 cm, 1 mm)
-  bool laser_on = false;                   ///< 123
-  std::string boot_prom_version;           ///< 124-130, e.g. "V02.02 "
-  uint8_t status = 0;                      ///< status byte
+  uint16_t motor_revolutions = 0;                 ///< 67-68 [us per 1/90 rotation]
+  uint8_t measuring_mode = 0;                     ///< 102 (77h block D)
+  uint16_t scan_angle_deg = 0;                    ///< 107-108 [deg]
+  uint16_t resolution_centideg = 0;               ///< 109-110 [1/100 deg]
+  uint8_t restart_mode = 0;                       ///< 111
+  uint16_t restart_time = 0;                      ///< 112-113
+  uint16_t baud_code = 0;                         ///< 116-117 raw code
+  uint32_t baud = 0;                              ///< decoded baud_code [Bd], 0 if unknown
+  uint8_t evaluation_number = 0;                  ///< 118
+  bool permanent_baud = false;                    ///< 119, the 66h flag
+  uint8_t lms_address = 0;                        ///< 120
+  uint8_t active_field_set = 0;                   ///< 121
+  Units units = Units::kCm;                       ///< 122 (0 cm, 1 mm)
+  bool laser_on = false;                          ///< 123
+  std::string boot_prom_version;                  ///< 124-130, e.g. "V02.02 "
+  uint8_t status = 0;                             ///< status byte
 };
 
 /// \brief Length of the B1h data block [bytes] (offsets 1..152).
@@ -251,7 +255,11 @@ struct ConfigBlock
   uint16_t dazzleEvaluation() const { return static_cast<uint16_t>(raw[32] | (raw[33] << 8)); }
 
   /// \brief Set A: blanking [cm].
-  void setBlanking(uint16_t cm) { raw[0] = cm & 0xFF; raw[1] = cm >> 8; }
+  void setBlanking(uint16_t cm)
+  {
+    raw[0] = cm & 0xFF;
+    raw[1] = cm >> 8;
+  }
   /// \brief Set C: availability bits.
   void setAvailability(uint8_t bits) { raw[4] = bits; }
   /// \brief Set or clear availability bit 1 (real-time indices).
@@ -286,8 +294,8 @@ bool decodeConfigWrite(const TelegramView& t, ConfigWriteReply* out);
 /// \brief One B2h entry.
 struct ErrorEntry
 {
-  uint8_t type = 0;   ///< error type; bit 7 set = no longer relevant
-  uint8_t code = 0;   ///< error code (e.g. 0x16 pollution ref channel 1, 0x31 laser power)
+  uint8_t type = 0;  ///< error type; bit 7 set = no longer relevant
+  uint8_t code = 0;  ///< error code (e.g. 0x16 pollution ref channel 1, 0x31 laser power)
   /// \return true if the entry is still relevant (type bit 7 clear)
   bool active() const { return (type & 0x80) == 0; }
 };

@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 /// \file scan_assembler.h
 /// \brief Builds complete scans (metres, REP 117) from B0h telegrams.
 ///
@@ -29,13 +33,13 @@ constexpr std::size_t kMaxScanValues = 721;
 struct AssembledScan
 {
   std::array<float, kMaxScanValues> ranges{};  ///< REP 117 ranges [m] (+Inf no return, NaN invalid)
-  std::size_t size = 0;                         ///< number of ranges
-  double angle_min = 0.0;                       ///< angle of ranges[0] [rad]
-  double angle_increment = 0.0;                 ///< angle between consecutive ranges [rad]
-  uint32_t rotations = 1;                       ///< mirror rotations the scan spans (1, 2, 3 or 4)
-  uint8_t status = 0;                           ///< status byte of the last telegram
-  Units units = Units::kCm;                     ///< units the device sent
-  bool interlaced = false;                      ///< merged from partial scans
+  std::size_t size = 0;                        ///< number of ranges
+  double angle_min = 0.0;                      ///< angle of ranges[0] [rad]
+  double angle_increment = 0.0;                ///< angle between consecutive ranges [rad]
+  uint32_t rotations = 1;                      ///< mirror rotations the scan spans (1, 2, 3 or 4)
+  uint8_t status = 0;                          ///< status byte of the last telegram
+  Units units = Units::kCm;                    ///< units the device sent
+  bool interlaced = false;                     ///< merged from partial scans
 };
 
 /// \brief Assembles complete scans from decoded B0h telegrams.
@@ -81,8 +85,8 @@ private:
   bool addPartial(const ScanData& scan, AssembledScan* out);
 
   double resolution_deg_ = 1.0;
-  int step_ = 4;                   // grid slots (0.25 deg) per output value
-  int next_raster_ = 0;            // expected raster of the next partial telegram
+  int step_ = 4;         // grid slots (0.25 deg) per output value
+  int next_raster_ = 0;  // expected raster of the next partial telegram
   bool merging_ = false;
   bool last_index_valid_ = false;
   uint8_t last_scan_index_ = 0;

@@ -31,14 +31,9 @@ class SerialError : public std::runtime_error
 {
 public:
   /// @param what message; @param err errno value at the failure (0 if none).
-  SerialError(const std::string& what, int err) : std::runtime_error(what), errno_(err)
-  {
-  }
+  SerialError(const std::string& what, int err) : std::runtime_error(what), errno_(err) {}
   /// errno value that caused the failure (0 if none).
-  int errnoValue() const
-  {
-    return errno_;
-  }
+  int errnoValue() const { return errno_; }
 
 private:
   int errno_;
@@ -76,16 +71,10 @@ public:
   void close();
 
   /// True while a file descriptor is held.
-  bool isOpen() const
-  {
-    return fd_ >= 0;
-  }
+  bool isOpen() const { return fd_ >= 0; }
 
   /// Path given to the last open().
-  const std::string& path() const
-  {
-    return path_;
-  }
+  const std::string& path() const { return path_; }
 
   /**
    * Changes the line rate immediately (TCSANOW). Call it only once the
@@ -136,10 +125,7 @@ public:
   void flushInput();
 
   /// The file descriptor (-1 if closed), for tests.
-  int fd() const
-  {
-    return fd_;
-  }
+  int fd() const { return fd_; }
 
 private:
   void applyBaud(int baud);

@@ -78,10 +78,7 @@ public:
   bool rate(double* rate) const;
 
   /// Jumps (backward, or forward beyond kMaxRate + kJumpSlack) seen so far.
-  uint64_t jumps() const
-  {
-    return jumps_;
-  }
+  uint64_t jumps() const { return jumps_; }
 
 private:
   struct Sample

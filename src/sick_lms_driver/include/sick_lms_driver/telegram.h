@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 /// \file telegram.h
 /// \brief LMS 2xx telegram framing: constants, frame encoder, streaming decoder.
 ///
@@ -14,19 +18,19 @@
 namespace sick_lms_driver
 {
 
-constexpr uint8_t kStx = 0x02;             ///< start of every framed telegram
-constexpr uint8_t kAck = 0x06;             ///< bare acknowledge byte (unframed)
-constexpr uint8_t kNak = 0x15;             ///< bare not-acknowledge byte (bad checksum)
-constexpr uint8_t kReplyAddressBit = 0x80; ///< sensor->host ADR = 0x80 | address
-constexpr std::size_t kFrameOverhead = 6;    ///< STX + ADR + LEN(2) + CRC(2) [bytes]
-constexpr std::size_t kMaxFrameBytes = 812;  ///< largest legal telegram on the wire [bytes]
+constexpr uint8_t kStx = 0x02;                                    ///< start of every framed telegram
+constexpr uint8_t kAck = 0x06;                                    ///< bare acknowledge byte (unframed)
+constexpr uint8_t kNak = 0x15;                                    ///< bare not-acknowledge byte (bad checksum)
+constexpr uint8_t kReplyAddressBit = 0x80;                        ///< sensor->host ADR = 0x80 | address
+constexpr std::size_t kFrameOverhead = 6;                         ///< STX + ADR + LEN(2) + CRC(2) [bytes]
+constexpr std::size_t kMaxFrameBytes = 812;                       ///< largest legal telegram on the wire [bytes]
 constexpr std::size_t kMaxLen = kMaxFrameBytes - kFrameOverhead;  ///< largest legal LEN value
 
 /// \brief A complete telegram held in a fixed buffer (no heap).
 struct Frame
 {
   std::array<uint8_t, kMaxFrameBytes> bytes{};  ///< STX .. CRC
-  std::size_t size = 0;                          ///< bytes used; 0 = invalid/empty frame
+  std::size_t size = 0;                         ///< bytes used; 0 = invalid/empty frame
 
   /// \return pointer to the first byte (STX)
   const uint8_t* data() const { return bytes.data(); }

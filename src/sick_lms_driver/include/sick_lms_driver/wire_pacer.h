@@ -75,22 +75,13 @@ public:
   void dropUnsentStream();
 
   /// \return true if nothing is queued
-  bool idle() const
-  {
-    return out_.empty();
-  }
+  bool idle() const { return out_.empty(); }
 
   /// \return when the line is free of what was written [s]
-  double lineFreeAt() const
-  {
-    return tx_free_at_;
-  }
+  double lineFreeAt() const { return tx_free_at_; }
 
   /// \brief Set when the line is free [s] (the device's own timeline for a scan).
-  void setLineFreeAt(double t)
-  {
-    tx_free_at_ = t;
-  }
+  void setLineFreeAt(double t) { tx_free_at_ = t; }
 
   /// \brief Write what the line can carry by \p now [s] to \p end.
   /// \return when to call again [s]

@@ -16,7 +16,7 @@ namespace sick_lms_driver
 {
 namespace
 {
-constexpr double kIdlePoll = 0.02;     // longest sleep of the device loop [s]
+constexpr double kIdlePoll = 0.02;    // longest sleep of the device loop [s]
 constexpr double kRelinkRetry = 0.1;  // retry of a pty that could not be re-created [s]
 
 double monotonicNow()
@@ -30,10 +30,7 @@ Lms2xxEmulator::Lms2xxEmulator(const EmulatorOptions& options)
 {
 }
 
-Lms2xxEmulator::~Lms2xxEmulator()
-{
-  stop();
-}
+Lms2xxEmulator::~Lms2xxEmulator() { stop(); }
 
 bool Lms2xxEmulator::start(std::string* error)
 {
@@ -72,15 +69,9 @@ void Lms2xxEmulator::stop()
   running_.store(false);
 }
 
-void Lms2xxEmulator::setRangeSource(std::shared_ptr<RangeSource> source)
-{
-  device_.setRangeSource(std::move(source));
-}
+void Lms2xxEmulator::setRangeSource(std::shared_ptr<RangeSource> source) { device_.setRangeSource(std::move(source)); }
 
-void Lms2xxEmulator::unplug(double seconds)
-{
-  device_.requestUnplug(seconds);
-}
+void Lms2xxEmulator::unplug(double seconds) { device_.requestUnplug(seconds); }
 
 void Lms2xxEmulator::run()
 {

@@ -19,16 +19,14 @@ namespace
 // B1h data block (offsets 1..152) of a real unit; the emulator patches the
 // fields that reflect its state (mode, variant, baud, units, ...).
 const uint8_t kStatusTemplate[kStatusDataSize] = {
-  0x56, 0x30, 0x32, 0x2e, 0x31, 0x39, 0x20, 0x25, 0x00, 0x30, 0x35, 0x32, 0x37, 0x30, 0x34, 0x39,
-  0x37, 0x00, 0x92, 0x01, 0x00, 0x00, 0x1a, 0x01, 0x00, 0x00, 0xdf, 0x01, 0x00, 0x00, 0x9b, 0x02,
-  0x00, 0x00, 0x77, 0x01, 0x11, 0x01, 0xc1, 0x01, 0x46, 0x01, 0xb0, 0x01, 0x52, 0x02, 0x67, 0x01,
-  0xee, 0x01, 0xd8, 0x01, 0xd8, 0x01, 0x94, 0x02, 0x8b, 0x03, 0x65, 0x01, 0x65, 0x01, 0xb2, 0x01,
-  0xb2, 0x01, 0x94, 0x00, 0x01, 0x00, 0x01, 0x00, 0x02, 0x00, 0x00, 0x00, 0x01, 0x00, 0x00, 0x00,
-  0x00, 0x00, 0xa1, 0x00, 0x25, 0x01, 0x0c, 0x0b, 0x26, 0x01, 0x80, 0x0a, 0x99, 0x03, 0x99, 0x03,
-  0x99, 0x03, 0x99, 0x03, 0x08, 0x04, 0x00, 0x03, 0x00, 0x02, 0xb4, 0x00, 0x32, 0x00, 0x02, 0x00,
-  0x00, 0x00, 0x01, 0x19, 0x80, 0x02, 0x00, 0x00, 0x01, 0x01, 0x01, 0x56, 0x30, 0x32, 0x2e, 0x30,
-  0x32, 0x20, 0x0b, 0x9e, 0x07, 0x00, 0xe3, 0xc4, 0x1e, 0x00, 0x54, 0xa3, 0x07, 0x00, 0x35, 0xcc,
-  0x1e, 0x00, 0x52, 0x06, 0x8e, 0x06, 0x58, 0x02
+  0x56, 0x30, 0x32, 0x2e, 0x31, 0x39, 0x20, 0x25, 0x00, 0x30, 0x35, 0x32, 0x37, 0x30, 0x34, 0x39, 0x37, 0x00, 0x92,
+  0x01, 0x00, 0x00, 0x1a, 0x01, 0x00, 0x00, 0xdf, 0x01, 0x00, 0x00, 0x9b, 0x02, 0x00, 0x00, 0x77, 0x01, 0x11, 0x01,
+  0xc1, 0x01, 0x46, 0x01, 0xb0, 0x01, 0x52, 0x02, 0x67, 0x01, 0xee, 0x01, 0xd8, 0x01, 0xd8, 0x01, 0x94, 0x02, 0x8b,
+  0x03, 0x65, 0x01, 0x65, 0x01, 0xb2, 0x01, 0xb2, 0x01, 0x94, 0x00, 0x01, 0x00, 0x01, 0x00, 0x02, 0x00, 0x00, 0x00,
+  0x01, 0x00, 0x00, 0x00, 0x00, 0x00, 0xa1, 0x00, 0x25, 0x01, 0x0c, 0x0b, 0x26, 0x01, 0x80, 0x0a, 0x99, 0x03, 0x99,
+  0x03, 0x99, 0x03, 0x99, 0x03, 0x08, 0x04, 0x00, 0x03, 0x00, 0x02, 0xb4, 0x00, 0x32, 0x00, 0x02, 0x00, 0x00, 0x00,
+  0x01, 0x19, 0x80, 0x02, 0x00, 0x00, 0x01, 0x01, 0x01, 0x56, 0x30, 0x32, 0x2e, 0x30, 0x32, 0x20, 0x0b, 0x9e, 0x07,
+  0x00, 0xe3, 0xc4, 0x1e, 0x00, 0x54, 0xa3, 0x07, 0x00, 0x35, 0xcc, 0x1e, 0x00, 0x52, 0x06, 0x8e, 0x06, 0x58, 0x02
 };
 
 // F4h block of an LMS291 with factory settings: no blanking, stop threshold
@@ -65,10 +63,7 @@ DeviceModel::DeviceModel(const EmulatorOptions& options, EmulatorCounters& count
   garbage_.reserve(64);
 }
 
-uint8_t DeviceModel::statusByte()
-{
-  return kStatusOk;
-}
+uint8_t DeviceModel::statusByte() { return kStatusOk; }
 
 uint8_t DeviceModel::operatingMode() const
 {
@@ -95,10 +90,7 @@ void DeviceModel::setRangeSource(std::shared_ptr<RangeSource> source)
   source_ = source ? std::move(source) : std::make_shared<OrchardScene>();
 }
 
-void DeviceModel::requestUnplug(double seconds)
-{
-  unplug_request_.store(std::max(0.0, seconds));
-}
+void DeviceModel::requestUnplug(double seconds) { unplug_request_.store(std::max(0.0, seconds)); }
 
 double DeviceModel::takeUnplug(double now)
 {
@@ -147,10 +139,7 @@ void DeviceModel::sendPowerOn(double now)
   replyBlock(kReplyPowerOn, reinterpret_cast<const uint8_t*>(opt_.type.data()), opt_.type.size(), now);
 }
 
-void DeviceModel::powerOnAfter(double now)
-{
-  power_on_at_ = now + kResetDuration;
-}
+void DeviceModel::powerOnAfter(double now) { power_on_at_ = now + kResetDuration; }
 
 // ------------------------------------------------------------ scans
 
@@ -225,11 +214,13 @@ void DeviceModel::enqueueScanTelegram(bool partial, uint64_t rotation, double no
   if (corrupt)
     f.bytes[f.size - 2] ^= 0x5A;
   pacer_.enqueue(f.data(), f.size, true, now);
-  counters_.update([corrupt](EmulatorStats& s) {
-    ++s.scans_sent;
-    if (corrupt)
-      ++s.scans_corrupted;
-  });
+  counters_.update(
+      [corrupt](EmulatorStats& s)
+      {
+        ++s.scans_sent;
+        if (corrupt)
+          ++s.scans_corrupted;
+      });
 }
 
 void DeviceModel::startStream(StreamMode m, double now)
@@ -290,19 +281,21 @@ void DeviceModel::receive(const uint8_t* bytes, std::size_t n, uint32_t host_bau
     n -= k;
     // Host and device disagree on the rate: what arrives is noise.
     k = pacer_.garbleIncoming(buf, k, host_baud);
-    decoder_.feedAll(buf, k, [&](DecodeEvent ev, const TelegramView& t) {
-      if (ev == DecodeEvent::kTelegram)
-      {
-        handleRequest(t, now);
-      }
-      else if (ev == DecodeEvent::kCrcError)
-      {
-        pacer_.dropUnsentStream();
-        const uint8_t nak = kNak;
-        pacer_.enqueue(&nak, 1, false, now);
-        counters_.update([](EmulatorStats& s) { ++s.naks; });
-      }
-    });
+    decoder_.feedAll(buf, k,
+                     [&](DecodeEvent ev, const TelegramView& t)
+                     {
+                       if (ev == DecodeEvent::kTelegram)
+                       {
+                         handleRequest(t, now);
+                       }
+                       else if (ev == DecodeEvent::kCrcError)
+                       {
+                         pacer_.dropUnsentStream();
+                         const uint8_t nak = kNak;
+                         pacer_.enqueue(&nak, 1, false, now);
+                         counters_.update([](EmulatorStats& s) { ++s.naks; });
+                       }
+                     });
   }
 }
 
@@ -378,8 +371,7 @@ void DeviceModel::handleSwitchMode(const TelegramView& t, double now)
       operating_mode_ = sub;
       stream_ = StreamMode::kOff;
       return reply({ kReplySwitchMode, 0x00 }, now);
-    default:
-      return incorrect(now);
+    default: return incorrect(now);
   }
 }
 
@@ -400,8 +392,7 @@ void DeviceModel::handleRequest(const TelegramView& t, double now)
       installation_ = false;
       operating_mode_ = kModeOnRequest;
       return reply({ kReplyResetAck }, now, 0, true);
-    case kCmdSwitchMode:
-      return handleSwitchMode(t, now);
+    case kCmdSwitchMode: return handleSwitchMode(t, now);
     case kCmdRequestValues:
       if (n != 1 || (d[0] != kValuesFullScan && d[0] != kValuesInterlaced) || installation_)
         return incorrect(now);
@@ -467,8 +458,7 @@ void DeviceModel::handleRequest(const TelegramView& t, double now)
       p.insert(p.end(), config_.raw.begin(), config_.raw.end());
       return reply(p, now);
     }
-    default:
-      return incorrect(now);
+    default: return incorrect(now);
   }
 }
 

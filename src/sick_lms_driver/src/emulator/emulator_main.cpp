@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 // lms2xx_emulator: an emulated SICK LMS 2xx on a pseudo-terminal.
 #include <csignal>
 #include <cstdio>
@@ -19,21 +23,20 @@ void onSignal(int) { g_stop = 1; }
 
 void usage()
 {
-  std::cerr
-      << "usage: lms2xx_emulator --link PATH [options]\n"
-         "       lms2xx_emulator --ros [options]   (ROS node; private param ~link)\n"
-         "  --link PATH          symlink to create for the pty slave (replaces a stale link)\n"
-         "  --type STRING        type string answered to 3Ah (default \"LMS291;S05;V02.10 \")\n"
-         "  --baud N             rate the device starts at: 9600|19200|38400|500000 (default 9600)\n"
-         "  --address N          unit address 0..127 (default 0)\n"
-         "  --corrupt-every N    corrupt the CRC of every Nth B0h telegram\n"
-         "  --drop-bytes P       drop each sent byte with probability P\n"
-         "  --garbage-every N    inject a garbage burst (with stray 06/15) before every Nth B0h telegram\n"
-         "  --unplug-at S        close the pty S seconds after start ...\n"
-         "  --unplug-for T       ... for T seconds (default 1), then re-create and re-link it\n"
-         "  --seed N             random seed (default 1)\n"
-         "  --power-on           send the 90h power-on telegram at start\n"
-         "  --ros                run as a ROS node (also implied by __name:= remappings)\n";
+  std::cerr << "usage: lms2xx_emulator --link PATH [options]\n"
+               "       lms2xx_emulator --ros [options]   (ROS node; private param ~link)\n"
+               "  --link PATH          symlink to create for the pty slave (replaces a stale link)\n"
+               "  --type STRING        type string answered to 3Ah (default \"LMS291;S05;V02.10 \")\n"
+               "  --baud N             rate the device starts at: 9600|19200|38400|500000 (default 9600)\n"
+               "  --address N          unit address 0..127 (default 0)\n"
+               "  --corrupt-every N    corrupt the CRC of every Nth B0h telegram\n"
+               "  --drop-bytes P       drop each sent byte with probability P\n"
+               "  --garbage-every N    inject a garbage burst (with stray 06/15) before every Nth B0h telegram\n"
+               "  --unplug-at S        close the pty S seconds after start ...\n"
+               "  --unplug-for T       ... for T seconds (default 1), then re-create and re-link it\n"
+               "  --seed N             random seed (default 1)\n"
+               "  --power-on           send the 90h power-on telegram at start\n"
+               "  --ros                run as a ROS node (also implied by __name:= remappings)\n";
 }
 
 bool parse(int argc, char** argv, sick_lms_driver::EmulatorOptions* o, bool* ros_mode)
@@ -41,7 +44,8 @@ bool parse(int argc, char** argv, sick_lms_driver::EmulatorOptions* o, bool* ros
   for (int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
-    auto value = [&](const char* name) -> const char* {
+    auto value = [&](const char* name) -> const char*
+    {
       if (i + 1 >= argc)
       {
         std::cerr << "lms2xx_emulator: " << name << " needs a value\n";

@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 // ROS side of lms2xx_emulator: params, sim/scan as range source, ~unplug.
 #include "emulator_ros.h"
 
@@ -87,10 +91,8 @@ int runRosEmulator(int argc, char** argv, EmulatorOptions options)
     ROS_FATAL("lms2xx_emulator: %s", error.c_str());
     return 1;
   }
-  ros::Subscriber scan_sub =
-      nh.subscribe<sensor_msgs::LaserScan>("sim/scan", 1, [source](const sensor_msgs::LaserScan::ConstPtr& m) {
-        source->update(m);
-      });
+  ros::Subscriber scan_sub = nh.subscribe<sensor_msgs::LaserScan>(
+      "sim/scan", 1, [source](const sensor_msgs::LaserScan::ConstPtr& m) { source->update(m); });
   ros::Subscriber unplug_sub = pnh.subscribe<std_msgs::Float64>(
       "unplug", 1, [&emulator](const std_msgs::Float64::ConstPtr& m) { emulator.unplug(m->data); });
   ROS_INFO("lms2xx_emulator: %s -> %s at %u Bd", options.link.c_str(), emulator.slaveName().c_str(), options.baud);

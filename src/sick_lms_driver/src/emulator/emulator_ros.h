@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 /// \file emulator_ros.h
 /// \brief ROS wrapper of the LMS 2xx emulator (sim/scan in, ~unplug).
 #ifndef SICK_LMS_DRIVER_EMULATOR_ROS_H

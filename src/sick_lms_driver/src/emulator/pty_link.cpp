@@ -16,14 +16,9 @@
 
 namespace sick_lms_driver
 {
-PtyLink::PtyLink(std::string link_path) : link_(std::move(link_path))
-{
-}
+PtyLink::PtyLink(std::string link_path) : link_(std::move(link_path)) {}
 
-PtyLink::~PtyLink()
-{
-  close(true);
-}
+PtyLink::~PtyLink() { close(true); }
 
 bool PtyLink::create(std::string* error)
 {
@@ -52,7 +47,9 @@ bool PtyLink::create(std::string* error)
   cfsetispeed(&t, speedCodeOfBaud(9600));
   cfsetospeed(&t, speedCodeOfBaud(9600));
   tcsetattr(s, TCSANOW, &t);
-  struct stat st{};
+  struct stat st
+  {
+  };
   if (::lstat(link_.c_str(), &st) == 0)
   {
     if (!S_ISLNK(st.st_mode))
@@ -89,7 +86,9 @@ void PtyLink::close(bool remove_link)
   master_ = slave_ = -1;
   if (remove_link)
   {
-    struct stat st{};
+    struct stat st
+    {
+    };
     if (::lstat(link_.c_str(), &st) == 0 && S_ISLNK(st.st_mode))
       ::unlink(link_.c_str());
   }

@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 #include "sick_lms_driver/commands.h"
 
 namespace sick_lms_driver
@@ -60,10 +64,8 @@ Frame makeSwitchMode(uint8_t mode, uint8_t address)
     case kModeBaud38400:
     case kModeBaud19200:
     case kModeBaud9600:
-    case kModeBaud500k:
-      return request(address, { kCmdSwitchMode, mode });
-    default:
-      return Frame();
+    case kModeBaud500k: return request(address, { kCmdSwitchMode, mode });
+    default: return Frame();
   }
 }
 
@@ -94,13 +96,13 @@ Frame makeConfigRequest(uint8_t address) { return request(address, { kCmdReadCon
 Frame makeVariant(uint16_t angle_deg, uint16_t resolution_centideg, uint8_t address)
 {
   const bool angle_ok = angle_deg == 100 || angle_deg == 180;
-  const bool res_ok = resolution_centideg == 100 || resolution_centideg == 50 ||
-                      (resolution_centideg == 25 && angle_deg == 100);
+  const bool res_ok =
+      resolution_centideg == 100 || resolution_centideg == 50 || (resolution_centideg == 25 && angle_deg == 100);
   if (!angle_ok || !res_ok)
     return Frame();
-  return request(address, { kCmdVariant, static_cast<uint8_t>(angle_deg & 0xFF), static_cast<uint8_t>(angle_deg >> 8),
-                            static_cast<uint8_t>(resolution_centideg & 0xFF),
-                            static_cast<uint8_t>(resolution_centideg >> 8) });
+  return request(address,
+                 { kCmdVariant, static_cast<uint8_t>(angle_deg & 0xFF), static_cast<uint8_t>(angle_deg >> 8),
+                   static_cast<uint8_t>(resolution_centideg & 0xFF), static_cast<uint8_t>(resolution_centideg >> 8) });
 }
 
 Frame makeConfigWrite(const ConfigBlock& config, uint8_t address)

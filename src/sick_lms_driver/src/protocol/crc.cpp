@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 #include "sick_lms_driver/crc.h"
 
 namespace sick_lms_driver

@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 #include "sick_lms_driver/replies.h"
 
 #include <cmath>
@@ -28,15 +32,9 @@ bool decodeModeSwitch(const TelegramView& t, ModeSwitchReply* out)
   return true;
 }
 
-bool isIncorrectCommand(const TelegramView& t)
-{
-  return t.valid() && t.isReply() && t.command() == kReplyIncorrect;
-}
+bool isIncorrectCommand(const TelegramView& t) { return t.valid() && t.isReply() && t.command() == kReplyIncorrect; }
 
-bool isResetAck(const TelegramView& t)
-{
-  return t.valid() && t.isReply() && t.command() == kReplyResetAck;
-}
+bool isResetAck(const TelegramView& t) { return t.valid() && t.isReply() && t.command() == kReplyResetAck; }
 
 bool decodeTypeString(const TelegramView& t, std::string* out)
 {
@@ -64,15 +62,11 @@ int rangeBitsForMode(uint8_t measuring_mode)
   switch (measuring_mode)
   {
     case 0x03:
-    case 0x04:
-      return 14;
+    case 0x04: return 14;
     case 0x05:
-    case 0x06:
-      return 15;
-    case 0x0F:
-      return 16;
-    default:
-      return 13;
+    case 0x06: return 15;
+    case 0x0F: return 16;
+    default: return 13;
   }
 }
 
@@ -138,12 +132,9 @@ float rangeToMetres(uint16_t counts, int range_bits, Units units)
 {
   switch (classifyRange(counts, range_bits))
   {
-    case RangeCode::kValid:
-      return static_cast<float>(counts * metresPerCount(units));
-    case RangeCode::kBeyondMax:
-      return std::numeric_limits<float>::infinity();
-    default:
-      return std::numeric_limits<float>::quiet_NaN();
+    case RangeCode::kValid: return static_cast<float>(counts * metresPerCount(units));
+    case RangeCode::kBeyondMax: return std::numeric_limits<float>::infinity();
+    default: return std::numeric_limits<float>::quiet_NaN();
   }
 }
 
@@ -156,7 +147,8 @@ void scanToMetres(const ScanData& scan, float* out)
   {
     const uint16_t c = scan.counts[i];
     // Fast path: ordinary distances are below every special code.
-    out[i] = c < first_special ? static_cast<float>(c) * scale : rangeToMetres(c, scan.range_bits, scan.count_word.units);
+    out[i] =
+        c < first_special ? static_cast<float>(c) * scale : rangeToMetres(c, scan.range_bits, scan.count_word.units);
   }
 }
 

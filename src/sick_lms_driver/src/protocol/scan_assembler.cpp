@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 #include "sick_lms_driver/scan_assembler.h"
 
 #include <cmath>
@@ -53,14 +57,27 @@ bool ScanAssembler::addComplete(const ScanData& scan, AssembledScan* out)
   uint32_t rotations = 1;
   switch (scan.size)
   {
-    case 181: fov = 180.0; rotations = 1; break;
-    case 361: fov = 180.0; rotations = 2; break;
-    case 101: fov = 100.0; rotations = 1; break;
-    case 201: fov = 100.0; rotations = 2; break;
-    case 401: fov = 100.0; rotations = 4; break;
-    default:
-      ++rejected_;
-      return false;
+    case 181:
+      fov = 180.0;
+      rotations = 1;
+      break;
+    case 361:
+      fov = 180.0;
+      rotations = 2;
+      break;
+    case 101:
+      fov = 100.0;
+      rotations = 1;
+      break;
+    case 201:
+      fov = 100.0;
+      rotations = 2;
+      break;
+    case 401:
+      fov = 100.0;
+      rotations = 4;
+      break;
+    default: ++rejected_; return false;
   }
   scanToMetres(scan, out->ranges.data());
   out->size = scan.size;

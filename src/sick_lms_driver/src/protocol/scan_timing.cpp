@@ -18,10 +18,7 @@ namespace
 constexpr std::size_t kInterlacedValues = 181;
 }  // namespace
 
-bool sameResolution(double a, double b)
-{
-  return std::fabs(a - b) < 1e-6;
-}
+bool sameResolution(double a, double b) { return std::fabs(a - b) < 1e-6; }
 
 int rotationsPerScan(double resolution_deg)
 {
@@ -54,26 +51,17 @@ std::size_t scanFrameBytes(std::size_t values)
 
 int frameBytes(int angle_deg, double resolution_deg)
 {
-  const std::size_t values = usesInterlaced(angle_deg, resolution_deg) ?
-                                 kInterlacedValues :
-                                 static_cast<std::size_t>(valuesPerScan(angle_deg, resolution_deg));
+  const std::size_t values = usesInterlaced(angle_deg, resolution_deg)
+                                 ? kInterlacedValues
+                                 : static_cast<std::size_t>(valuesPerScan(angle_deg, resolution_deg));
   return static_cast<int>(scanFrameBytes(values));
 }
 
-double scanTime(int rotations)
-{
-  return rotations * kRotationPeriod;
-}
+double scanTime(int rotations) { return rotations * kRotationPeriod; }
 
-double beamTime()
-{
-  return kRotationPeriod / 360.0;
-}
+double beamTime() { return kRotationPeriod / 360.0; }
 
-double nativeRate(double resolution_deg)
-{
-  return 1.0 / scanTime(rotationsPerScan(resolution_deg));
-}
+double nativeRate(double resolution_deg) { return 1.0 / scanTime(rotationsPerScan(resolution_deg)); }
 
 double linkRate(int angle_deg, double resolution_deg, int baud)
 {

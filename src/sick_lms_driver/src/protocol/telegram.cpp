@@ -1,3 +1,7 @@
+/*
+ * Copyright (c) 2026, orchard_nav maintainers
+ * SPDX-License-Identifier: BSD-3-Clause
+ */
 #include "sick_lms_driver/telegram.h"
 
 #include <algorithm>
@@ -108,8 +112,8 @@ DecodeEvent TelegramDecoder::process()
     }
     if (n < 2)
       return DecodeEvent::kNone;
-    const bool adr_ok = role_ == DecoderRole::kHost ? b[1] == (kReplyAddressBit | address_) :
-                                                      (b[1] == address_ || b[1] == 0x00);
+    const bool adr_ok =
+        role_ == DecoderRole::kHost ? b[1] == (kReplyAddressBit | address_) : (b[1] == address_ || b[1] == 0x00);
     if (!adr_ok)
     {
       discardOne();

@@ -17,16 +17,11 @@ std::string typeName(XmlRpc::XmlRpcValue::Type t)
 {
   switch (t)
   {
-    case XmlRpc::XmlRpcValue::TypeBoolean:
-      return "a bool";
-    case XmlRpc::XmlRpcValue::TypeInt:
-      return "an int";
-    case XmlRpc::XmlRpcValue::TypeDouble:
-      return "a double";
-    case XmlRpc::XmlRpcValue::TypeString:
-      return "a string";
-    default:
-      return "a structure";
+    case XmlRpc::XmlRpcValue::TypeBoolean: return "a bool";
+    case XmlRpc::XmlRpcValue::TypeInt: return "an int";
+    case XmlRpc::XmlRpcValue::TypeDouble: return "a double";
+    case XmlRpc::XmlRpcValue::TypeString: return "a string";
+    default: return "a structure";
   }
 }
 
@@ -70,10 +65,7 @@ void readDouble(ros::NodeHandle& pnh, const std::string& name, double* value)
     throw BadParameter(name, "must be finite");
 }
 
-std::string unitsName(Units u)
-{
-  return u == Units::kMm ? "mm" : "cm";
-}
+std::string unitsName(Units u) { return u == Units::kMm ? "mm" : "cm"; }
 
 std::string hex(uint8_t b)
 {
@@ -181,8 +173,9 @@ void LmsDriverRos::readParameters(ros::NodeHandle& pnh)
     throw BadParameter(field, what);
   }
   if (config_.angle == 180 && rotationsPerScan(config_.resolution) == 4 && config_.baud != 500000)
-    ROS_WARN_STREAM("180 deg at 0.25 deg needs four consecutive rotations; below 500000 Bd the LMS drops "
-                    "rotations and few scans complete");
+    ROS_WARN_STREAM(
+        "180 deg at 0.25 deg needs four consecutive rotations; below 500000 Bd the LMS drops "
+        "rotations and few scans complete");
 }
 
 void LmsDriverRos::scanCallback(const LmsScan& scan)
@@ -257,9 +250,9 @@ void LmsDriverRos::statusTask(diagnostic_updater::DiagnosticStatusWrapper& stat)
   else if (s.status_valid && (StatusByte::pollution(s.device_status) || StatusByte::implausible(s.device_status) ||
                               StatusByte::errorLevel(s.device_status) == 2))
   {
-    stat.summary(DiagnosticStatus::WARN, StatusByte::pollution(s.device_status) ? "front window polluted" :
-                                         StatusByte::implausible(s.device_status) ? "implausible measured values" :
-                                                                                    "device warning");
+    stat.summary(DiagnosticStatus::WARN, StatusByte::pollution(s.device_status)     ? "front window polluted"
+                                         : StatusByte::implausible(s.device_status) ? "implausible measured values"
+                                                                                    : "device warning");
   }
   else
   {
