@@ -19,7 +19,9 @@ TRACTOR = "_tractor_config:=" + os.path.join(os.path.dirname(os.path.abspath(__f
 
 CASES = [
     # (executable, args, parameter named in the message)
-    ("ar_filter", ["_window:=5"], "~window"),
+    ("ar_filter", ["_window_s:=0.5"], "~window_s"),
+    ("ar_filter", ["_window:=300"], "~window"),
+    ("ar_filter", ["_sample_period:=0"], "~sample_period"),
     ("ar_filter", ["_mode:=smooth"], "~mode"),
     ("row_controller", [TRACTOR, "_speed:=-1.0"], "~speed"),
     ("row_controller", [TRACTOR, "_max_age:=abc"], "~max_age"),

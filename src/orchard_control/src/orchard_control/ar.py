@@ -25,7 +25,7 @@ import numpy.typing as npt
 
 __all__ = [
     "autocovariance", "levinson_durbin", "yule_walker", "fpe", "fpe_all",
-    "select_order", "ArFilter", "MODES",
+    "select_order", "ArFilter", "TimedArFilter", "resample", "MODES",
 ]
 
 #: Filter outputs, see :class:`ArFilter`.
@@ -336,6 +336,34 @@ class ArFilter(object):
         k = self.order
         return self._c - float(np.dot(self._a_rev, self._buf[end - k + 1: end + 1]))
 
+    def peek(self, value: float) -> float:
+        """The estimate update(value) would return, without storing value.
+
+        For a measurement taken between two samples of the series: the
+        model's prediction of the next sample (from the stored ones) corrected
+        as the mode says, the sample itself left to a later update().
+
+        :param value: the measurement (the series' unit).
+        :returns: the estimate (unit of value); the raw value until :attr:`ready`.
+        :raises ValueError: value is NaN or infinite.
+        """
+        x = float(value)
+        if not math.isfinite(x):
+            raise ValueError("sample is not finite: %r" % value)
+        k = self.order
+        if k == 0 or self._count < k:
+            return x
+        pred = self._predict_from(self._head + self.window)
+        if self.mode == "forecast":
+            # the prediction one sample on, as if x were the next sample
+            if k == 1:
+                return self._c - float(self._a_rev[0]) * x
+            tail = self._buf[self._head + self.window - k + 2: self._head + self.window + 1]
+            return self._c - float(np.dot(self._a_rev[:-1], tail)) - float(self._a_rev[-1]) * x
+        if self.mode == "predict":
+            return pred
+        return pred + self.blend_gain * (x - pred)
+
     def update(self, value: float) -> float:
         """Add one sample and return the filtered estimate.
 
@@ -417,3 +445,90 @@ class ArFilter(object):
         self._c = mean_ * (1.0 + float(a.sum()))
         self.refits += 1
         return best
+
+
+def resample(t: npt.ArrayLike, x: npt.ArrayLike, period: float) -> np.ndarray:
+    """A series sampled at a fixed period: at each tick the newest value at or
+    before it (zero-order hold), ticks from the first stamp.
+
+    :param t: stamps (s), increasing.
+    :param x: values, one per stamp.
+    :param period: s, > 0.
+    :returns: the resampled values (at ticks t[0], t[0] + period, ...).
+    """
+    t = np.asarray(t, dtype=np.float64)
+    x = np.asarray(x, dtype=np.float64)
+    if len(t) == 0:
+        return np.zeros(0)
+    if not period > 0:
+        raise ValueError("period must be > 0, got %r" % period)
+    ticks = t[0] + period * np.arange(int(math.floor((t[-1] - t[0]) / period + 1e-9)) + 1)
+    idx = np.searchsorted(t, ticks + 1e-9, side="right") - 1
+    return x[np.clip(idx, 0, len(x) - 1)]
+
+
+class TimedArFilter(object):
+    """An ArFilter on the series sampled at a fixed period, for estimates at any rate.
+
+    The model is fitted on the error series sampled every ``sample_period``
+    seconds (the paper's data output: 10 Hz), whatever the rate the estimates
+    come at (75 Hz from an LMS at 500000 baud): the first estimate at or
+    after each tick becomes a sample of the series (:meth:`ArFilter.update`);
+    every estimate, sample or not, gets an output (:meth:`ArFilter.peek`
+    between samples), so the output follows every estimate. Window and refit
+    period are in seconds. Estimates slower than the period make each
+    estimate a sample.
+    """
+
+    def __init__(self, sample_period: float = 0.1, window_s: float = 30.0,
+                 refit_period: float = 1.0, max_order: int = 10, mode: str = "blend",
+                 blend_gain: float = 0.5) -> None:
+        """
+        :param sample_period: s, period of the series the model is fitted on, > 0.
+        :param window_s: s of samples kept for the fit.
+        :param refit_period: s between refits.
+        :param max_order: highest AR order tried by FPE.
+        :param mode: "predict", "forecast" or "blend".
+        :param blend_gain: g of the "blend" mode, 0..1.
+        :raises ValueError: naming the first argument out of range.
+        """
+        p = float(sample_period)
+        if not (math.isfinite(p) and p > 0.0):
+            raise ValueError("sample_period must be > 0 s, got %r" % sample_period)
+        self.sample_period = p
+        window = int(round(float(window_s) / p))
+        refit = max(1, int(round(float(refit_period) / p)))
+        if window < 2 * int(max_order) + 2:
+            raise ValueError("window_s=%g s holds %d samples at %g s; at least 2 max_order + 2 "
+                             "= %d are needed" % (window_s, window, p, 2 * int(max_order) + 2))
+        self.filter = ArFilter(window=window, max_order=max_order, refit_every=refit, mode=mode,
+                               blend_gain=blend_gain)
+        self._next_tick = None
+
+    def reset(self, keep_model: bool = True) -> None:
+        """Forget the stored samples (see :meth:`ArFilter.reset`)."""
+        self.filter.reset(keep_model)
+        self._next_tick = None
+
+    def update(self, t: float, value: float) -> float:
+        """One estimate at time t (s); returns the filtered value (unit of value).
+
+        The first estimate at or after each tick of the grid (less a quarter
+        period, so that estimates at the sample rate with some jitter are all
+        samples) is the next sample; the others are outputs only.
+
+        :raises ValueError: value is NaN or infinite.
+        """
+        t = float(t)
+        p = self.sample_period
+        tick = self._next_tick
+        if tick is None or not math.isfinite(t) or t < tick - 2.0 * p:
+            # the first estimate, or the clock went back: the grid starts here
+            self._next_tick = t + p if math.isfinite(t) else None
+            return self.filter.update(value)
+        if t >= tick - 0.25 * p:
+            out = self.filter.update(value)
+            # the next tick after t (estimates may skip ticks)
+            self._next_tick = tick + p * (math.floor((t - tick) / p + 0.25) + 1)
+            return out
+        return self.filter.peek(value)

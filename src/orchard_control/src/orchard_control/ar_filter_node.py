@@ -11,13 +11,16 @@ import diagnostic_updater
 from diagnostic_msgs.msg import DiagnosticStatus
 from orchard_msgs.msg import RowEstimate
 
-from orchard_control.ar import ArFilter, MODES
+from orchard_control.ar import MODES, TimedArFilter
 from orchard_control.params import ParamError, as_bool, as_float, as_int
 
 
 #: The node's defaults (config/ar_filter.yaml states the same; a test checks it).
-DEFAULTS = {"window": 300, "max_order": 10, "refit_every": 10, "enabled": True, "mode": "blend",
-            "blend_gain": 0.5, "reset_after": 1.0}
+DEFAULTS = {"sample_period": 0.1, "window_s": 30.0, "refit_period": 1.0, "max_order": 10,
+            "enabled": True, "mode": "blend", "blend_gain": 0.5, "reset_after": 1.0}
+#: Parameters that were counted in samples of whatever rate the estimates
+#: came at; the model now runs on a fixed time base.
+_RENAMED = {"window": "window_s (s)", "refit_every": "refit_period (s)"}
 
 
 class ArFilterNode(object):
@@ -30,18 +33,24 @@ class ArFilterNode(object):
         def param(name):
             return rospy.get_param("~" + name, DEFAULTS[name])
 
+        for old, new in _RENAMED.items():
+            if rospy.has_param("~" + old):
+                raise ParamError(old, "is now ~%s: the model runs on a fixed time base" % new)
         self.enabled = as_bool("enabled", param("enabled"))
         max_order = as_int("max_order", param("max_order"), 1, 50)
-        window = as_int("window", param("window"), 2 * max_order + 2, 100000)
-        refit_every = as_int("refit_every", param("refit_every"), 1, window)
+        period = as_float("sample_period", param("sample_period"), 0.0, 10.0, lo_open=True)
+        window_s = as_float("window_s", param("window_s"), (2 * max_order + 2) * period,
+                            3600.0)
+        refit_period = as_float("refit_period", param("refit_period"), period, window_s)
         mode = param("mode")
         if mode not in MODES:
             raise ParamError("mode", "must be one of %s, got %r" % ("|".join(MODES), mode))
         gain = as_float("blend_gain", param("blend_gain"), 0.0, 1.0)
         self.reset_after = as_float("reset_after", param("reset_after"), 0.0, lo_open=True)
         self.filters = {
-            name: ArFilter(window=window, max_order=max_order, refit_every=refit_every,
-                           mode=mode, blend_gain=gain)
+            name: TimedArFilter(sample_period=period, window_s=window_s,
+                                refit_period=refit_period, max_order=max_order, mode=mode,
+                                blend_gain=gain)
             for name in ("lateral_error", "heading_error")
         }
         self.lock = threading.Lock()
@@ -76,8 +85,8 @@ class ArFilterNode(object):
                         f.reset(keep_model=True)
                     self.resets += 1
                 self.last_valid_stamp = stamp
-                msg.lateral_error = self.filters["lateral_error"].update(msg.lateral_error)
-                msg.heading_error = self.filters["heading_error"].update(msg.heading_error)
+                msg.lateral_error = self.filters["lateral_error"].update(stamp, msg.lateral_error)
+                msg.heading_error = self.filters["heading_error"].update(stamp, msg.heading_error)
         self.pub.publish(msg)
 
     def diagnose(self, stat):
@@ -85,18 +94,22 @@ class ArFilterNode(object):
         with self.lock:
             if not self.enabled:
                 stat.summary(DiagnosticStatus.OK, "disabled: passing estimates through")
-            elif all(f.ready for f in self.filters.values()):
+            elif all(f.filter.ready for f in self.filters.values()):
                 stat.summary(DiagnosticStatus.OK, "filtering")
             else:
                 stat.summary(DiagnosticStatus.WARN, "filling window: passing raw values")
             stat.add("enabled", str(self.enabled))
-            stat.add("mode", self.filters["lateral_error"].mode)
-            for name, f in self.filters.items():
+            stat.add("mode", self.filters["lateral_error"].filter.mode)
+            stat.add("sample period (s)", "%g" % self.filters["lateral_error"].sample_period)
+            for name, timed in self.filters.items():
+                f = timed.filter
                 stat.add("%s order" % name, str(f.order))
                 stat.add("%s coefficients" % name,
                          " ".join("%.5g" % c for c in f.coefficients))
                 stat.add("%s sigma2" % name, "%.6g" % f.sigma2)
                 stat.add("%s window fill" % name, "%d/%d" % (f.fill, f.window))
+                stat.add("%s FPE(1..%d)" % (name, f.max_order),
+                         " ".join("%.5g" % v for v in f.fpe_values))
             stat.add("received", str(self.received))
             stat.add("invalid passed through", str(self.invalid))
             stat.add("corrupt", str(self.corrupt))
@@ -117,8 +130,9 @@ def main() -> None:
         coefficients, sigma2 and window fill of each series.
     Services: none.
     Parameters:
-        ``~window`` (int, 300, samples), ``~max_order`` (int, 10),
-        ``~refit_every`` (int, 10, samples), ``~enabled`` (bool, true),
+        ``~sample_period`` (double, 0.1, s: the model's time base),
+        ``~window_s`` (double, 30, s), ``~refit_period`` (double, 1.0, s),
+        ``~max_order`` (int, 10), ``~enabled`` (bool, true),
         ``~mode`` (string, "blend": predict|forecast|blend),
         ``~blend_gain`` (double, 0.5), ``~reset_after`` (double, 1.0, s:
         a longer gap between valid estimates restarts the sample history).

@@ -249,3 +249,98 @@ def test_node_defaults_are_the_package_defaults_file():
                         "ar_filter.yaml")
     with open(path) as f:
         assert yaml.safe_load(f) == DEFAULTS
+
+
+# --- the paper's time base ---------------------------------------------------------
+
+def _held(series, period, rate, jitter_seed=None):
+    """A 10 Hz series as estimates at `rate` Hz: each estimate carries the
+    value of the sample whose tick it is nearest after (a tick takes the
+    first estimate from a quarter period before it; stamps s, values)."""
+    n = int(len(series) * period * rate)
+    t = np.arange(n) / rate
+    if jitter_seed is not None:
+        t = t + np.random.default_rng(jitter_seed).uniform(0.0, 0.2 / rate, n)
+    idx = np.minimum(((t + 0.25 * period) / period + 1e-9).astype(int), len(series) - 1)
+    return t, series[idx]
+
+
+@pytest.mark.parametrize("rate", [75.0, 25.0, 10.0])
+def test_model_is_fitted_on_the_time_base_whatever_the_estimate_rate(ar4, rate):
+    """An AR(4) series at 10 Hz, delivered at 75, 25 or 10 estimates per
+    second: the same samples, so the same order and coefficients."""
+    x = ar4[:800]
+    f = ar.TimedArFilter(sample_period=0.1, window_s=30.0, refit_period=1.0, max_order=10)
+    t, v = _held(x, 0.1, rate, jitter_seed=1)
+    outs = [f.update(ti, vi) for ti, vi in zip(t, v)]
+    assert len(outs) == len(t)                       # every estimate gets an output
+    assert f.filter.fill == 300                      # 30 s of samples, not 300 estimates
+    ref = ar.ArFilter(window=300, max_order=10, refit_every=10)
+    for xi in x[: f.filter.fill + (len(x) - 300)]:
+        ref.update(xi)
+    assert f.filter.order == ref.order and 1 <= ref.order <= 10
+    np.testing.assert_allclose(f.filter.coefficients, ref.coefficients, atol=1e-12)
+
+
+def test_output_follows_every_estimate():
+    """Between samples the blend output moves with each estimate; the
+    prediction part stays the model's prediction of the next sample."""
+    rng = np.random.default_rng(3)
+    f = ar.TimedArFilter(sample_period=0.1, window_s=20.0, refit_period=1.0, max_order=6,
+                         mode="blend", blend_gain=0.5)
+    t = np.arange(0, 60, 1 / 75.0)
+    x = 0.2 * np.sin(2 * np.pi * t / 20.0) + rng.normal(0, 0.03, len(t))
+    out, head = [], []
+    for ti, xi in zip(t, x):
+        out.append(f.update(ti, xi))
+        head.append(f.filter._head)        # moves when an estimate becomes a sample
+    out, head = np.array(out), np.array(head)
+    assert f.filter.ready
+    late = t > 30.0
+    samples = np.count_nonzero(np.diff(head[late]))
+    assert samples == pytest.approx(10 * (t[-1] - 30.0), abs=2)      # 10 Hz, not 75
+    # between samples the output moves with the estimate: half of each
+    # estimate's innovation is kept (blend 0.5), the prediction unchanged
+    d_out, d_in = np.diff(out[late]), np.diff(x[late])
+    sample = np.concatenate(([True], np.diff(head) != 0))[late]
+    within = ~sample[:-1] & ~sample[1:]          # two estimates, neither a sample
+    assert within.sum() > 0.6 * len(within)      # 7.5 estimates per sample
+    np.testing.assert_allclose(d_out[within], 0.5 * d_in[within], atol=1e-12)
+    truth = 0.2 * np.sin(2 * np.pi * t / 20.0)
+    assert np.var(out[late] - truth[late]) < 0.5 * np.var(x[late] - truth[late])
+
+
+@pytest.mark.parametrize("mode", ["predict", "forecast", "blend"])
+def test_peek_matches_update_at_a_sample(ar4, mode):
+    f1 = ar.ArFilter(window=200, max_order=8, refit_every=10, mode=mode)
+    f2 = ar.ArFilter(window=200, max_order=8, refit_every=10, mode=mode)
+    for xi in ar4[:400]:
+        f1.update(xi)
+        f2.update(xi)
+    # peek(x) is what update(x) returns, when no refit happens at that sample
+    f1._since_fit = f2._since_fit = 0
+    assert f1.peek(ar4[400]) == pytest.approx(f2.update(ar4[400]), abs=1e-12)
+
+
+def test_timed_filter_bad_arguments():
+    with pytest.raises(ValueError, match="sample_period"):
+        ar.TimedArFilter(sample_period=0.0)
+    with pytest.raises(ValueError, match="window_s"):
+        ar.TimedArFilter(sample_period=0.1, window_s=1.0, max_order=10)
+
+
+def test_resample_holds_the_newest_value():
+    t = [0.0, 0.03, 0.09, 0.1, 0.31]
+    x = [1.0, 2.0, 3.0, 4.0, 5.0]
+    np.testing.assert_array_equal(ar.resample(t, x, 0.1), [1.0, 4.0, 4.0, 4.0])
+
+
+def test_skipped_ticks_and_a_clock_jump():
+    f = ar.TimedArFilter(sample_period=0.1, window_s=5.0, max_order=3)
+    for t in (0.0, 0.1, 0.2, 0.55, 0.6, 0.62):
+        f.update(t, 1.0 + t)
+    assert f.filter.fill == 5                   # 0.0, 0.1, 0.2, 0.55 (late), 0.6 (0.62 is not)
+    f.update(-10.0, 1.0)                        # the clock stepped back: a new grid
+    assert f.filter.fill == 6
+    f.update(-9.95, 1.0)
+    assert f.filter.fill == 6
