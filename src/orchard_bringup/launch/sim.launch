@@ -42,6 +42,10 @@
     <arg name="time_offset" value="$(arg time_offset)"/>
     <arg name="tractor_config" value="$(arg tractor_config)"/>
     <arg name="calibration" value="$(arg calibration)"/>
+    <!-- the heartbeat's liveness is a wall-clock matter (a link, a process):
+         faster than real time the same wall-clock slack is time_scale times
+         more simulated seconds -->
+    <arg name="e_stop_timeout" value="$(eval max(0.5, 0.5 * float(arg('time_scale'))))"/>
   </include>
 
   <!-- the operator's e-stop heartbeat (the controller stops when it is silent);

@@ -12,6 +12,8 @@
   <arg name="tractor_config" default="$(arg config_dir)/tractor.yaml"/>
   <arg name="calibration" default="$(arg config_dir)/calibration.yaml"/>
   <arg name="manager" default="lms_manager"/>
+  <arg name="e_stop_timeout" default="0.5"
+       doc="s of e-stop heartbeat silence that stop and latch (the controller's ~e_stop_timeout)"/>
 
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
 
@@ -35,6 +37,7 @@
     <rosparam command="load" file="$(arg config_dir)/controller.yaml"/>
     <param name="speed" value="$(arg speed)"/>
     <param name="tractor_config" value="$(arg tractor_config)"/>
+    <param name="e_stop_timeout" value="$(arg e_stop_timeout)"/>
   </node>
 
   <node pkg="orchard_perception" type="mount_tf_publisher" name="mount_tf_publisher" output="screen">

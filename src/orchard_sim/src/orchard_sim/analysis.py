@@ -146,6 +146,8 @@ def _clean(d):
             out[k] = _clean(v)
         elif isinstance(v, (float, np.floating)):
             out[k] = None if not math.isfinite(v) else round(float(v), 5)
+        elif isinstance(v, list):
+            out[k] = [None if isinstance(x, float) and not math.isfinite(x) else x for x in v]
         else:
             out[k] = v
     return out
@@ -221,6 +223,11 @@ def run_metrics(record: RunRecord, goal_along_lane: float,
                                     ("ar", record.ar, ar_along)):
             st = series_stats(series, along, seg)
             detail["%s_%s_samples" % (seg_name, name)] = st.pop("samples")
+            m = segment_mask(along, seg)
+            st["lateral_max_m"] = (float(np.max(np.abs(series.lateral[m]))) if m.any()
+                                   else float("nan"))
+            st["heading_max_deg"] = (math.degrees(float(np.max(np.abs(series.heading[m]))))
+                                     if m.any() else float("nan"))
             measured[seg_name][name] = st
     run = {
         "speed_mps": float(record.speed_mps),
@@ -231,10 +238,97 @@ def run_metrics(record: RunRecord, goal_along_lane: float,
         "measured": measured,
         "ar_order": int(record.ar_order),
         "scan_rate_hz": rate_hz(record.scan_stamps),
+        "fpe": fpe_curves(record.raw, raw_along, complete),
     }
     out = _clean(run)
     out_detail = _clean(detail)
     return out, out_detail
+
+
+#: The paper's data output period (s): the AR model's time base.
+SAMPLE_PERIOD_S = 0.1
+#: Highest AR order of the FPE curves.
+FPE_MAX_ORDER = 10
+
+
+def fpe_curves(series: Series, along: npt.ArrayLike, segment: Tuple[float, float],
+               period: float = SAMPLE_PERIOD_S,
+               max_order: int = FPE_MAX_ORDER) -> Dict[str, Any]:
+    """The paper's Fig. 9 for one run: Akaike's FPE against the AR order.
+
+    The measured errors of the segment are sampled every ``period`` (the
+    model's time base, as the AR filter node does) and FPE(k) is computed for
+    k = 1..max_order by one Levinson recursion (orchard_control.ar).
+
+    :param series: the measured errors (raw: what the model is fitted on).
+    :param along: along-lane distance (m) of each sample of series.
+    :param segment: (a, b) along the lane (m).
+    :returns: {"k": [1..], "lateral_m2": [FPE (m^2)], "heading_deg2": [FPE
+        (deg^2)], "order_lateral", "order_heading": the orders FPE picks,
+        "samples": n}; empty lists with fewer than 4 max_order samples.
+    """
+    from orchard_control import ar
+    m = segment_mask(along, segment)
+    out: Dict[str, Any] = {"k": [], "lateral_m2": [], "heading_deg2": [],
+                           "order_lateral": None, "order_heading": None, "samples": 0}
+    if m.sum() < 2:
+        return out
+    t = series.t[m]
+    lat = ar.resample(t, series.lateral[m], period)
+    head = ar.resample(t, np.degrees(series.heading[m]), period)
+    out["samples"] = int(len(lat))
+    if len(lat) < 4 * max_order:
+        return out
+    for name, x, key in (("lateral", lat, "lateral_m2"), ("heading", head, "heading_deg2")):
+        try:
+            orders, values, _, _ = ar.fpe_all(x, max_order)
+        except ValueError:
+            continue
+        out["k"] = [int(k) for k in orders]
+        out[key] = [float(v) for v in values]
+        out["order_" + name] = int(orders[int(np.argmin(values))])
+    return out
+
+
+def stationary_metrics(raw: Series, ar_series: Series,
+                       truth: Tuple[float, float] = (0.0, 0.0)) -> Dict[str, Any]:
+    """The paper's stationary noise floor (its Fig. 12): RMS of what the
+    detector (raw) and the filter (AR) report about a parked tractor.
+
+    :param raw: the measured errors while parked.
+    :param ar_series: the filtered errors while parked.
+    :param truth: (lateral m, heading rad) of the parked pose.
+    :returns: {"raw": {lateral_rms_m, heading_rms_deg, samples}, "ar": {...}}.
+    """
+    out = {}
+    for name, se in (("raw", raw), ("ar", ar_series)):
+        out[name] = {"lateral_rms_m": rms(se.lateral - truth[0]),
+                     "heading_rms_deg": math.degrees(rms(se.heading - truth[1])),
+                     "samples": int(len(se.t))}
+    return out
+
+
+#: Speed determination (the paper chose 0.36 m/s): the completed run whose
+#: specified-run AR errors, each over the paper's stationary floor, sum least.
+RECOMMENDATION_RULE = ("the speed whose specified-run AR error is least: lateral RMS / "
+                       "%.2f m + heading RMS / %.1f deg (each over the paper's stationary "
+                       "floor), among the runs that completed" % PAPER_STATIONARY)
+
+
+def recommended_speed(runs: Sequence[Mapping[str, Any]]) -> Optional[float]:
+    """The speed (m/s) by :data:`RECOMMENDATION_RULE`, None when no run qualifies."""
+    best, best_score = None, float("inf")
+    for r in runs:
+        if not r.get("completed"):
+            continue
+        a = r["measured"]["specified"]["ar"]
+        if a.get("lateral_rms_m") is None or a.get("heading_rms_deg") is None:
+            continue
+        score = (a["lateral_rms_m"] / PAPER_STATIONARY[0]
+                 + a["heading_rms_deg"] / PAPER_STATIONARY[1])
+        if score < best_score:
+            best, best_score = float(r["speed_mps"]), score
+    return best
 
 
 def _f(v, digits=2):
@@ -315,6 +409,36 @@ def report_markdown(report: Mapping[str, Any],
         lines.append("| %.2f | %s | %s | %s |" % (r["speed_mps"], _f(g["lateral_rms_m"], 3),
                                                   _f(g["lateral_max_m"], 3),
                                                   _f(g["heading_rms_deg"], 2)))
+    lines += ["", "## The specified run, AR (the paper's Fig. 11: 0.48 m, 7 deg maxima)", "",
+              "| speed m/s | lateral RMS m | lateral max m | heading RMS deg | heading max deg |",
+              "|---|---|---|---|---|"]
+    for r in runs:
+        a = r["measured"]["specified"]["ar"]
+        lines.append("| %.2f | %s | %s | %s | %s |" % (
+            r["speed_mps"], _f(a["lateral_rms_m"], 3), _f(a.get("lateral_max_m"), 3),
+            _f(a["heading_rms_deg"], 2), _f(a.get("heading_max_deg"), 2)))
+    lines += ["", "## AR order (the paper's Fig. 9: FPE picked 4)", "",
+              "| speed m/s | online model (ar_filter) | FPE of the run, lateral | heading "
+              "| samples at %.1f s |" % SAMPLE_PERIOD_S, "|---|---|---|---|---|"]
+    for r in runs:
+        fp = r.get("fpe", {})
+        lines.append("| %.2f | %d | %s | %s | %s |" % (
+            r["speed_mps"], r["ar_order"], fp.get("order_lateral", "-"),
+            fp.get("order_heading", "-"), fp.get("samples", "-")))
+    st = report.get("stationary")
+    if st:
+        lines += ["", "## Stationary (the paper's Fig. 12: 0.05 m, 0.5 deg)", "",
+                  "| | lateral RMS m | heading RMS deg | samples |", "|---|---|---|---|"]
+        for name in ("raw", "ar"):
+            lines.append("| %s | %s | %s | %d |" % (
+                name, _f(st[name]["lateral_rms_m"], 3), _f(st[name]["heading_rms_deg"], 2),
+                st[name]["samples"]))
+        lines.append("")
+        lines.append("Parked %.0f s (sim) at along-lane %.1f m, on the centreline."
+                     % (st.get("duration_s", 0.0), st.get("along_m", 0.0)))
+    if "recommended_speed_mps" in report:
+        lines += ["", "Recommended speed: **%s m/s** (%s)." % (
+            _f(report["recommended_speed_mps"], 2), report.get("recommendation_rule", ""))]
     lines += ["", "Paper stationary noise floor: %.2f m, %.1f deg." % PAPER_STATIONARY]
     for n in notes:
         lines.append(n)

@@ -3,7 +3,7 @@
 """Speed-trial plots (matplotlib, Agg backend: no display needed)."""
 
 import math
-from typing import Sequence
+from typing import Any, Mapping, Sequence
 
 import matplotlib
 matplotlib.use("Agg")
@@ -82,6 +82,94 @@ def plot_paths(scene: Scene, lane: Lane, records: Sequence[RunRecord], goal: flo
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     ax.autoscale_view()
     ax.set_title("driven paths of base_link")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def plot_fpe(runs: Sequence[Mapping[str, Any]], path: str) -> None:
+    """The paper's Fig. 9: FPE against the AR order k, lateral and heading,
+    one curve per speed (each normalised to its smallest value).
+
+    :param runs: report.json run entries with their "fpe" curves.
+    :param path: PNG file to write.
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.8))
+    for r in runs:
+        fp = r.get("fpe") or {}
+        for ax, key in zip(axes, ("lateral_m2", "heading_deg2")):
+            v = [x for x in fp.get(key, []) if x is not None]
+            if len(v) == len(fp.get("k", [])) and v:
+                ax.plot(fp["k"], np.array(v) / min(v), marker="o", ms=3,
+                        label="%.2f m/s" % r["speed_mps"])
+    for ax, title in zip(axes, ("lateral error", "heading error")):
+        ax.set_xlabel("AR order k")
+        ax.set_ylabel("FPE(k) / min FPE")
+        ax.set_title("FPE, %s (sampled every 0.1 s)" % title, fontsize=9)
+        ax.grid(True, lw=0.3)
+    axes[0].legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def plot_specified(records: Sequence[RunRecord], segment: Sequence[float], path: str) -> None:
+    """The paper's Fig. 11: the AR lateral (m) and heading (deg) error over
+    the specified run, per speed, with its maxima marked.
+
+    :param records: the runs.
+    :param segment: (a, b) of the specified run along the lane (m).
+    :param path: PNG file to write.
+    """
+    fig, axes = plt.subplots(2, 1, figsize=(11, 5.5), sharex=True)
+    a, b = segment
+    for rec in records:
+        al = along_at(rec, rec.ar.t)
+        m = (al >= a) & (al <= b)
+        for ax, attr, scale in ((axes[0], "lateral", 1.0), (axes[1], "heading", 180 / math.pi)):
+            y = getattr(rec.ar, attr)[m] * scale
+            line, = ax.plot(al[m], y, lw=0.9, label="%.2f m/s" % rec.speed_mps)
+            if len(y):
+                i = int(np.argmax(np.abs(y)))
+                ax.plot(al[m][i], y[i], "v", color=line.get_color(), ms=6)
+    axes[0].set_ylabel("AR lateral error, m")
+    axes[1].set_ylabel("AR heading error, deg")
+    axes[1].set_xlabel("along-lane distance, m (the specified run)")
+    for ax in axes:
+        ax.grid(True, lw=0.3)
+        ax.axhline(0.0, color="0.7", lw=0.5)
+    axes[0].legend(fontsize=7, ncol=3)
+    axes[0].set_title("Specified run, AR errors; triangles: the maxima", fontsize=9)
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def plot_stationary(stationary: Mapping[str, Any], runs: Sequence[Mapping[str, Any]],
+                    path: str) -> None:
+    """The paper's Fig. 12: RMS errors parked vs moving (raw and AR), lateral
+    (m) and heading (deg).
+
+    :param stationary: report.json "stationary".
+    :param runs: report.json run entries (the moving runs, complete run).
+    :param path: PNG file to write.
+    """
+    fig, axes = plt.subplots(1, 2, figsize=(11, 3.6))
+    labels = ["parked"] + ["%.2f" % r["speed_mps"] for r in runs]
+    for ax, key, unit in ((axes[0], "lateral_rms_m", "m"), (axes[1], "heading_rms_deg", "deg")):
+        for j, (name, colour) in enumerate((("raw", "0.6"), ("ar", "k"))):
+            vals = [stationary[name][key]] + [r["measured"]["complete"][name][key] for r in runs]
+            vals = [np.nan if v is None else v for v in vals]
+            ax.bar(np.arange(len(vals)) + (j - 0.5) * 0.38, vals, 0.38, color=colour,
+                   label=name)
+        ax.set_xticks(np.arange(len(labels)))
+        ax.set_xticklabels(labels, fontsize=8)
+        ax.set_xlabel("speed, m/s")
+        ax.set_ylabel("RMS, %s" % unit)
+        ax.grid(True, axis="y", lw=0.3)
+    axes[0].legend(fontsize=8)
+    axes[0].set_title("Stationary vs moving: lateral error", fontsize=9)
+    axes[1].set_title("Stationary vs moving: heading error", fontsize=9)
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)

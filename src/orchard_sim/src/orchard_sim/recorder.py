@@ -139,6 +139,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                     help="sim seconds without any row_estimate that end the run")
     ap.add_argument("--start", type=float, default=30.0,
                     help="sim seconds without moving at all that end the run")
+    ap.add_argument("--stationary", action="store_true",
+                    help="a parked run: only the timeout ends it")
     args = ap.parse_args(argv)
     wall0 = time.monotonic()
     while not rosgraph.is_master_online():
@@ -163,7 +165,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             continue
         if st.get("speed_mps", 0.0) > 0.05:
             moved_t = t
-        if end_t is None:
+        if end_t is None and args.stationary:
+            if t > args.timeout:
+                reason, end_t = "timeout", t
+        elif end_t is None:
             for flag in ("collision", "left_lane", "goal_reached"):
                 if st.get(flag):
                     reason, end_t = flag, t

@@ -10,6 +10,7 @@ and finally writes ``report.json``, ``report.md`` and the plots.
 
 import argparse
 import json
+import math
 import os
 import shlex
 import signal
@@ -158,7 +159,8 @@ def record_from_json(data: Dict[str, Any], speed: float, lane: Lane) -> analysis
 
 def run_one(world_path: str, speed: float, out_dir: str, time_scale: float, baud: int,
             timeout_s: float, launch: Tuple[str, str], extra: Sequence[str],
-            trial_id: Optional[str] = None) -> Dict[str, Any]:
+            trial_id: Optional[str] = None,
+            recorder_args: Sequence[str] = ()) -> Dict[str, Any]:
     """Run the stack at one speed, isolated: its own ROS master on a free
     port, its own ROS_HOME and logs (DIR/logs/<trial>), its own emulator pty
     (sim.launch makes a unique one), ROS pinned to the loopback; several run
@@ -174,6 +176,7 @@ def run_one(world_path: str, speed: float, out_dir: str, time_scale: float, baud
     :param extra: extra NAME:=VALUE launch arguments.
     :param trial_id: names the recording DIR/runs/<trial_id>.json and the logs
         (default: run_<speed>).
+    :param recorder_args: extra arguments of the recorder (e.g. --stationary).
     :returns: the recorder's JSON dict.
     :raises RuntimeError: the recorder failed or the stack exited before the run.
     :raises subprocess.TimeoutExpired: the recorder outlived its wall timeout.
@@ -202,7 +205,8 @@ def run_one(world_path: str, speed: float, out_dir: str, time_scale: float, baud
             wall_timeout = timeout_s / time_scale * 2.0 + 60.0
             rec = subprocess.run(
                 [sys.executable, "-m", "orchard_sim.recorder", "--out", rec_file,
-                 "--timeout", "%g" % timeout_s, "--wall-timeout", "%g" % wall_timeout],
+                 "--timeout", "%g" % timeout_s, "--wall-timeout", "%g" % wall_timeout]
+                + list(recorder_args),
                 env=env, stdout=log, stderr=subprocess.STDOUT, timeout=wall_timeout + 60.0)
             died = stack.poll()
         finally:
@@ -355,7 +359,8 @@ def write_report(title: str, world: Optional[WorldSpec], runs: Sequence[Dict[str
                  details: Sequence[Dict[str, Any]],
                  records: Sequence[analysis.RunRecord], out_dir: str,
                  campaign_stats: Optional[Dict[str, Any]] = None,
-                 notes: Sequence[str] = ()) -> Dict[str, Any]:
+                 notes: Sequence[str] = (),
+                 extra: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:
     """report.json, details.json, report.md and (for one world) the plots.
 
     :param title: what was run (the world file, or the family and seeds).
@@ -366,9 +371,11 @@ def write_report(title: str, world: Optional[WorldSpec], runs: Sequence[Dict[str
     :param out_dir: directory the files are written to.
     :param campaign_stats: the campaign section (campaign.summarise), if any.
     :param notes: extra lines at the end of report.md.
+    :param extra: further report.json keys (stationary, recommended_speed_mps).
     :returns: the report dict.
     """
     report: Dict[str, Any] = {"world": title, "runs": list(runs)}
+    report.update(extra or {})
     if campaign_stats is not None:
         report["campaign"] = campaign_stats
     with open(os.path.join(out_dir, "report.json"), "w") as f:
@@ -380,15 +387,69 @@ def write_report(title: str, world: Optional[WorldSpec], runs: Sequence[Dict[str
         plots.plot_errors(records, os.path.join(out_dir, "errors_over_distance.png"))
         plots.plot_paths(build_scene(world), Lane(world), records, world.goal_along_lane,
                          os.path.join(out_dir, "paths.png"))
-        notes += ["", "Plots: `errors_over_distance.png` (raw vs AR error over distance, the "
-                  "paper's Fig. 10, with the ground truth), `paths.png` (driven paths over the "
-                  "orchard map)."]
+        plots.plot_fpe(runs, os.path.join(out_dir, "fpe.png"))
+        spec = world.specified_segment or (0.0, world.goal_along_lane)
+        plots.plot_specified(records, spec, os.path.join(out_dir, "fig11.png"))
+        figs = ["`errors_over_distance.png` (raw vs AR error over distance, the paper's Fig. "
+                "10, with the ground truth)", "`paths.png` (driven paths over the orchard map)",
+                "`fpe.png` (FPE against the AR order, Fig. 9)",
+                "`fig11.png` (the specified run's AR errors with their maxima, Fig. 11)"]
+        if report.get("stationary"):
+            plots.plot_stationary(report["stationary"], runs, os.path.join(out_dir, "fig12.png"))
+            figs.append("`fig12.png` (stationary vs moving, Fig. 12)")
+        notes += ["", "Plots: " + ", ".join(figs) + "."]
     text = analysis.report_markdown(report, details, notes)
     if campaign_stats is not None:
         text += "\n".join(campaign.campaign_markdown(campaign_stats)) + "\n"
     with open(os.path.join(out_dir, "report.md"), "w") as f:
         f.write(text)
     return report
+
+
+#: Recording of the stationary run (run_trials --stationary).
+STATIONARY_ID = "stationary"
+#: The first seconds of the stationary run (the AR window filling) are not counted.
+STATIONARY_SETTLE_S = 10.0
+
+
+def parked_world(args: argparse.Namespace, world: WorldSpec) -> Tuple[str, float]:
+    """The world with the tractor parked in the lane, on the centreline and
+    along the rows, at the start of the specified run (or 5 m in): written to
+    DIR/worlds/stationary.yaml. :returns: (path, along-lane m)."""
+    with open(args.world) as f:
+        raw = yaml.safe_load(f)
+    along = world.specified_segment[0] if world.specified_segment else 5.0
+    lane = Lane(world)
+    x, y = lane.origin + along * lane.u
+    raw["start_pose"] = [float(x), float(y), math.degrees(lane.yaw)]
+    raw["goal_along_lane"] = along + 1000.0    # never reached
+    raw.pop("obstacles", None)
+    wdir = os.path.join(args.out, "worlds")
+    os.makedirs(wdir, exist_ok=True)
+    path = os.path.join(wdir, "stationary.yaml")
+    with open(path, "w") as f:
+        f.write("# %s with the tractor parked at along-lane %.2f m (run_trials --stationary)\n"
+                % (args.world, along)
+                + yaml.safe_dump(raw, sort_keys=False, default_flow_style=None))
+    return os.path.abspath(path), along
+
+
+def stationary_report(data: Mapping[str, Any], world: WorldSpec, along: float,
+                      seconds: float) -> Dict[str, Any]:
+    """report.json "stationary" from the parked run's recording."""
+    rec = record_from_json(data, 0.0, Lane(world))
+    t0 = rec.truth.t[0] if len(rec.truth.t) else 0.0
+
+    def late(se):
+        m = se.t >= t0 + STATIONARY_SETTLE_S
+        return analysis.Series(se.t[m], se.lateral[m], se.heading[m])
+
+    out = analysis.stationary_metrics(late(rec.raw), late(rec.ar))
+    out = analysis._clean(out)
+    out["duration_s"] = seconds
+    out["along_m"] = round(along, 3)
+    out["settle_s"] = STATIONARY_SETTLE_S
+    return out
 
 
 def _args(argv: Optional[Sequence[str]]) -> argparse.ArgumentParser:
@@ -419,6 +480,10 @@ def _args(argv: Optional[Sequence[str]]) -> argparse.ArgumentParser:
                     help="run just this trial of the campaign (as --plan prints it)")
     ap.add_argument("--from-runs", action="store_true",
                     help="do not run: build the report from DIR/runs/*.json")
+    ap.add_argument("--stationary", type=float, default=0.0, metavar="SECONDS",
+                    help="with --world: also park the tractor in the lane (speed 0, the stack "
+                    "running) for SECONDS of sim time and report the stationary noise floor "
+                    "(the paper's Fig. 12)")
     ap.add_argument("--approach-m", type=float, default=analysis.APPROACH_M,
                     help="along-lane end (m) of the approach (default %g)" % analysis.APPROACH_M)
     ap.add_argument("--time-scale", type=float, default=1.0,
@@ -488,6 +553,10 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         return bad("--seeds, --seed-start must be >= 0 and --jobs >= 1")
     if args.obstacle is not None and not args.family:
         return bad("--obstacle / --no-obstacle need --family")
+    if args.stationary and (args.family or args.seeds):
+        return bad("--stationary needs --world without --seeds")
+    if args.stationary < 0.0 or 0.0 < args.stationary <= STATIONARY_SETTLE_S:
+        return bad("--stationary must be longer than %g s" % STATIONARY_SETTLE_S)
     if "/" not in args.launch:
         return bad("--launch must be PKG/FILE")
     launch = tuple(args.launch.split("/", 1))
@@ -560,7 +629,26 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     notes.append("Achieved sim/wall time ratio per run (the stack shares the CPU with the "
                  "simulator): %s." % (", ".join(pace) or "-"))
     stats = campaign.summarise(runs) if args.seeds else None
-    report = write_report(title, single, runs, details, records, args.out, stats, notes)
+    extra: Dict[str, Any] = {}
+    if args.stationary:
+        path, along = parked_world(args, single)
+        rec_path = os.path.join(args.out, "runs", "%s.json" % STATIONARY_ID)
+        if args.from_runs:
+            with open(rec_path) as f:
+                sdata = json.load(f)
+        else:
+            try:
+                sdata = run_one(path, 0.0, args.out, args.time_scale, args.baud,
+                                args.stationary, launch, args.launch_args, STATIONARY_ID,
+                                ["--stationary"])
+            except (RuntimeError, subprocess.TimeoutExpired) as e:
+                sys.stderr.write("run_trials: %s\n" % e)
+                return 1
+        extra["stationary"] = stationary_report(sdata, load_world(path), along, args.stationary)
+    if single is not None and not args.seeds:
+        extra["recommended_speed_mps"] = analysis.recommended_speed(runs)
+        extra["recommendation_rule"] = analysis.RECOMMENDATION_RULE
+    report = write_report(title, single, runs, details, records, args.out, stats, notes, extra)
     ok = all(r["completed"] and not r["collision"] for r in report["runs"]
              if not r["obstacle"])
     if args.check_floors:

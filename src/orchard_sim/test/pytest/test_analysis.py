@@ -62,13 +62,14 @@ def test_run_metrics_segments():
     assert run["ar_order"] == 4 and run["scan_rate_hz"] == pytest.approx(75.0, rel=1e-3)
     # Exactly the keys of the issue, JSON-serialisable.
     assert set(run) == {"speed_mps", "completed", "collision", "duration_s", "ground_truth",
-                        "measured", "ar_order", "scan_rate_hz"}
+                        "measured", "ar_order", "scan_rate_hz", "fpe"}
     assert set(gt) == {"lateral_rms_m", "heading_rms_deg", "lateral_max_m", "approach",
                        "steady", "settle_m"}
     assert set(gt["steady"]) == {"lateral_rms_m", "heading_rms_deg", "from_m", "to_m"}
     assert set(m) == {"complete", "specified"}
     assert set(m["complete"]) == {"raw", "ar"}
-    assert set(m["complete"]["raw"]) == {"lateral_rms_m", "heading_rms_deg"}
+    assert set(m["complete"]["raw"]) == {"lateral_rms_m", "heading_rms_deg", "lateral_max_m",
+                                         "heading_max_deg"}
     json.dumps(run, allow_nan=False)
 
 
@@ -100,3 +101,43 @@ def test_floors():
     assert analysis.check_floors(report, {0.36: (0.5, 5.0)}) == []
     run["completed"] = False
     assert analysis.check_floors(report, {0.36: (0.5, 5.0)})[0].startswith("0.36 m/s: not")
+
+
+def test_fpe_curves_on_the_time_base():
+    """The paper's Fig. 9 from a run: FPE(k), k = 1..10, of the errors sampled
+    every 0.1 s, whatever rate they were measured at (here 75 Hz)."""
+    rng = np.random.default_rng(11)
+    n10 = 600
+    x = np.zeros(n10)
+    for i in range(2, n10):      # an AR(2) series at 10 Hz
+        x[i] = 1.2 * x[i - 1] - 0.5 * x[i - 2] + rng.normal(0, 0.02)
+    t = np.arange(n10 * 7.5) / 75.0
+    idx = np.minimum(((t + 0.025) / 0.1).astype(int), n10 - 1)
+    se = analysis.Series.of(t, x[idx], 0.5 * x[idx])
+    out = analysis.fpe_curves(se, t, (0.0, 1e9))
+    assert out["k"] == list(range(1, 11))
+    assert out["samples"] == pytest.approx(n10, abs=2)
+    assert out["order_lateral"] == 2 and out["order_heading"] == 2
+    assert np.argmin(out["lateral_m2"]) == 1
+
+
+def test_recommended_speed_rule():
+    def r(v, lat, head, completed=True):
+        return {"speed_mps": v, "completed": completed,
+                "measured": {"specified": {"ar": {"lateral_rms_m": lat, "heading_rms_deg": head}}}}
+    runs = [r(0.36, 0.02, 0.3), r(0.86, 0.01, 0.2, completed=False), r(1.43, 0.03, 0.2)]
+    # 0.02/0.05 + 0.3/0.5 = 1.0 vs 0.03/0.05 + 0.2/0.5 = 1.0: the first wins a tie
+    assert analysis.recommended_speed(runs) == 0.36
+    runs[0] = r(0.36, 0.03, 0.4)
+    assert analysis.recommended_speed(runs) == 1.43
+    assert analysis.recommended_speed([]) is None
+
+
+def test_stationary_metrics():
+    t = np.arange(100) * 0.1
+    raw = analysis.Series.of(t, 0.05 * np.cos(t), np.radians(0.5) * np.ones(100))
+    ar = analysis.Series.of(t, np.zeros(100), np.zeros(100))
+    out = analysis.stationary_metrics(raw, ar)
+    assert out["raw"]["heading_rms_deg"] == pytest.approx(0.5)
+    assert out["raw"]["lateral_rms_m"] == pytest.approx(0.05 * math.sqrt(0.5), rel=0.1)
+    assert out["ar"]["lateral_rms_m"] == 0.0 and out["raw"]["samples"] == 100
