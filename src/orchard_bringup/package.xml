@@ -21,6 +21,7 @@
   <exec_depend>orchard_perception</exec_depend>
   <exec_depend>orchard_control</exec_depend>
   <exec_depend>orchard_sim</exec_depend>
+  <exec_depend>rosbag</exec_depend>
 
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>

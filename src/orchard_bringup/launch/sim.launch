@@ -10,6 +10,11 @@
   <arg name="calibration" default="$(find orchard_bringup)/config/calibration.yaml"
        doc="scanner mounting calibration (where the simulator puts the laser, and the stack's tf)"/>
   <arg name="speed" default="0.36" doc="m/s, driving speed along the lane"/>
+  <arg name="record" default="false"
+       doc="record what the evaluation needs (run_trials --from-bag) to a bag; the simulator
+            then also publishes its ground truth as the surveyed pose on pose_topic"/>
+  <arg name="bag" default="/tmp/orchard_run" doc="bag path prefix (the date is appended)"/>
+  <arg name="pose_topic" default="gps/odometry" doc="surveyed pose of base_link"/>
   <arg name="rviz" default="false" doc="open rviz"/>
   <arg name="time_scale" default="1.0" doc="simulated seconds per wall second"/>
   <arg name="baud" default="500000" doc="emulated serial rate: 9600 | 19200 | 38400 | 500000"/>
@@ -27,6 +32,7 @@
     <param name="time_scale" value="$(arg time_scale)"/>
     <param name="tractor_config" value="$(arg tractor_config)"/>
     <param name="calibration" value="$(arg calibration)"/>
+    <param if="$(arg record)" name="survey_topic" value="$(arg pose_topic)"/>
   </node>
 
   <node pkg="sick_lms_driver" type="lms2xx_emulator" name="lms2xx_emulator" output="screen"
@@ -53,6 +59,11 @@
   <node if="$(arg e_stop_source)" pkg="orchard_control" type="e_stop_source" name="e_stop_source"/>
 
   <node if="$(arg path)" pkg="orchard_sim" type="path_recorder" name="path_recorder"/>
+
+  <include if="$(arg record)" file="$(find orchard_bringup)/launch/include/record.launch">
+    <arg name="bag" value="$(arg bag)"/>
+    <arg name="pose_topic" value="$(arg pose_topic)"/>
+  </include>
 
   <include if="$(arg rviz)" file="$(find orchard_bringup)/launch/rviz.launch"/>
 </launch>

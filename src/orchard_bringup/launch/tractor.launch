@@ -17,6 +17,11 @@
        doc="scanner mounting calibration (calibrate_lms output)"/>
   <arg name="tractor_config" default="$(find orchard_bringup)/config/tractor.yaml"
        doc="tractor geometry, steering and antenna mount"/>
+  <arg name="record" default="false"
+       doc="record what the evaluation needs (run_trials --from-bag) to a bag"/>
+  <arg name="bag" default="$(env HOME)/orchard_run" doc="bag path prefix (the date is appended)"/>
+  <arg name="pose_topic" default="gps/odometry"
+       doc="surveyed pose of base_link, recorded for ground truth where there is one"/>
   <arg name="rviz" default="false" doc="open rviz on this machine"/>
   <arg name="e_stop_source" default="false"
        doc="run the e-stop heartbeat on this machine (a bench: a lost link to the operator then goes unnoticed)"/>
@@ -31,6 +36,11 @@
   </include>
 
   <node if="$(arg e_stop_source)" pkg="orchard_control" type="e_stop_source" name="e_stop_source"/>
+
+  <include if="$(arg record)" file="$(find orchard_bringup)/launch/include/record.launch">
+    <arg name="bag" value="$(arg bag)"/>
+    <arg name="pose_topic" value="$(arg pose_topic)"/>
+  </include>
 
   <include if="$(arg rviz)" file="$(find orchard_bringup)/launch/rviz.launch"/>
 </launch>

@@ -18,6 +18,8 @@ string latched
 
 # m/s, the commanded speed (cmd_vel linear.x).
 float64 speed
+# m/s, the speed set-point (~speed).
+float64 speed_setpoint
 # rad, the commanded front-wheel angle, + left.
 float64 steering_angle
 # m, travel counted by the odometer since start-up.

@@ -204,6 +204,7 @@ class RowControllerNode(object):
         msg.state, msg.reason, msg.latched = key
         msg.detail = cmd.detail
         msg.speed = cmd.speed
+        msg.speed_setpoint = self.sup.p.speed
         msg.steering_angle = cmd.steering_angle
         msg.odometer = self.sup.odometer
         est = self.sup.estimate

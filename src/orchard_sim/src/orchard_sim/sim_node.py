@@ -94,6 +94,11 @@ class SimNode:
             if self.publish_clock else None
         self.scan_pub = rospy.Publisher("sim/scan", LaserScan, queue_size=5)
         self.truth_pub = rospy.Publisher("sim/ground_truth", Odometry, queue_size=20)
+        # standing in for an RTK-GPS: the truth as a surveyed pose, for recordings
+        survey = rospy.get_param("~survey_topic", "")
+        if not isinstance(survey, str):
+            raise ValueError("~survey_topic: must be a topic name, got %r" % (survey,))
+        self.survey_pub = rospy.Publisher(survey, Odometry, queue_size=20) if survey else None
         self.status_pub = rospy.Publisher("sim/status", String, queue_size=5, latch=True)
         self.tf_pub = tf2_ros.TransformBroadcaster()
         self.cmd_sub = rospy.Subscriber("cmd_vel", Twist, self._cmd_cb, queue_size=5)
@@ -159,6 +164,8 @@ class SimNode:
         odom.twist.twist.linear.x = tr.v
         odom.twist.twist.angular.z = tr.yaw_rate
         self.truth_pub.publish(odom)
+        if self.survey_pub is not None:
+            self.survey_pub.publish(odom)
         t = TransformStamped()
         t.header = odom.header
         t.child_frame_id = "base_link"
@@ -237,6 +244,8 @@ def main() -> None:
         sim/scan (sensor_msgs/LaserScan): ray-cast ranges in ``~frame_id``
             (angle_min -pi/2, 0 ahead, the world's resolution; +Inf = no return).
         sim/ground_truth (nav_msgs/Odometry): base_link in map.
+        ``~survey_topic`` (nav_msgs/Odometry, when set): the same, standing
+            in for a surveyed pose source (an RTK-GPS) in recordings.
         sim/status (std_msgs/String): JSON {t, along_lane_m, lateral_error_m,
             heading_error_rad, collision, left_lane, goal_reached, cmd_stale,
             speed_mps, stamp}; latched, 10 Hz and on every change.
@@ -254,6 +263,7 @@ def main() -> None:
             /clock is published every ceil(time_scale / (rate * step)) steps.
         ~truth_rate (double, 50.0 Hz): rate of sim/ground_truth and the tf.
         ~frame_id (string, laser): frame of sim/scan.
+        ~survey_topic (string, ""): also publish the ground truth there.
         ~publish_clock (bool, /use_sim_time): publish /clock (be the clock master).
         ~tractor_config (string, required): tractor.yaml (sim.launch passes
             orchard_bringup's config/tractor.yaml).

@@ -27,7 +27,7 @@ import numpy as np
 
 import yaml
 
-from . import analysis, campaign, family, plots
+from . import analysis, bag_eval, campaign, family, plots
 from .world import Lane, WorldError, WorldSpec, build_scene, load_world
 
 DEFAULT_SPEEDS = "0.36,0.48,0.62,0.86,1.23,1.43"
@@ -117,7 +117,8 @@ def _default_signals():
     signal.signal(signal.SIGINT, signal.SIG_DFL)
 
 
-def record_from_json(data: Dict[str, Any], speed: float, lane: Lane) -> analysis.RunRecord:
+def record_from_json(data: Dict[str, Any], speed: float,
+                     lane: Optional[Lane]) -> analysis.RunRecord:
     """RunRecord from the recorder's JSON (truth errors computed here).
 
     :param data: the recorder's JSON dict (see recorder.Recorder.dump).
@@ -128,7 +129,7 @@ def record_from_json(data: Dict[str, Any], speed: float, lane: Lane) -> analysis
     tr = np.array(data["truth"], dtype=float).reshape(-1, 5)
     lat, head, along = [], [], []
     for t, x, y, yaw, _v in tr:
-        a, b, c = lane.truth(x, y, yaw)
+        a, b, c = lane.truth(x, y, yaw)   # lane may be None only without truth
         lat.append(a)
         head.append(b)
         along.append(c)
@@ -360,7 +361,8 @@ def write_report(title: str, world: Optional[WorldSpec], runs: Sequence[Dict[str
                  records: Sequence[analysis.RunRecord], out_dir: str,
                  campaign_stats: Optional[Dict[str, Any]] = None,
                  notes: Sequence[str] = (),
-                 extra: Optional[Mapping[str, Any]] = None) -> Dict[str, Any]:
+                 extra: Optional[Mapping[str, Any]] = None,
+                 paths: bool = True) -> Dict[str, Any]:
     """report.json, details.json, report.md and (for one world) the plots.
 
     :param title: what was run (the world file, or the family and seeds).
@@ -372,6 +374,7 @@ def write_report(title: str, world: Optional[WorldSpec], runs: Sequence[Dict[str
     :param campaign_stats: the campaign section (campaign.summarise), if any.
     :param notes: extra lines at the end of report.md.
     :param extra: further report.json keys (stationary, recommended_speed_mps).
+    :param paths: draw paths.png (the world's trees under the driven paths).
     :returns: the report dict.
     """
     report: Dict[str, Any] = {"world": title, "runs": list(runs)}
@@ -383,10 +386,17 @@ def write_report(title: str, world: Optional[WorldSpec], runs: Sequence[Dict[str
     with open(os.path.join(out_dir, "details.json"), "w") as f:
         json.dump(list(details), f, indent=2)
     notes = list(notes)
+    if world is None and records:
+        # recorded runs without surveyed rows: the error plots need no world
+        plots.plot_errors(records, os.path.join(out_dir, "errors_over_distance.png"))
+        plots.plot_fpe(runs, os.path.join(out_dir, "fpe.png"))
+        if report.get("stationary"):
+            plots.plot_stationary(report["stationary"], runs, os.path.join(out_dir, "fig12.png"))
     if world is not None:
         plots.plot_errors(records, os.path.join(out_dir, "errors_over_distance.png"))
-        plots.plot_paths(build_scene(world), Lane(world), records, world.goal_along_lane,
-                         os.path.join(out_dir, "paths.png"))
+        if paths:
+            plots.plot_paths(build_scene(world), Lane(world), records, world.goal_along_lane,
+                             os.path.join(out_dir, "paths.png"))
         plots.plot_fpe(runs, os.path.join(out_dir, "fpe.png"))
         spec = world.specified_segment or (0.0, world.goal_along_lane)
         plots.plot_specified(records, spec, os.path.join(out_dir, "fig11.png"))
@@ -452,12 +462,92 @@ def stationary_report(data: Mapping[str, Any], world: WorldSpec, along: float,
     return out
 
 
+def record_from_bag(data: Dict[str, Any], speed: float,
+                    rows: Optional[WorldSpec]) -> analysis.RunRecord:
+    """RunRecord of a recorded run: ground truth from the surveyed pose and
+    the row lines when there are both, else none (NaN) and the along-lane
+    distance from the controller's odometer (bag_eval.along_from_odometer)."""
+    if rows is not None and data["truth"]:
+        return record_from_json(data, speed, Lane(rows))
+    t, along = bag_eval.along_from_odometer(data)
+    rec = record_from_json(dict(data, truth=[]), speed, None)
+    nan = np.full(len(t), np.nan)
+    rec.truth = analysis.Series(t, nan, nan)
+    rec.truth_along = along
+    rec.truth_xy = np.zeros((len(t), 2))
+    rec.completed = True
+    rec.outcome = "recorded"
+    return rec
+
+
+def _from_bags(args: argparse.Namespace, bad) -> int:
+    """run_trials --from-bag: the report of recorded runs (see main)."""
+    if args.rows and not args.pose_topic:
+        return bad("--rows needs --pose-topic")
+    rows = None
+    try:
+        if args.rows:
+            rows = bag_eval.load_rows(args.rows)
+        datas = [bag_eval.read_bag(b, args.pose_topic) for b in args.from_bag]
+    except (WorldError, bag_eval.BagError) as e:
+        return bad(str(e))
+    spec = None
+    if args.specified:
+        try:
+            a, b = (float(x) for x in args.specified.split(","))
+        except ValueError:
+            return bad("--specified: A,B in metres, got %r" % args.specified)
+        spec = (a, b)
+    os.makedirs(args.out, exist_ok=True)
+    runs, details, records, extra = [], [], [], {}
+    for path, data in zip(args.from_bag, datas):
+        speed = bag_eval.commanded_speed(data)
+        rec = record_from_bag(data, speed, rows)
+        if speed == 0.0:
+            truth = (0.0, 0.0) if rows is not None else (
+                float(np.mean(rec.raw.lateral)), float(np.mean(rec.raw.heading)))
+            st = analysis._clean(analysis.stationary_metrics(rec.raw, rec.ar, truth))
+            st.update({"bag": os.path.abspath(path), "duration_s": rec.duration_s,
+                       "about": "the surveyed pose" if rows is not None else "their mean"})
+            extra["stationary"] = st
+            continue
+        goal = rows.goal_along_lane if rows is not None else float(np.nanmax(rec.truth_along))
+        segment = rows.specified_segment if rows is not None else spec
+        run, det = analysis.run_metrics(rec, goal, segment, args.approach_m)
+        reasons, final = stop_summary({"controller": [r[:3] for r in data["controller"]]})
+        run.update({"trial_id": os.path.splitext(os.path.basename(path))[0], "seed": None,
+                    "world": os.path.abspath(path), "end": "recorded", "left_lane": False,
+                    "stop_reasons": reasons, "final_reason": final, "obstacle": False,
+                    "rows_end_at_goal": False, "ground_truth_source":
+                    args.pose_topic if rows is not None else None})
+        runs.append(run)
+        details.append(det)
+        records.append(rec)
+    if not runs and "stationary" not in extra:
+        return bad("no run in the bags")
+    extra["recommended_speed_mps"] = analysis.recommended_speed(runs)
+    extra["recommendation_rule"] = analysis.RECOMMENDATION_RULE
+    title = "recorded: " + ", ".join(os.path.basename(b) for b in args.from_bag)
+    notes = ["", "Recorded runs: %s. Ground truth: %s." % (
+        ", ".join(args.from_bag),
+        "the surveyed pose on %s against %s" % (args.pose_topic, args.rows) if rows is not None
+        else "none (the along-lane distance is the controller's odometer from the first valid "
+        "estimate)")]
+    write_report(title, rows if records else None, runs, details, records, args.out, None,
+                 notes, extra, paths=rows is not None)
+    print("run_trials: wrote %s" % os.path.join(args.out, "report.md"))
+    return 0
+
+
 def _args(argv: Optional[Sequence[str]]) -> argparse.ArgumentParser:
     ap = argparse.ArgumentParser(prog="run_trials", description="Speed trials in the "
                                  "orchard simulator (the paper's Tables 1-2), one world or a "
                                  "seeded campaign over many.")
     src = ap.add_mutually_exclusive_group(required=True)
     src.add_argument("--world", help="world YAML file")
+    src.add_argument("--from-bag", nargs="+", metavar="BAG",
+                     help="evaluate recorded runs (tractor.launch record:=true), one per bag; "
+                     "a parked one gives the stationary figures")
     src.add_argument("--family", help="orchard family YAML (with --seeds): one generated "
                      "world per seed")
     ap.add_argument("--seeds", type=int, default=0,
@@ -484,6 +574,12 @@ def _args(argv: Optional[Sequence[str]]) -> argparse.ArgumentParser:
                     help="with --world: also park the tractor in the lane (speed 0, the stack "
                     "running) for SECONDS of sim time and report the stationary noise floor "
                     "(the paper's Fig. 12)")
+    ap.add_argument("--pose-topic", help="with --from-bag: the surveyed pose of base_link "
+                    "(nav_msgs/Odometry or geometry_msgs/PoseStamped) for ground truth")
+    ap.add_argument("--rows", help="with --pose-topic: the surveyed row lines (YAML: rows, "
+                    "goal_along_lane, specified_segment)")
+    ap.add_argument("--specified", help="with --from-bag and no --rows: the specified run "
+                    "A,B in m of odometer from the first valid estimate")
     ap.add_argument("--approach-m", type=float, default=analysis.APPROACH_M,
                     help="along-lane end (m) of the approach (default %g)" % analysis.APPROACH_M)
     ap.add_argument("--time-scale", type=float, default=1.0,
@@ -544,6 +640,9 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     def bad(msg):
         sys.stderr.write("run_trials: %s\n" % msg)
         return 2
+
+    if args.from_bag:
+        return _from_bags(args, bad)
 
     if not args.time_scale > 0.0:
         return bad("--time-scale must be > 0")
