@@ -122,7 +122,8 @@ class TurnPlan:
     def why(self) -> str:
         """One line: the kind chosen and why not the others."""
         others = "; ".join("%s: %s" % kv for kv in self.reasons.items())
-        return "%s, %.1f s%s" % (self.kind, self.duration_s, (" (" + others + ")") if others else "")
+        tail = (" (" + others + ")") if others else ""
+        return "%s, %.1f s%s" % (self.kind, self.duration_s, tail)
 
 
 def integrate(segments: Sequence[Segment], start: Tuple[float, float, float] = (0.0, 0.0, 0.0),
