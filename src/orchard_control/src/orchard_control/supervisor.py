@@ -25,8 +25,20 @@ gap             invalid estimates for > gap_distance        0 at once   a fresh 
 obstacle        obstacle clearance <= v^2 / (2 max_decel)   max_decel   resume() once clear
                 + v distance_window / 2; also a corridor
                 the scanner cannot see (unknown distance)
-row_end         row end + row_end_offset reached            max_decel   resume()
+row_end         row end + row_end_offset reached            max_decel   resume(), or a mission
+                                                                        taking the tractor on
+                                                                        (guidance mode path)
+hold            a mission holds the tractor (guidance       max_decel   the mission's guidance
+                mode hold), or guided and no guidance yet
 ==============  ==========================================  ==========  ===========================
+
+Guided by a mission (``guided=True``, :meth:`Supervisor.set_guidance`), the
+mission chooses the mode: ``row`` (the lane is followed as above), ``path``
+(speed, in reverse too, and steering come from the mission, which follows a
+planned headland turn on odometry; the stops of e_stop and stale apply, stale
+also when the guidance is older than guidance_timeout or the odometry older
+than odom_timeout; obstacle from the guidance's distance along the path) or
+``hold`` (brake to a stop; lane_not_found when the mission says so).
 
 Travel (the odometer) is the larger of the measured odometry, when fresh,
 and a model of the tractor's speed that follows the command within
@@ -47,8 +59,9 @@ from typing import List, Optional, Tuple, Union
 from orchard_control.steering import (PurePursuit, RateLimiter, SteeringParams,
                                       speed_for_confidence, twist_from_steering)
 
-__all__ = ["State", "Reason", "Estimate", "Command", "ControllerParams", "DistanceWindow",
-           "Supervisor", "STATES", "REASONS", "LATCHING", "UNKNOWN"]
+__all__ = ["State", "Reason", "Estimate", "Guidance", "Command", "ControllerParams",
+           "DistanceWindow", "Supervisor", "STATES", "REASONS", "LATCHING", "UNKNOWN",
+           "MODES"]
 
 
 class State(str, enum.Enum):
@@ -75,6 +88,7 @@ class Reason(str, enum.Enum):
     E_STOP = "e_stop"
     OBSTACLE = "obstacle"
     ROW_END = "row_end"
+    HOLD = "hold"
 
     def __str__(self) -> str:
         return self.value
@@ -88,6 +102,8 @@ LATCHING = (Reason.E_STOP, Reason.OBSTACLE, Reason.ROW_END)
 #: a valid estimate whose corridor the scanner could not see.
 UNKNOWN = float("-inf")
 INF = float("inf")
+#: Guidance modes: follow the lane, follow the mission's path, stand.
+MODES = ("row", "path", "hold")
 # Below this remaining distance (m) the row-end target counts as reached.
 _ARRIVED = 0.005
 # Faster measured speeds (m/s) are not a tractor's: ignored.
@@ -129,6 +145,37 @@ class Estimate(object):
         self.confidence = min(max(c, 0.0), 1.0) if math.isfinite(c) else 0.0
         self.end_of_row_distance = float(end_of_row_distance)
         self.obstacle_distance = float(obstacle_distance)
+
+
+class Guidance(object):
+    """What a mission asks of the supervisor (see the module's notes).
+
+    :param stamp: ROS time (s) the guidance was made.
+    :param mode: one of :data:`MODES`.
+    :param speed: m/s, signed (negative: reverse); path mode only.
+    :param steering_angle: rad, front wheels, + left; path mode only.
+    :param obstacle_distance: m along the path to the first return the
+        footprint would touch (+Inf: clear, NaN: the path cannot be seen).
+    :param reason: hold mode: ``lane_not_found`` or any other word (a hold).
+    :param detail: one line for the operator.
+    :raises ValueError: an unknown mode.
+    """
+
+    __slots__ = ("stamp", "mode", "speed", "steering_angle", "obstacle_distance", "reason",
+                 "detail")
+
+    def __init__(self, stamp: float, mode: str, speed: float = 0.0, steering_angle: float = 0.0,
+                 obstacle_distance: float = float("inf"), reason: str = "",
+                 detail: str = "") -> None:
+        if mode not in MODES:
+            raise ValueError("guidance mode must be one of %s, got %r" % ("|".join(MODES), mode))
+        self.stamp = float(stamp)
+        self.mode = mode
+        self.speed = float(speed)
+        self.steering_angle = float(steering_angle)
+        self.obstacle_distance = float(obstacle_distance)
+        self.reason = str(reason)
+        self.detail = str(detail)
 
 
 class Command(object):
@@ -179,6 +226,8 @@ class ControllerParams(object):
         ("e_stop_timeout", 0.5, (0.0, 10.0, False),
          "s, e-stop heartbeat silence that latches an e-stop (0: no heartbeat required)"),
         ("odom_timeout", 0.2, (0.0, INF, True), "s, older measured odometry is not used"),
+        ("guidance_timeout", 0.5, (0.0, 10.0, True),
+         "s, older guidance from a mission stops the tractor (guided only)"),
         ("gap_distance", 3.0, (0.0, INF, False), "m, blind travel allowed in a gap"),
         ("gap_steer_decay", 1.0, (0.0, INF, False),
          "m, e-folding distance of the held steering angle in a gap (0: hold)"),
@@ -336,13 +385,15 @@ class Supervisor(object):
 
     def __init__(self, params: Optional[ControllerParams] = None,
                  steering: Optional[SteeringParams] = None,
-                 latched: Union[Reason, str] = Reason.NONE) -> None:
+                 latched: Union[Reason, str] = Reason.NONE, guided: bool = False) -> None:
         """
         :param params: ControllerParams (default: all defaults).
         :param steering: SteeringParams (gains, wheelbase, actuator limits;
             default: all defaults).
         :param latched: a latching Reason (or its string value) to start with
             (restored after a restart of the node), or Reason.NONE.
+        :param guided: a mission guides the tractor (:meth:`set_guidance`):
+            nothing moves before its first guidance or after it falls silent.
         :raises ValueError: latched is not a latching reason.
         """
         self.p = params if params is not None else ControllerParams()
@@ -354,6 +405,9 @@ class Supervisor(object):
             raise ValueError("latched must be one of %s, got %r"
                              % ("|".join(r.value for r in LATCHING), latched.value))
         self.estimate = None
+        self.guided = bool(guided)
+        self.guidance = None     # the newest Guidance
+        self.direction = 1.0     # of travel: -1 reversing (path mode only)
         self.e_stop = False
         self.latched = latched   # a latching stop reason, cleared by resume()
         self.latch_detail = "restored after restart" if latched else ""
@@ -436,6 +490,26 @@ class Supervisor(object):
         self._obstacles.add(t, mark, UNKNOWN if math.isnan(d) else d)
         if self.latched != Reason.ROW_END:
             self._row_ends.add(t, mark, est.end_of_row_distance)
+
+    def set_guidance(self, g: Guidance, now: float) -> None:
+        """Store the mission's newest :class:`Guidance` received at ROS time now (s).
+
+        Taking the tractor on along a path after it stopped at a row end is
+        the mission's decision: it clears the row_end latch (no other).
+        """
+        if g.mode == "path" and self.latched == Reason.ROW_END:
+            self.latched = Reason.NONE
+            self.latch_detail = ""
+            self._row_end = None
+            self._row_ends.clear()
+        self.guidance = g
+
+    @property
+    def mode(self) -> str:
+        """The guidance mode in force: 'row' unless a mission says otherwise."""
+        if not self.guided:
+            return "row"
+        return self.guidance.mode if self.guidance is not None else "hold"
 
     def set_e_stop(self, active: bool, now: float) -> None:
         """E-stop heartbeat received at ROS time now (s); true latches a stop."""
@@ -601,6 +675,9 @@ class Supervisor(object):
         elif heartbeat == "silent":
             self._latch(Reason.E_STOP, "e-stop heartbeat silent for more than %.2f s"
                         % p.e_stop_timeout)
+        if self.guided and self.mode != "row":
+            return self._step_guided(now, dt, dt_ramp, stepped_back, heartbeat)
+        self.direction = 1.0
         if self.latched == Reason.E_STOP:
             immediate, detail = Reason.E_STOP, self.latch_detail
         elif stepped_back:
@@ -690,9 +767,85 @@ class Supervisor(object):
         state = State.RUNNING if est.valid else State.GAP
         return self._output(speed, Reason.NONE, state, "", steer_target=steer_target, dt=dt)
 
+    def _step_guided(self, now, dt, dt_ramp, stepped_back, heartbeat):
+        """A cycle in the mission's path or hold mode."""
+        p = self.p
+        g = self.guidance
+        immediate, detail, waiting = Reason.NONE, "", False
+        if self.latched == Reason.E_STOP:
+            immediate, detail = Reason.E_STOP, self.latch_detail
+        elif stepped_back:
+            immediate, detail = Reason.STALE, "clock stepped back %.3f s" % stepped_back
+        elif heartbeat == "never":
+            immediate, detail, waiting = Reason.E_STOP, "no e-stop heartbeat yet", True
+        elif g is None:
+            immediate, detail, waiting = Reason.HOLD, "no guidance from the mission yet", True
+        else:
+            age = now - g.stamp
+            if age > p.guidance_timeout:
+                immediate = Reason.STALE
+                detail = ("guidance %.3f s old (guidance_timeout %.3f s)"
+                          % (age, p.guidance_timeout))
+            elif -age > p.future_tolerance:
+                immediate = Reason.STALE
+                detail = ("guidance stamped %.3f s in the future (tolerance %.3f s): clock fault"
+                          % (-age, p.future_tolerance))
+            elif g.mode == "path" and not self._odom_fresh(self.mono):
+                immediate = Reason.STALE
+                silent = (self.mono - self._odom_mono if self._odom_mono is not None
+                          else float("inf"))
+                detail = ("no odometry for %.3f s (odom_timeout %.3f s): the path is driven on it"
+                          % (silent, p.odom_timeout))
+        self.obstacle_clearance = float("inf")
+        self.row_end_remaining = float("inf")
+        self.obstacle_unknown = False
+        if immediate:
+            self.speed = 0.0
+            state = State.WAITING if waiting else State.STOPPED
+            if not waiting:
+                self.last_stop_reason = immediate
+            return self._output(0.0, immediate, state, detail, immediate=True)
+        brake = max(self.speed - p.max_decel * dt_ramp, 0.0)
+        if g.mode == "hold":
+            reason = Reason.LANE_NOT_FOUND if g.reason == Reason.LANE_NOT_FOUND else Reason.HOLD
+            state = State.STOPPING if brake > 0.0 else State.STOPPED
+            return self._output(brake, reason, state, g.detail or g.reason, dt=dt)
+        v_now = max(self.speed, self.v_model)
+        v_target = abs(g.speed)
+        d = g.obstacle_distance
+        if math.isnan(d):
+            self.obstacle_unknown = True
+            self.obstacle_clearance = UNKNOWN
+            self._latch(Reason.OBSTACLE, "path ahead unknown (unreadable beams)")
+        elif math.isfinite(d):
+            c = d - p.stop_margin
+            self.obstacle_clearance = c
+            if c <= v_now * v_now / (2.0 * p.max_decel):
+                self._latch(Reason.OBSTACLE, "clearance %.2f m along the path" % c)
+            else:
+                v_target = min(v_target, math.sqrt(2.0 * p.slowdown_decel * c))
+        if self.latched:
+            state = State.STOPPING if brake > 0.0 else State.STOPPED
+            return self._output(brake, self.latched, state, self.latch_detail,
+                                steer_target=g.steering_angle, dt=dt, standing_steer=True)
+        want = 1.0 if g.speed >= 0.0 else -1.0
+        if want != self.direction:
+            # a change of direction passes through a stop
+            if self.speed > 0.0:
+                v_target = 0.0
+            else:
+                self.direction = want
+        if v_target > self.speed:
+            speed = min(v_target, self.speed + p.max_accel * dt_ramp)
+        else:
+            speed = max(v_target, self.speed - p.max_decel * dt_ramp)
+        return self._output(speed, Reason.NONE, State.RUNNING, "", steer_target=g.steering_angle,
+                            dt=dt, standing_steer=True)
+
     def _output(self, speed, reason, state, detail, steer_target=None, dt=0.0,
-                immediate=False):
-        """Set the commanded speed, slew the steering, build the Command."""
+                immediate=False, standing_steer=False):
+        """Set the commanded speed (a magnitude; self.direction gives the
+        sign), slew the steering, build the Command."""
         if not math.isfinite(speed) or speed < 0.0:
             speed = 0.0
         self.speed = speed
@@ -701,10 +854,11 @@ class Supervisor(object):
         self.state = state
         self.reason = reason
         self.detail = detail
-        if immediate or steer_target is None or (speed == 0.0 and state != State.RUNNING):
+        if immediate or steer_target is None or not math.isfinite(steer_target) or (
+                speed == 0.0 and state != State.RUNNING and not standing_steer):
             steer_target = self.steer.value   # do not steer at standstill
         delta = self.steer.step(steer_target, dt)
-        v, wz = twist_from_steering(speed, delta, self.sp.wheelbase)
+        v, wz = twist_from_steering(self.direction * speed, delta, self.sp.wheelbase)
         if not (math.isfinite(v) and math.isfinite(wz)):
             # the rate limiter keeps delta finite; a non-finite twist stops
             self.speed = 0.0
