@@ -6,8 +6,10 @@ Frame of a turn (m, rad): x along the lane just left, 0 at the row ends and
 positive into the headland; y to the left; the turn starts with base_link at
 ``(x0, 0)`` heading +x and must end at ``(x_end, offset)`` heading -x, in
 front of the next lane (``offset`` > 0: the next lane is to the left). The
-headland is free ground for ``0 < x < depth``; behind the row ends (x < 0)
-the footprint must stay inside the lane just left or the next one.
+headland is free ground for ``0 < x < depth``; the footprint keeps
+``margin`` from its far edge, and up to ``margin`` beyond the row ends
+(x < margin) it must stay ``margin`` inside the lane just left or the next
+one.
 
 A path is a list of :class:`Segment`: a length of travel (forwards or in
 reverse) along which the curvature goes linearly from one value to another
@@ -338,8 +340,9 @@ def _check(kind: str, segments: List[Segment], g: TurnGeometry, offset: float, d
     if deepest > depth - g.margin:
         return None, ("the footprint reaches %.1f m into the headland, %.1f m are free"
                       % (deepest, depth)), deepest
-    # behind the row ends only inside the two lanes (the rows' ends are trees)
-    inside = corners[:, 0] < -1e-6
+    # up to the margin beyond the row ends only inside the two lanes (the
+    # rows end in trees whose canopies reach past the row-end line)
+    inside = corners[:, 0] < g.margin
     if inside.any():
         y = corners[inside, 1]
         half = 0.5 * g.lane_width - g.margin

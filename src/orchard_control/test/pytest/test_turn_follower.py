@@ -48,7 +48,7 @@ def drive(plan, speed, start=(0.5, 0.0, 0.0), accel=0.5, decel=1.0, dt=0.01, cyc
 
 
 @pytest.mark.parametrize("offset,depth,speed,kind", [
-    (3.0, 13.0, 0.5, "omega"), (-3.0, 13.0, 0.5, "omega"),
+    (3.0, 14.5, 0.5, "omega"), (-3.0, 14.5, 0.5, "omega"),
     (3.0, 8.0, 0.5, "k_turn"), (3.0, 8.0, 1.2, "k_turn"), (-3.0, 8.0, 0.8, "k_turn"),
     (9.0, 10.0, 0.8, "u_turn"), (9.0, 10.0, 1.2, "u_turn"), (6.0, 10.0, 1.2, "omega"),
 ])

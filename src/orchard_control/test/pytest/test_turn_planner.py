@@ -77,11 +77,11 @@ def test_minimum_radius_is_the_tractors():
 
 def test_adjacent_lane_deep_headland_is_an_omega_turn():
     # an adjacent lane is closer than two turning radii: no plain U-turn
-    plan = plan_turn(G, 3.0, 13.0, 0.5)
+    plan = plan_turn(G, 3.0, 14.5, 0.5)
     assert plan.kind == "omega"
     assert "2 radii" in plan.reasons["u_turn"]
     assert "not needed" in plan.reasons["k_turn"]
-    assert_feasible(plan, 3.0, 13.0, 0.5)
+    assert_feasible(plan, 3.0, 14.5, 0.5)
     # the loop first swings away from the next lane (to the right here)
     assert plan.poses[:, 1].min() < -0.5
 
@@ -108,7 +108,7 @@ def test_skip_one_lane_needs_no_reversing_in_a_deep_headland():
     assert_feasible(plan, 6.0, 10.0, 0.8)
 
 
-@pytest.mark.parametrize("offset,depth,speed", [(3.0, 13.0, 0.5), (3.0, 8.0, 0.8),
+@pytest.mark.parametrize("offset,depth,speed", [(3.0, 14.5, 0.5), (3.0, 8.0, 0.8),
                                                 (9.0, 10.0, 1.2)])
 def test_right_turns_mirror_left_ones(offset, depth, speed):
     left = plan_turn(G, offset, depth, speed)
@@ -128,7 +128,7 @@ def test_faster_turns_need_longer_clothoids():
 
 
 def test_preferred_kind_is_taken_when_it_fits():
-    plan = plan_turn(G, 3.0, 13.0, 0.5, prefer="k_turn")
+    plan = plan_turn(G, 3.0, 14.5, 0.5, prefer="k_turn")
     assert plan.kind == "k_turn"
     assert plan.reasons["omega"] == "k_turn preferred"
 
