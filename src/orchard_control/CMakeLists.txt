@@ -8,6 +8,7 @@ catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS scripts/ar_filter scripts/row_controller scripts/e_stop_source
+  scripts/block_mission scripts/drive_block
   bench/run_bench
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

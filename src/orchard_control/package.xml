@@ -5,7 +5,9 @@
   <description>
     Row following for an orchard tractor: an AR(k) noise filter on the lateral
     and heading error (Yule-Walker coefficients, order by Akaike's final
-    prediction error) and a steering controller with fail-safe stops.
+    prediction error) and a steering controller with fail-safe stops; whole
+    blocks of lanes with planned headland turns (omega, U-turn, K-turn) as
+    an actionlib action.
   </description>
   <maintainer email="orchard_nav@example.com">orchard_nav maintainers</maintainer>
   <license>BSD-3-Clause</license>
@@ -14,6 +16,11 @@
   <buildtool_depend>python3-setuptools</buildtool_depend>
 
   <exec_depend>rospy</exec_depend>
+  <exec_depend>actionlib</exec_depend>
+  <exec_depend>sensor_msgs</exec_depend>
+  <exec_depend>visualization_msgs</exec_depend>
+  <exec_depend>tf2_ros</exec_depend>
+  <exec_depend>python3-scipy</exec_depend>
   <exec_depend>std_msgs</exec_depend>
   <exec_depend>std_srvs</exec_depend>
   <exec_depend>geometry_msgs</exec_depend>

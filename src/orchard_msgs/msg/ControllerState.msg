@@ -8,15 +8,18 @@ std_msgs/Header header
 
 # waiting | running | gap | stopping | stopped
 string state
+# row (following the lane) | path (a mission's headland turn) | hold (a
+# mission holds the tractor); always row without a mission (~guided false).
+string mode
 # Why the speed is limited to zero now: "" (none), no_estimate,
-# lane_not_found, stale, gap, e_stop, obstacle, row_end.
+# lane_not_found, stale, gap, e_stop, obstacle, row_end, hold.
 string reason
 # One line on the reason, e.g. "estimate 0.412 s old (max_age 0.300 s)".
 string detail
 # The latched stop (e_stop, obstacle, row_end) that only ~resume clears, or "".
 string latched
 
-# m/s, the commanded speed (cmd_vel linear.x).
+# m/s, the commanded speed (cmd_vel linear.x; negative: reverse).
 float64 speed
 # m/s, the speed set-point (~speed).
 float64 speed_setpoint

@@ -67,6 +67,18 @@ class Block:
     direction: Tuple[float, float]     #: unit vector of the block's +x in the world frame
     lane_table: Tuple[Lane, ...]       #: every lane between two rows, by index
 
+    def with_lanes(self, lanes: Sequence[int]) -> "Block":
+        """The same block driving other lanes (a mission goal's).
+
+        :raises BlockError: naming ``lanes[j]``, as :func:`parse_block` would.
+        """
+        if not lanes:
+            raise BlockError("lanes: must be a non-empty list of lane indices, got %r"
+                             % (list(lanes),))
+        checked = _check_lanes(list(lanes), len(self.lane_table), len(self.lane_table) + 1,
+                               "lanes")
+        return Block(tuple(checked), self.headland_m, self.direction, self.lane_table)
+
     def lane(self, i: int) -> Lane:
         """The lane of index i."""
         return self.lane_table[i]
@@ -95,6 +107,22 @@ class Block:
                                     self.headland_m + (origin - a_lo),
                                     min(cur.width, nxt.width), cur.start - origin, False))
         return out
+
+
+def _check_lanes(lanes: Sequence[Any], n_lanes: int, n_rows: int, key: str) -> List[int]:
+    checked: List[int] = []
+    for j, lane in enumerate(lanes):
+        if isinstance(lane, bool) or not isinstance(lane, int):
+            raise BlockError("%s[%d]: must be a lane index (int), got %r" % (key, j, lane))
+        if not 0 <= lane < n_lanes:
+            raise BlockError("%s[%d]: lane %d needs rows %d and %d; the world has %d rows "
+                             "(lanes 0..%d)" % (key, j, lane, lane, lane + 1, n_rows,
+                                                n_lanes - 1))
+        if checked and checked[-1] == lane:
+            raise BlockError("%s[%d]: lane %d twice in a row: no turn between them"
+                             % (key, j, lane))
+        checked.append(lane)
+    return checked
 
 
 def _point(v: Any, key: str) -> Tuple[float, float]:
@@ -180,16 +208,5 @@ def parse_block(rows: Any, block: Any, lanes: Optional[Sequence[int]] = None) ->
             raise BlockError("rows[%d], rows[%d]: on the same line: no lane between them"
                              % (i0, i1))
         table.append(Lane(k, 0.5 * (c0 + c1), c1 - c0, min(lo0, lo1), max(hi0, hi1)))
-    checked = []
-    for j, lane in enumerate(lanes):
-        if isinstance(lane, bool) or not isinstance(lane, int):
-            raise BlockError("%s[%d]: must be a lane index (int), got %r" % (key, j, lane))
-        if not 0 <= lane < len(table):
-            raise BlockError("%s[%d]: lane %d needs rows %d and %d; the world has %d rows "
-                             "(lanes 0..%d)" % (key, j, lane, lane, lane + 1, len(spans),
-                                                len(table) - 1))
-        if checked and checked[-1] == lane:
-            raise BlockError("%s[%d]: lane %d twice in a row: no turn between them"
-                             % (key, j, lane))
-        checked.append(lane)
+    checked = _check_lanes(lanes, len(table), len(spans), key)
     return Block(tuple(checked), float(h), (ux, uy), tuple(table))

@@ -10,7 +10,7 @@ import diagnostic_updater
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
-from orchard_msgs.msg import ControllerState, RowEstimate
+from orchard_msgs.msg import ControllerState, Guidance as GuidanceMsg, RowEstimate
 from std_msgs.msg import Bool, Float64
 from std_srvs.srv import Trigger, TriggerResponse
 
@@ -18,8 +18,8 @@ from orchard_tractor import TractorConfigError, load_tractor
 
 from orchard_control.params import ParamError, as_float
 from orchard_control.steering import SteeringParams
-from orchard_control.supervisor import (LATCHING, ControllerParams, Estimate, Reason, State,
-                                        Supervisor)
+from orchard_control.supervisor import (LATCHING, ControllerParams, Estimate, Guidance, Reason,
+                                        State, Supervisor)
 
 _LEVEL = {
     "running": DiagnosticStatus.OK,
@@ -31,6 +31,7 @@ _STOP_LEVEL = {
     "lane_not_found": DiagnosticStatus.WARN,
     "obstacle": DiagnosticStatus.WARN,
     "e_stop": DiagnosticStatus.WARN,
+    "hold": DiagnosticStatus.OK,
     "gap": DiagnosticStatus.ERROR,
     "stale": DiagnosticStatus.ERROR,
     "no_estimate": DiagnosticStatus.ERROR,
@@ -76,7 +77,10 @@ def _read_params():
     if latched not in ("",) + tuple(r.value for r in LATCHING):
         raise ParamError("latched", "must be empty or one of %s, got %r"
                          % ("|".join(r.value for r in LATCHING), latched))
-    return cparams, sparams, Reason(latched)
+    guided = rospy.get_param("~guided", False)
+    if not isinstance(guided, bool):
+        raise ParamError("guided", "must be true or false, got %r" % (guided,))
+    return cparams, sparams, Reason(latched), guided
 
 
 def _guarded(fn):
@@ -99,9 +103,9 @@ class RowControllerNode(object):
     """
 
     def __init__(self) -> None:
-        cparams, sparams, latched = _read_params()
+        cparams, sparams, latched, guided = _read_params()
         self.rate = cparams.rate
-        self.sup = Supervisor(cparams, sparams, latched=latched)
+        self.sup = Supervisor(cparams, sparams, latched=latched, guided=guided)
         if latched:
             rospy.logwarn("row_controller: starting latched (%s) as left by the previous run; "
                           "call ~resume to re-arm", latched)
@@ -121,6 +125,8 @@ class RowControllerNode(object):
                                         queue_size=1)
         self.estop_sub = rospy.Subscriber("e_stop", Bool, self.e_stop_cb, queue_size=10)
         self.odom_sub = rospy.Subscriber("odom", Odometry, self.odom_cb, queue_size=1)
+        self.guidance_sub = (rospy.Subscriber("guidance", GuidanceMsg, self.guidance_cb,
+                                              queue_size=1) if guided else None)
         self.srv = rospy.Service("~resume", Trigger, self.resume_cb)
         # reset=True: a backward jump of ROS time (a bag looped with --clock, a
         # simulator restart) restarts the timers instead of killing them
@@ -144,6 +150,17 @@ class RowControllerNode(object):
         if msg.data:
             self._step()   # zero now, not at the next cycle
 
+    def guidance_cb(self, msg):
+        """A mission's Guidance (mode, m/s, rad, m) into the supervisor."""
+        try:
+            g = Guidance(msg.header.stamp.to_sec(), msg.mode, msg.speed, msg.steering_angle,
+                         msg.obstacle_distance, msg.reason, msg.detail)
+        except ValueError as exc:
+            rospy.logerr_throttle(1.0, "row_controller: guidance ignored: %s", exc)
+            return
+        with self.lock:
+            self.sup.set_guidance(g, rospy.get_time())
+
     def odom_cb(self, msg):
         """Measured speed (twist.linear.x, m/s) into the supervisor's odometer."""
         with self.lock:
@@ -155,7 +172,7 @@ class RowControllerNode(object):
         estimate, e-stop heartbeat silent)."""
         with self.lock:
             cmd = self.last_cmd
-            due = cmd is not None and cmd.speed > 0.0 and self.sup.urgent(rospy.get_time())
+            due = cmd is not None and cmd.speed != 0.0 and self.sup.urgent(rospy.get_time())
         if due:
             self._step()
 
@@ -196,12 +213,12 @@ class RowControllerNode(object):
     def _publish_state(self, cmd):
         """ControllerState on every change and at 1 Hz."""
         now = rospy.get_time()
-        key = (str(cmd.state), str(cmd.reason), str(self.sup.latched))
+        key = (str(cmd.state), str(cmd.reason), str(self.sup.latched), self.sup.mode)
         if key == self.state_sent and 0.0 <= now - self.state_sent_t < 1.0:
             return
         msg = ControllerState()
         msg.header.stamp = rospy.Time.from_sec(now) if now > 0.0 else rospy.Time(0)
-        msg.state, msg.reason, msg.latched = key
+        msg.state, msg.reason, msg.latched, msg.mode = key
         msg.detail = cmd.detail
         msg.speed = cmd.speed
         msg.speed_setpoint = self.sup.p.speed
@@ -241,6 +258,9 @@ class RowControllerNode(object):
                                            (" (%s)" % sup.detail) if sup.detail else ""))
             now = rospy.get_time()
             stat.add("state", str(state))
+            stat.add("mode", sup.mode)
+            g = sup.guidance
+            stat.add("guidance age (s)", "%.3f" % (now - g.stamp) if g is not None else "none")
             stat.add("reason", str(sup.reason))
             stat.add("detail", sup.detail)
             stat.add("last stop reason", str(sup.last_stop_reason))
@@ -273,11 +293,14 @@ def main() -> None:
         operator's e-stop source at 10 Hz or more; true stops at once and
         latches, silence for longer than ``~e_stop_timeout`` too.
         ``odom`` (nav_msgs/Odometry, optional): measured speed
-        (twist.linear.x) for the odometer.
+        (twist.linear.x) for the odometer; required on a mission's path.
+        ``guidance`` (orchard_msgs/Guidance, with ``~guided`` only): the
+        mission's mode (row / path / hold) every cycle.
     Published topics (at ~rate; a stale-estimate, heartbeat or e-stop stop
     is also published at once, between cycles):
-        ``cmd_vel`` (geometry_msgs/Twist): linear.x = v (m/s),
-        angular.z = v tan(steer) / wheelbase (rad/s).
+        ``cmd_vel`` (geometry_msgs/Twist): linear.x = v (m/s, negative in
+        reverse on a mission's path), angular.z = v tan(steer) / wheelbase
+        (rad/s).
         ``steering_angle`` (std_msgs/Float64): front-wheel angle, rad, + left.
         ``~state`` (orchard_msgs/ControllerState, latched): state, reason,
         detail and latch, at once on every change and at 1 Hz.
@@ -293,7 +316,9 @@ def main() -> None:
     tractor.yaml, required): the wheelbase, steering limits, braking and
     front overhang come from it only. ``~latched`` (string, ""): the
     latched stop, written by the node itself so that a restarted controller
-    starts latched.
+    starts latched. ``~guided`` (bool, false): a mission (block_mission)
+    guides the tractor; nothing moves before its guidance or once it is
+    older than ``~guidance_timeout`` (0.5 s).
     Required tf: none.  Provided tf: none.
     """
     rospy.init_node("row_controller")

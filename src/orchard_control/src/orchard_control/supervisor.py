@@ -586,13 +586,19 @@ class Supervisor(object):
 
     def urgent(self, now: float) -> bool:
         """True when a step at ROS time now (s) would stop at once (e-stop,
-        heartbeat silence, no or stale estimate, unusable clock)."""
+        heartbeat silence, no or stale estimate, stale guidance or odometry
+        on a mission's path, unusable clock)."""
         if not math.isfinite(now):
             return True
         if self.e_stop or self.latched == Reason.E_STOP:
             return True
         if self._heartbeat(self._mono_at(now)) != "ok":
             return True
+        if self.mode != "row":
+            g = self.guidance
+            if g is None or now - g.stamp > self.p.guidance_timeout:
+                return True
+            return g.mode == "path" and not self._odom_fresh(self._mono_at(now))
         return self.estimate is None or bool(self._staleness(now, self.estimate))
 
     def _update_row_end(self):

@@ -89,3 +89,13 @@ def test_errors_name_the_key(block, lanes, rws, msg):
 def test_slightly_converging_rows_are_still_a_block():
     b = parse_block(rows(5, tilt_deg=1.5), {"lanes": [0, 1], "headland_m": 8.0})
     assert len(b.lane_table) == 4
+
+
+def test_with_lanes_checks_a_goals_lanes():
+    b = parse_block(rows(5), {"lanes": [0, 1], "headland_m": 8.0})
+    assert b.with_lanes([2, 3]).lanes == (2, 3)
+    with pytest.raises(BlockError) as err:
+        b.with_lanes([2, 4])
+    assert str(err.value).startswith("lanes[1]: lane 4 needs rows 4 and 5; the world has 5 rows")
+    with pytest.raises(BlockError):
+        b.with_lanes([])
