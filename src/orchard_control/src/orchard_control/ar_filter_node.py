@@ -3,7 +3,6 @@
 """ROS wrapper of the AR(k) filter: row_estimate -> row_estimate_filtered."""
 
 import math
-import sys
 import threading
 
 import rospy
@@ -12,6 +11,7 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from orchard_msgs.msg import RowEstimate
 
 from orchard_control.ar import MODES, TimedArFilter
+from orchard_control.node_util import run_node
 from orchard_control.params import ParamError, as_bool, as_float, as_int
 
 
@@ -138,10 +138,4 @@ def main() -> None:
         a longer gap between valid estimates restarts the sample history).
     Required tf: none.  Provided tf: none.
     """
-    rospy.init_node("ar_filter")
-    try:
-        ArFilterNode()
-    except ParamError as exc:
-        rospy.logfatal("ar_filter: %s", exc)
-        sys.exit(2)
-    rospy.spin()
+    run_node("ar_filter", ArFilterNode)

@@ -3,7 +3,6 @@
 """ROS wrapper of the block mission: the DriveBlock action, guidance to the row controller."""
 
 import math
-import sys
 import threading
 
 import actionlib
@@ -25,6 +24,7 @@ from orchard_tractor import TractorConfigError, load_tractor
 
 from orchard_control.block import BlockError, parse_block
 from orchard_control.mission import Mission, MissionParams, Phase, compose
+from orchard_control.node_util import run_node
 from orchard_control.params import ParamError, as_float, as_int
 from orchard_control.turn_planner import KINDS, REVERSING, TurnGeometry
 
@@ -365,10 +365,4 @@ def main() -> None:
     ("base_link") and every MissionParams field (the package README).
     Required tf: base_link -> the scan's frame.  Provided tf: none.
     """
-    rospy.init_node("block_mission")
-    try:
-        BlockMissionNode()
-    except ParamError as exc:
-        rospy.logfatal("block_mission: %s", exc)
-        sys.exit(2)
-    rospy.spin()
+    run_node("block_mission", BlockMissionNode)

@@ -2,13 +2,13 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """The operator's e-stop heartbeat: publishes ``e_stop`` at a steady rate."""
 
-import sys
 
 import rospy
 from std_msgs.msg import Bool
 from std_srvs.srv import SetBool, SetBoolResponse
 
-from orchard_control.params import ParamError, as_bool, as_float
+from orchard_control.node_util import run_node
+from orchard_control.params import as_bool, as_float
 
 
 class EStopSourceNode(object):
@@ -55,10 +55,4 @@ def main() -> None:
         ``~engaged`` (bool, false): the state at start-up.
     Required tf: none.  Provided tf: none.
     """
-    rospy.init_node("e_stop_source")
-    try:
-        EStopSourceNode()
-    except ParamError as exc:
-        rospy.logfatal("e_stop_source: %s", exc)
-        sys.exit(2)
-    rospy.spin()
+    run_node("e_stop_source", EStopSourceNode)

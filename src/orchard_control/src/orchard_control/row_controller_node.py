@@ -2,7 +2,6 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """ROS wrapper of the row controller: row_estimate_filtered -> cmd_vel."""
 
-import sys
 import threading
 
 import rospy
@@ -16,6 +15,7 @@ from std_srvs.srv import Trigger, TriggerResponse
 
 from orchard_tractor import TractorConfigError, load_tractor
 
+from orchard_control.node_util import run_node
 from orchard_control.params import ParamError, as_float
 from orchard_control.steering import SteeringParams
 from orchard_control.supervisor import (LATCHING, ControllerParams, Estimate, Guidance, Reason,
@@ -321,10 +321,4 @@ def main() -> None:
     older than ``~guidance_timeout`` (0.5 s).
     Required tf: none.  Provided tf: none.
     """
-    rospy.init_node("row_controller")
-    try:
-        RowControllerNode()
-    except ParamError as exc:
-        rospy.logfatal("row_controller: %s", exc)
-        sys.exit(2)
-    rospy.spin()
+    run_node("row_controller", RowControllerNode)

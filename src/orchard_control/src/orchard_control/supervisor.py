@@ -755,11 +755,7 @@ class Supervisor(object):
                     v_target = min(v_target, math.sqrt(2.0 * p.slowdown_decel * rem))
 
         if immediate:
-            self.speed = 0.0
-            state = State.WAITING if waiting else State.STOPPED
-            if not waiting:
-                self.last_stop_reason = immediate
-            return self._output(0.0, immediate, state, detail, immediate=True)
+            return self._stop_now(immediate, detail, waiting)
         if self.latched:
             # obstacle / row end: brake within max_decel
             speed = max(self.speed - p.max_decel * dt_ramp, 0.0)
@@ -806,11 +802,7 @@ class Supervisor(object):
         self.row_end_remaining = float("inf")
         self.obstacle_unknown = False
         if immediate:
-            self.speed = 0.0
-            state = State.WAITING if waiting else State.STOPPED
-            if not waiting:
-                self.last_stop_reason = immediate
-            return self._output(0.0, immediate, state, detail, immediate=True)
+            return self._stop_now(immediate, detail, waiting)
         brake = max(self.speed - p.max_decel * dt_ramp, 0.0)
         if g.mode == "hold":
             reason = Reason.LANE_NOT_FOUND if g.reason == Reason.LANE_NOT_FOUND else Reason.HOLD
@@ -847,6 +839,14 @@ class Supervisor(object):
             speed = max(v_target, self.speed - p.max_decel * dt_ramp)
         return self._output(speed, Reason.NONE, State.RUNNING, "", steer_target=g.steering_angle,
                             dt=dt, standing_steer=True)
+
+    def _stop_now(self, reason, detail, waiting):
+        """Zero at once for reason (waiting: not started yet, not a stop)."""
+        self.speed = 0.0
+        state = State.WAITING if waiting else State.STOPPED
+        if not waiting:
+            self.last_stop_reason = reason
+        return self._output(0.0, reason, state, detail, immediate=True)
 
     def _output(self, speed, reason, state, detail, steer_target=None, dt=0.0,
                 immediate=False, standing_steer=False):
