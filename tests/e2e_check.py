@@ -34,6 +34,7 @@ from orchard_msgs.msg import RowEstimate
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import Float64, String
+from std_srvs.srv import Trigger
 
 PKG = "orchard_tests"
 
@@ -219,6 +220,22 @@ class EndToEnd(unittest.TestCase):
         self.assertLessEqual(stop - last_stamp, max_age + 0.1)
         self.assertTrue(any(t > first_after for t, _, _ in estimates),
                         "no row_estimate_filtered after the scan resumed")
+        # the stale stop is latched: the scanner is back, the tractor stays
+        # at zero until the operator resumes, then it drives on
+        t_back = rospy.get_time()
+        rospy.sleep(2.0)
+        with self.rec.lock:
+            held = [v for t, v, _ in self.rec.cmds if t > t_back]
+        self.assertTrue(held, "no cmd_vel after the scan resumed")
+        self.assertEqual(max(held), 0.0, "drove off by itself when the scans returned")
+        rospy.wait_for_service("row_controller/resume", 10.0)
+        r = rospy.ServiceProxy("row_controller/resume", Trigger)()
+        self.assertTrue(r.success, r.message)
+        t_resume = rospy.get_time()
+        s = self.wait_until(lambda s: s["stamp"] > t_resume and s["speed_mps"] > 0.1,
+                            "the tractor to drive on after resume")
+        report("held_before_resume_s", "%.1f" % (t_resume - t_back), "s")
+        self.assertFalse(s["collision"])
 
 
 if __name__ == "__main__":

@@ -8,7 +8,7 @@ catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS scripts/ar_filter scripts/row_controller scripts/e_stop_source
-  scripts/block_mission scripts/drive_block
+  scripts/block_mission scripts/drive_block scripts/arm_when_ready
   bench/run_bench
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
@@ -29,4 +29,6 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/controller_restart.test)
   add_rostest(test/controller_clock_jump.test)
   add_rostest(test/controller_obstacle.test)
+  add_rostest(test/controller_lane_not_found.test)
+  add_rostest(test/controller_arming.test)
 endif()

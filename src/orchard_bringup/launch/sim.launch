@@ -24,6 +24,9 @@
   <arg name="path" default="true" doc="record the driven path on driven_path"/>
   <arg name="e_stop_source" default="true"
        doc="run the e-stop heartbeat here (false: a test or the operator provides it)"/>
+  <arg name="arm" default="true"
+       doc="arm the controller once the lane is in sight (arm_when_ready, the simulated
+            operator); false: nothing moves until row_controller/arm is called"/>
 
   <param name="use_sim_time" value="$(arg use_sim_time)"/>
 
@@ -57,6 +60,8 @@
   <!-- the operator's e-stop heartbeat (the controller stops when it is silent);
        rosservice call /e_stop_source/engage true engages the e-stop -->
   <node if="$(arg e_stop_source)" pkg="orchard_control" type="e_stop_source" name="e_stop_source"/>
+
+  <node if="$(arg arm)" pkg="orchard_control" type="arm_when_ready" name="arm_when_ready"/>
 
   <node if="$(arg path)" pkg="orchard_sim" type="path_recorder" name="path_recorder"/>
 

@@ -6,8 +6,11 @@
      The controller does not move without the e-stop heartbeat on e_stop
      (std_msgs/Bool, >= 10 Hz; silence for more than 0.5 s stops and latches):
      run `rosrun orchard_control e_stop_source` where the operator is, or
-     bridge a radio e-stop to that topic. The hardwired e-stop of the tractor
-     stays outside the stack. -->
+     bridge a radio e-stop to that topic. Nothing moves until the operator
+     arms: rosservice call /row_controller/arm (or the rviz operator panel);
+     a fault stop (stale, gap, lane_not_found, obstacle, e_stop) holds until
+     /row_controller/resume. The hardwired e-stop of the tractor stays
+     outside the stack. -->
 <launch>
   <arg name="port" default="/dev/ttyUSB0" doc="serial device of the LMS"/>
   <arg name="baud" default="500000" doc="serial rate: 9600 | 19200 | 38400 | 500000"/>

@@ -14,5 +14,8 @@ confidence_full: 0.5    # confidence giving full speed
 min_speed_ratio: 0.5    # speed fraction at confidence 0
 lookahead_min: 2.5      # m, pure-pursuit look-ahead at standstill
 lookahead_gain: 1.0     # s, look-ahead added per m/s
+acquire_timeout: 2.0    # s, armed at standstill without a lane this long: lane_not_found
+guidance_timeout: 0.5   # s, with guided: older mission guidance stops the tractor
+guided: false           # true: a mission (block_mission) guides the tractor
 # The wheelbase, the steering limits, max_decel and the front overhang come
 # from ~tractor_config (tractor.yaml, required) and nowhere else.

@@ -4,8 +4,10 @@
 """rostest client for row_controller: each stop measured on cmd_vel.
 
 Run with one scenario name as argument: stale, gap, e_stop, heartbeat,
-restart, obstacle, clock_jump. The rig is the operator's e-stop source too: it
-publishes the e_stop heartbeat at 20 Hz unless told otherwise. With the
+restart, obstacle, clock_jump, lane_not_found, arming. The rig is the
+operator: it publishes the e_stop heartbeat at 20 Hz unless told otherwise
+and arms the controller (~arm) before each drive. Each fault latch is shown
+the same way: the fault clears, cmd_vel stays at zero, ~resume drives on. With the
 private parameter ~clock_scale (> 0) the test publishes /clock itself at that
 many simulated seconds per wall second (run it with use_sim_time).
 """
@@ -20,7 +22,7 @@ import rospy
 import rostest
 from geometry_msgs.msg import Twist
 from rosgraph_msgs.msg import Clock
-from orchard_msgs.msg import RowEstimate
+from orchard_msgs.msg import ControllerState, RowEstimate
 from std_msgs.msg import Bool
 from std_srvs.srv import Trigger
 
@@ -94,8 +96,26 @@ class ControllerRig(object):
         with self.lock:
             return [c for c in self.cmds if t0 <= c[0] <= t1]
 
+    def stays_zero(self, test, seconds, what):
+        """cmd_vel is zero (and published) for the next seconds."""
+        t0 = rospy.Time.now().to_sec()
+        rospy.sleep(seconds)
+        cmds = self.cmds_between(t0, rospy.Time.now().to_sec())
+        test.assertTrue(len(cmds) >= 5, "no cmd_vel while " + what)
+        test.assertTrue(all(v == 0.0 for _, v, _, _ in cmds), "moved while " + what)
+
+    def resume_drives(self, test):
+        """~resume succeeds and the tractor drives again."""
+        t2 = rospy.Time.now().to_sec()
+        r = operator_service("resume")()
+        test.assertTrue(r.success, r.message)
+        test.assertIsNotNone(self.wait_for(lambda c: c[1] > 0.0, 2.0, since=t2),
+                             "did not drive again after resume")
+
     def drive_up(self, test):
-        """Wait for the controller and for full speed."""
+        """Arm, wait for the controller and for full speed."""
+        r = arm_when_heard(test)
+        test.assertTrue(r.success, r.message)
         c = self.wait_for(lambda c: c[1] > 0.35, 10.0)
         test.assertIsNotNone(c, "controller never reached the speed set-point")
         test.assertGreater(c[2], 0.0, "lateral_error > 0 (centreline left) must turn left")
@@ -118,10 +138,12 @@ class TestStale(unittest.TestCase):
         self.assertLessEqual(latency, 0.3 + 0.1 + 0.02)
         self.assertGreater(latency, 0.25)   # not before the age limit
         # stays zero while nothing comes in
-        later = rig.cmds_between(c[0], c[0] + 1.0)
-        rospy.sleep(1.0)
-        later = rig.cmds_between(c[0], c[0] + 1.0)
-        self.assertTrue(later and all(v == 0.0 for _, v, _, _ in later))
+        rig.stays_zero(self, 1.0, "no estimates come in")
+        # the scanner is back: the stop is latched
+        with rig.lock:
+            rig.publishing = True
+        rig.stays_zero(self, 1.5, "fresh estimates came back without a resume")
+        rig.resume_drives(self)
 
 
 class TestGap(unittest.TestCase):
@@ -143,13 +165,31 @@ class TestGap(unittest.TestCase):
         self.assertTrue(during)
         self.assertTrue(all(v > 0.35 for _, v, _, _ in during), "kept driving in the gap")
         self.assertAlmostEqual(elapsed, gap / speed, delta=0.25)
-        rospy.sleep(0.5)
-        self.assertTrue(all(v == 0.0 for _, v, _, _ in rig.cmds_between(c[0], c[0] + 0.5)))
+        with rig.lock:
+            rig.valid = True             # the rows are back: latched
+        rig.stays_zero(self, 1.5, "valid estimates came back without a resume")
+        rig.resume_drives(self)
+
+
+def operator_service(name):
+    """The row controller's ~arm, ~stop, ~pause or ~resume."""
+    rospy.wait_for_service("row_controller/" + name, 10.0)
+    return rospy.ServiceProxy("row_controller/" + name, Trigger)
 
 
 def resume_service():
-    rospy.wait_for_service("row_controller/resume", 5.0)
-    return rospy.ServiceProxy("row_controller/resume", Trigger)
+    return operator_service("resume")
+
+
+def arm_when_heard(test):
+    """~arm, retried until the controller has heard the heartbeat (<= 5 s)."""
+    arm = operator_service("arm")
+    deadline = time.monotonic() + 5.0
+    r = arm()
+    while not r.success and "heartbeat" in r.message and time.monotonic() < deadline:
+        time.sleep(0.1)
+        r = arm()
+    return r
 
 
 class TestEStop(unittest.TestCase):
@@ -241,11 +281,13 @@ class TestRestart(unittest.TestCase):
         self.assertTrue(len(after) >= 10, "the restarted controller publishes nothing")
         self.assertTrue(all(v == 0.0 for _, v, _, _ in after),
                         "the restarted controller forgot the e-stop latch")
-        t2 = rospy.Time.now().to_sec()
-        r = resume_service()()
+        # a respawned controller starts disarmed: resume alone does not move it
+        self.assertFalse(resume_service()().success, "resume must need arming after a restart")
+        rig.stays_zero(self, 1.0, "not armed after the restart")
+        r = arm_when_heard(self)
         self.assertTrue(r.success, r.message)
-        self.assertIsNotNone(rig.wait_for(lambda c: c[1] > 0.0, 2.0, since=t2),
-                             "did not drive again after resume")
+        rig.stays_zero(self, 1.0, "armed, but the restored e-stop latch not resumed")
+        rig.resume_drives(self)
 
 
 class TestClockJump(unittest.TestCase):
@@ -261,15 +303,14 @@ class TestClockJump(unittest.TestCase):
                         % len(after))
         zero = [c for c in after if c[1] == 0.0]
         self.assertTrue(zero, "no stop for the clock jump")
-        moving = [c for c in after if c[1] > 0.3 and c[3] > zero[0][3]]
-        self.assertTrue(moving, "did not drive on with fresh estimates after the jump")
-        again = [c for c in after if c[1] > 0.0 and c[3] > zero[0][3]]
+        self.assertTrue(all(c[1] == 0.0 for c in after if c[3] > zero[0][3]),
+                        "drove on after the clock jump without a resume (a stale fault)")
         gaps = [b[3] - a[3] for a, b in zip(after, after[1:])]
         print("MEASURED clock jump: %d commands in 3 s, longest gap %.3f s, first zero %.3f s "
-              "after the jump, zero for %.3f s"
-              % (len(after), max(gaps), zero[0][3] - wall_jump, again[0][3] - zero[0][3]))
+              "after the jump" % (len(after), max(gaps), zero[0][3] - wall_jump))
         self.assertLess(zero[0][3] - wall_jump, 0.15)
         self.assertLess(max(gaps), 0.5)
+        rig.resume_drives(self)
 
 
 class TestObstacle(unittest.TestCase):
@@ -297,9 +338,56 @@ class TestObstacle(unittest.TestCase):
         self.assertLessEqual(v_full, 1.0 * (c[0] - t_full) + 0.05, "braked harder than max_decel")
         with rig.lock:
             rig.obstacle = INF
-        rospy.sleep(1.0)
-        self.assertTrue(all(v == 0.0 for _, v, _, _ in rig.cmds_between(c[0], c[0] + 1.0)),
-                        "restarted without resume")
+        rig.stays_zero(self, 1.0, "the obstacle went away without a resume")
+        rig.resume_drives(self)
+
+
+class TestLaneNotFound(unittest.TestCase):
+    def test_no_lane_at_standstill_latches(self):
+        timeout = rospy.get_param("~acquire_timeout")
+        rig = ControllerRig()
+        with rig.lock:
+            rig.valid = False            # armed at standstill, no lane in sight
+        t0 = rospy.Time.now().to_sec()
+        r = arm_when_heard(self)
+        self.assertTrue(r.success, r.message)
+        state = wait_state(lambda m: m.latched == "lane_not_found", timeout + 3.0)
+        self.assertIsNotNone(state, "no lane_not_found latch at standstill")
+        waited = state.header.stamp.to_sec() - t0
+        print("MEASURED lane_not_found latched %.2f s after arming (acquire_timeout %.1f s)"
+              % (waited, timeout))
+        self.assertGreater(waited, timeout - 0.2)
+        with rig.lock:
+            rig.valid = True             # the lane is found: latched
+        rig.stays_zero(self, 1.5, "the lane came into sight without a resume")
+        rig.resume_drives(self)
+
+
+class TestArming(unittest.TestCase):
+    def test_nothing_moves_until_armed_and_stop_disarms(self):
+        rig = ControllerRig()
+        rig.stays_zero(self, 2.0, "valid estimates, not armed")
+        state = wait_state(lambda m: True, 2.0)
+        self.assertEqual((state.reason, state.armed), ("not_armed", False))
+        rig.drive_up(self)
+        # pause: brakes within max_decel, stands; resume goes on
+        t0 = rospy.Time.now().to_sec()
+        self.assertTrue(operator_service("pause")().success)
+        c = rig.wait_for(lambda c: c[1] == 0.0, 2.0, since=t0)
+        self.assertIsNotNone(c, "pause did not stop")
+        self.assertGreater(c[0] - t0, 0.25, "pause cut the speed instead of braking")
+        rig.stays_zero(self, 0.5, "paused")
+        rig.resume_drives(self)
+        # stop: zero at once, disarmed; resume is not enough
+        t1 = rospy.Time.now().to_sec()
+        self.assertTrue(operator_service("stop")().success)
+        c = rig.wait_for(lambda c: c[1] == 0.0, 1.0, since=t1)
+        self.assertIsNotNone(c, "stop did not stop")
+        print("MEASURED operator stop -> zero cmd_vel %.3f s" % (c[0] - t1))
+        self.assertLess(c[0] - t1, 0.15)
+        self.assertFalse(operator_service("resume")().success)
+        rig.stays_zero(self, 1.0, "stopped by the operator")
+        rig.drive_up(self)
 
 
 class SimClock(object):
@@ -331,8 +419,24 @@ class SimClock(object):
 CLOCK = None
 
 
+def wait_state(pred, timeout):
+    """The first row_controller/state message satisfying pred within timeout, or None."""
+    got = []
+
+    def cb(msg):
+        if not got and pred(msg):
+            got.append(msg)
+    sub = rospy.Subscriber("row_controller/state", ControllerState, cb, queue_size=20)
+    end = time.monotonic() + timeout
+    while not got and time.monotonic() < end and not rospy.is_shutdown():
+        time.sleep(0.02)
+    sub.unregister()
+    return got[0] if got else None
+
+
 SCENARIOS = {"stale": TestStale, "gap": TestGap, "e_stop": TestEStop, "heartbeat": TestHeartbeat,
-             "restart": TestRestart, "obstacle": TestObstacle, "clock_jump": TestClockJump}
+             "restart": TestRestart, "obstacle": TestObstacle, "clock_jump": TestClockJump,
+             "lane_not_found": TestLaneNotFound, "arming": TestArming}
 
 if __name__ == "__main__":
     rospy.init_node("controller_stops_test")

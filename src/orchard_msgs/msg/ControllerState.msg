@@ -12,12 +12,16 @@ string state
 # mission holds the tractor); always row without a mission (~guided false).
 string mode
 # Why the speed is limited to zero now: "" (none), no_estimate,
-# lane_not_found, stale, gap, e_stop, obstacle, row_end, hold.
+# lane_not_found, stale, gap, e_stop, obstacle, row_end, hold, not_armed.
 string reason
 # One line on the reason, e.g. "estimate 0.412 s old (max_age 0.300 s)".
 string detail
-# The latched stop (e_stop, obstacle, row_end) that only ~resume clears, or "".
+# The latched stop that only ~resume clears, or "": e_stop, obstacle,
+# row_end, and the faults stale, gap, lane_not_found.
 string latched
+# Whether the operator has armed the controller (~arm); false after ~stop
+# and at start-up.
+bool armed
 
 # m/s, the commanded speed (cmd_vel linear.x; negative: reverse).
 float64 speed

@@ -32,6 +32,7 @@ _STOP_LEVEL = {
     "obstacle": DiagnosticStatus.WARN,
     "e_stop": DiagnosticStatus.WARN,
     "hold": DiagnosticStatus.OK,
+    "not_armed": DiagnosticStatus.OK,
     "gap": DiagnosticStatus.ERROR,
     "stale": DiagnosticStatus.ERROR,
     "no_estimate": DiagnosticStatus.ERROR,
@@ -127,7 +128,8 @@ class RowControllerNode(object):
         self.odom_sub = rospy.Subscriber("odom", Odometry, self.odom_cb, queue_size=1)
         self.guidance_sub = (rospy.Subscriber("guidance", GuidanceMsg, self.guidance_cb,
                                               queue_size=1) if guided else None)
-        self.srv = rospy.Service("~resume", Trigger, self.resume_cb)
+        self.services = [rospy.Service("~" + name, Trigger, self._operator(name))
+                         for name in ("arm", "stop", "pause", "resume")]
         # reset=True: a backward jump of ROS time (a bag looped with --clock, a
         # simulator restart) restarts the timers instead of killing them
         self.timer = rospy.Timer(rospy.Duration(1.0 / self.rate), self.step, reset=True)
@@ -176,13 +178,20 @@ class RowControllerNode(object):
         if due:
             self._step()
 
-    def resume_cb(self, _req):
-        """Service ~resume: re-arm after a latching stop."""
-        with self.lock:
-            ok, text = self.sup.resume()
-        self._persist_latch()
-        rospy.loginfo("row_controller: resume: %s", text)
-        return TriggerResponse(success=ok, message=text)
+    def _operator(self, name):
+        """Services ~arm, ~stop (disarm), ~pause and ~resume (std_srvs/Trigger)."""
+        act = {"arm": self.sup.arm, "stop": self.sup.disarm, "pause": self.sup.pause,
+               "resume": self.sup.resume}[name]
+
+        def call(_req):
+            with self.lock:
+                ok, text = act()
+            self._persist_latch()
+            (rospy.loginfo if ok else rospy.logwarn)("row_controller: %s: %s", name, text)
+            if name == "stop":
+                self._step()     # zero now, not at the next cycle
+            return TriggerResponse(success=ok, message=text)
+        return call
 
     @_guarded
     def step(self, _event):
@@ -213,12 +222,13 @@ class RowControllerNode(object):
     def _publish_state(self, cmd):
         """ControllerState on every change and at 1 Hz."""
         now = rospy.get_time()
-        key = (str(cmd.state), str(cmd.reason), str(self.sup.latched), self.sup.mode)
+        key = (str(cmd.state), str(cmd.reason), str(self.sup.latched), self.sup.mode,
+               self.sup.armed)
         if key == self.state_sent and 0.0 <= now - self.state_sent_t < 1.0:
             return
         msg = ControllerState()
         msg.header.stamp = rospy.Time.from_sec(now) if now > 0.0 else rospy.Time(0)
-        msg.state, msg.reason, msg.latched, msg.mode = key
+        msg.state, msg.reason, msg.latched, msg.mode, msg.armed = key
         msg.detail = cmd.detail
         msg.speed = cmd.speed
         msg.speed_setpoint = self.sup.p.speed
@@ -258,6 +268,7 @@ class RowControllerNode(object):
                                            (" (%s)" % sup.detail) if sup.detail else ""))
             now = rospy.get_time()
             stat.add("state", str(state))
+            stat.add("armed", str(sup.armed))
             stat.add("mode", sup.mode)
             g = sup.guidance
             stat.add("guidance age (s)", "%.3f" % (now - g.stamp) if g is not None else "none")
@@ -305,9 +316,14 @@ def main() -> None:
         ``~state`` (orchard_msgs/ControllerState, latched): state, reason,
         detail and latch, at once on every change and at 1 Hz.
         ``/diagnostics``: state, reason, detail and the last stop reason.
-    Services:
-        ``~resume`` (std_srvs/Trigger): re-arm after a latching stop
-        (e_stop once released with the heartbeat back, obstacle, row end).
+    Services (std_srvs/Trigger):
+        ``~arm``: the operator's go-ahead; nothing moves before it, and a
+        restarted controller starts disarmed.
+        ``~stop``: zero at once and disarm (``~arm`` again to move).
+        ``~pause``: brake within max_decel and stand; ``~resume`` goes on.
+        ``~resume``: go on after a latching stop (e_stop once released with
+        the heartbeat back, obstacle, row end, and the faults stale, gap,
+        lane_not_found) or a pause.
     Parameters (type, default, unit): see the package README; every
     ControllerParams field (``~rate`` 10 Hz, ``~speed`` 0.36 m/s,
     ``~max_age`` 0.3 s, ``~future_tolerance`` 0.05 s, ``~e_stop_timeout``

@@ -60,7 +60,7 @@ from orchard_control.steering import (PurePursuit, RateLimiter, SteeringParams,
                                       speed_for_confidence, twist_from_steering)
 
 __all__ = ["State", "Reason", "Estimate", "Guidance", "Command", "ControllerParams",
-           "DistanceWindow", "Supervisor", "STATES", "REASONS", "LATCHING", "UNKNOWN",
+           "DistanceWindow", "Supervisor", "STATES", "REASONS", "LATCHING", "FAULTS", "UNKNOWN",
            "MODES"]
 
 
@@ -89,6 +89,7 @@ class Reason(str, enum.Enum):
     OBSTACLE = "obstacle"
     ROW_END = "row_end"
     HOLD = "hold"
+    NOT_ARMED = "not_armed"
 
     def __str__(self) -> str:
         return self.value
@@ -96,8 +97,11 @@ class Reason(str, enum.Enum):
 
 STATES = tuple(s.value for s in State)
 REASONS = tuple(r.value for r in Reason)
+#: Stops caused by a fault: zero at once, held until resume() even when the
+#: fault clears.
+FAULTS = (Reason.STALE, Reason.LANE_NOT_FOUND, Reason.GAP)
 #: Stops that hold until resume().
-LATCHING = (Reason.E_STOP, Reason.OBSTACLE, Reason.ROW_END)
+LATCHING = (Reason.E_STOP, Reason.OBSTACLE, Reason.ROW_END) + FAULTS
 #: Stored in a DistanceWindow for "there may be something at any distance":
 #: a valid estimate whose corridor the scanner could not see.
 UNKNOWN = float("-inf")
@@ -226,6 +230,8 @@ class ControllerParams(object):
         ("e_stop_timeout", 0.5, (0.0, 10.0, False),
          "s, e-stop heartbeat silence that latches an e-stop (0: no heartbeat required)"),
         ("odom_timeout", 0.2, (0.0, INF, True), "s, older measured odometry is not used"),
+        ("acquire_timeout", 2.0, (0.0, 60.0, True),
+         "s, armed at standstill without a valid estimate this long: lane_not_found"),
         ("guidance_timeout", 0.5, (0.0, 10.0, True),
          "s, older guidance from a mission stops the tractor (guided only)"),
         ("gap_distance", 3.0, (0.0, INF, False), "m, blind travel allowed in a gap"),
@@ -405,6 +411,11 @@ class Supervisor(object):
             raise ValueError("latched must be one of %s, got %r"
                              % ("|".join(r.value for r in LATCHING), latched.value))
         self.estimate = None
+        self.armed = False       # nothing moves before arm(); a restart starts disarmed
+        self.paused = False      # the operator's pause: brake and stand until resume()
+        self.disarm_detail = ""  # why the tractor was disarmed
+        self._armed_mono = None  # own-clock time of arming
+        self._searching = None   # own-clock time the standstill search for the lane began
         self.guided = bool(guided)
         self.guidance = None     # the newest Guidance
         self.direction = 1.0     # of travel: -1 reversing (path mode only)
@@ -525,8 +536,53 @@ class Supervisor(object):
             self._odom_v = v
             self._odom_mono = self._mono_at(now)
 
+    def arm(self) -> Tuple[bool, str]:
+        """The operator's go-ahead: nothing moves before it (a latched stop
+        still needs resume() as well).
+
+        :returns: (success, message).
+        """
+        if self.e_stop:
+            return False, "e_stop is still active"
+        if self._heartbeat() != "ok":
+            return False, "no e-stop heartbeat"
+        if self.armed:
+            return False, "already armed"
+        self.armed = True
+        self.paused = False
+        self.disarm_detail = ""
+        self._armed_mono = self.mono
+        self._searching = None
+        return True, "armed" + (" (latched: %s, resume to go on)" % self.latched
+                                if self.latched else "")
+
+    def disarm(self, detail: str = "stopped by the operator") -> Tuple[bool, str]:
+        """The operator's stop: zero at once; arm() again to move.
+
+        :returns: (success, message).
+        """
+        was = self.armed
+        self.armed = False
+        self.paused = False
+        self.last_stop_reason = Reason.NOT_ARMED
+        self.disarm_detail = detail
+        return True, "disarmed" if was else "was not armed"
+
+    def pause(self) -> Tuple[bool, str]:
+        """The operator's pause: brake within max_decel and stand; resume() goes on.
+
+        :returns: (success, message).
+        """
+        if not self.armed:
+            return False, "not armed"
+        if self.paused:
+            return False, "already paused"
+        self.paused = True
+        return True, "paused"
+
     def resume(self) -> Tuple[bool, str]:
-        """Re-arm after a latching stop: clears the latched reason only.
+        """Go on after a latching stop or a pause: clears the latched reason
+        (and the pause) only.
 
         Remembered obstacles stay until valid estimates show the way clear;
         the row end just stopped at is forgotten. From standstill the tractor
@@ -538,14 +594,20 @@ class Supervisor(object):
             return False, "e_stop is still active"
         if self._heartbeat() != "ok":
             return False, "no e-stop heartbeat"
-        if not self.latched:
+        if not self.armed:
+            return False, "not armed: arm first"
+        if not self.latched and not self.paused:
             return False, "nothing to resume"
-        was = self.latched
+        was = self.latched or Reason.HOLD
+        self.paused = False
         self.latched = Reason.NONE
         self.latch_detail = ""
+        self._searching = None
         if was == Reason.ROW_END:
             self._row_end = None
             self._row_ends.clear()
+        if was == Reason.GAP:
+            self.gap_travel = 0.0
         return True, "resumed after %s" % was
 
     def _latch(self, reason, detail):
@@ -693,13 +755,19 @@ class Supervisor(object):
             detail = "clock stepped back %.3f s" % stepped_back
         elif heartbeat == "never":
             immediate, detail, waiting = Reason.E_STOP, "no e-stop heartbeat yet", True
+        elif not self.armed:
+            immediate, waiting = Reason.NOT_ARMED, True
+            detail = self.disarm_detail or "waiting for the operator to arm"
+        elif self.latched in FAULTS:
+            immediate, detail = self.latched, self.latch_detail
         elif est is None:
-            immediate, detail, waiting = Reason.NO_ESTIMATE, "no estimate received", True
+            immediate, detail, waiting = self._search("no estimate received")
         else:
             detail = self._staleness(now, est)
             if detail:
                 immediate = Reason.STALE
             elif est.valid:
+                self._searching = None
                 self.gap_travel = 0.0
                 v_set = speed_for_confidence(p.speed, est.confidence, p.confidence_full,
                                              p.min_speed_ratio)
@@ -719,11 +787,11 @@ class Supervisor(object):
                              if p.gap_steer_decay > 0 else 1.0)
                     steer_target = self._hold_steer * decay
                     v_target = self._hold_speed
-            elif self.reason == Reason.GAP:
-                immediate, detail = Reason.GAP, self.detail
             else:
-                immediate, waiting = Reason.LANE_NOT_FOUND, True
-                detail = "invalid estimates at standstill: waiting for a valid one"
+                immediate, detail, waiting = self._search(
+                    "invalid estimates at standstill: waiting for a valid one")
+        if immediate in FAULTS and not waiting:
+            self._latch(immediate, detail)
 
         # Distance-based limits from what the recent valid estimates saw.
         self.obstacle_clearance = float("inf")
@@ -756,6 +824,11 @@ class Supervisor(object):
 
         if immediate:
             return self._stop_now(immediate, detail, waiting)
+        if self.paused:
+            speed = max(self.speed - p.max_decel * dt_ramp, 0.0)
+            return self._output(speed, Reason.HOLD, State.STOPPING if speed > 0.0
+                                else State.STOPPED, "paused by the operator",
+                                steer_target=steer_target, dt=dt)
         if self.latched:
             # obstacle / row end: brake within max_decel
             speed = max(self.speed - p.max_decel * dt_ramp, 0.0)
@@ -780,6 +853,11 @@ class Supervisor(object):
             immediate, detail = Reason.STALE, "clock stepped back %.3f s" % stepped_back
         elif heartbeat == "never":
             immediate, detail, waiting = Reason.E_STOP, "no e-stop heartbeat yet", True
+        elif not self.armed:
+            immediate, waiting = Reason.NOT_ARMED, True
+            detail = self.disarm_detail or "waiting for the operator to arm"
+        elif self.latched in FAULTS:
+            immediate, detail = self.latched, self.latch_detail
         elif g is None:
             immediate, detail, waiting = Reason.HOLD, "no guidance from the mission yet", True
         else:
@@ -801,9 +879,14 @@ class Supervisor(object):
         self.obstacle_clearance = float("inf")
         self.row_end_remaining = float("inf")
         self.obstacle_unknown = False
+        if immediate in FAULTS and not waiting:
+            self._latch(immediate, detail)
         if immediate:
             return self._stop_now(immediate, detail, waiting)
         brake = max(self.speed - p.max_decel * dt_ramp, 0.0)
+        if self.paused:
+            return self._output(brake, Reason.HOLD, State.STOPPING if brake > 0.0
+                                else State.STOPPED, "paused by the operator", dt=dt)
         if g.mode == "hold":
             reason = Reason.LANE_NOT_FOUND if g.reason == Reason.LANE_NOT_FOUND else Reason.HOLD
             state = State.STOPPING if brake > 0.0 else State.STOPPED
@@ -839,6 +922,18 @@ class Supervisor(object):
             speed = max(v_target, self.speed - p.max_decel * dt_ramp)
         return self._output(speed, Reason.NONE, State.RUNNING, "", steer_target=g.steering_angle,
                             dt=dt, standing_steer=True)
+
+    def _search(self, detail):
+        """Armed at standstill without a usable estimate: wait acquire_timeout,
+        then lane_not_found (latched). Returns (reason, detail, waiting)."""
+        if self._searching is None:
+            self._searching = self.mono
+        waited = self.mono - self._searching
+        if waited > self.p.acquire_timeout:
+            return (Reason.LANE_NOT_FOUND, "%s for %.1f s (acquire_timeout %.1f s)"
+                    % (detail, waited, self.p.acquire_timeout), False)
+        return Reason.LANE_NOT_FOUND if self.estimate is not None else Reason.NO_ESTIMATE, \
+            detail, True
 
     def _stop_now(self, reason, detail, waiting):
         """Zero at once for reason (waiting: not started yet, not a stop)."""

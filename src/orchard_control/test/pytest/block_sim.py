@@ -45,6 +45,8 @@ class BlockSim(object):
         sp = SteeringParams(wheelbase=WHEELBASE, max_steering_angle=G.max_steering_angle,
                             max_steering_rate=G.max_steering_rate)
         self.sup = Supervisor(ControllerParams(speed=speed), sp, guided=True)
+        self.sup.set_e_stop(False, 0.0)
+        self.sup.arm()
         self.trees = np.array([(x, i * spacing) for i in range(n_rows)
                                for x in np.arange(0.0, length + 1e-9, 1.0)])
         self.obstacles = np.array(obstacles, dtype=float).reshape(-1, 3)   # x, y, r

@@ -26,6 +26,8 @@ def run(mode=None, speed=0.36, duration=120.0, lat_noise=0.05, head_noise=math.r
     rng = np.random.default_rng(seed)
     sp = SteeringParams()
     sup = Supervisor(ControllerParams(speed=speed), sp)
+    sup.set_e_stop(False, 0.0)
+    sup.arm()
     filters = None
     if mode is not None:
         filters = [ArFilter(window=window, max_order=10, refit_every=10, mode=mode,

@@ -21,10 +21,14 @@ class Rig(object):
     heartbeat (released) arrives before every cycle while ``beat`` is true.
     """
 
-    def __init__(self, latched="", **kw):
+    def __init__(self, latched="", armed=True, **kw):
         self.sup = Supervisor(ControllerParams(**kw), SteeringParams(), latched=latched)
         self.t = 100.0
         self.beat = True
+        if armed:
+            # the operator arms once the e-stop heartbeat is heard
+            self.sup.set_e_stop(False, self.t)
+            assert self.sup.arm()[0]
 
     def est(self, valid=True, lat=0.0, head=0.0, conf=0.9, eor=float("inf"),
             obs=float("inf"), stamp=None):
@@ -72,7 +76,11 @@ def test_stale_stops_at_next_cycle():
     # zero at the first cycle past max_age: within 100 ms of the age limit
     assert t_zero - (t_last + 0.3) <= 0.1 + 1e-9
     assert r.sup.last_stop_reason == "stale"
-    # fresh estimates: drives again (not latched)
+    # fresh estimates: the fault latched, the tractor stays at zero
+    cmd = r.drive(2.0)
+    assert cmd.speed == 0.0 and cmd.reason == "stale" and r.sup.latched == "stale"
+    # the operator resumes: it drives on
+    assert r.sup.resume() == (True, "resumed after stale")
     assert r.drive(2.0).speed > 0.0
 
 
@@ -106,6 +114,9 @@ def test_gap_holds_course_then_stops_after_gap_distance():
     # the held steering decays towards straight but keeps its sign
     assert 0.0 < states[-2].steering_angle < steer0
     assert r.sup.last_stop_reason == "gap"
+    # the rows back: latched until the operator resumes
+    assert r.drive(2.0).speed == 0.0 and r.sup.latched == "gap"
+    assert r.sup.resume()[0]
     assert r.drive(2.0).speed > 0.0
 
 
@@ -348,6 +359,8 @@ def test_package_defaults_file_holds_the_core_defaults():
     for name, value in loaded.items():
         if name in ("lookahead_min", "lookahead_gain"):
             assert getattr(steering, name) == pytest.approx(value), name
+        elif name == "guided":
+            assert value is Supervisor(core).guided, name
         else:
             assert getattr(core, name) == pytest.approx(value), name
 

@@ -22,6 +22,8 @@ class GuidedRig(Rig):
     def __init__(self, **kw):
         super().__init__(**kw)
         self.sup = Supervisor(ControllerParams(**kw), SteeringParams(), guided=True)
+        self.sup.set_e_stop(False, self.t)
+        self.sup.arm()
         self.guide = None       # dict of Guidance keyword arguments
         self.odom = True
 

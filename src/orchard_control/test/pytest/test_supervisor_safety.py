@@ -65,7 +65,7 @@ def test_resume_short_of_a_hidden_obstacle_does_not_move():
     assert r.sup.odometer - odo0 < 4.4 - FRONT - MARGIN + 0.05
 
 
-def test_stale_stop_in_a_gap_needs_a_valid_estimate_to_restart():
+def test_stale_stop_in_a_gap_latches_and_never_restarts_blind():
     """Scanner unplugged in a gap, back with invalid estimates: never restarts blind."""
     r = Rig(gap_distance=3.0)
     r.drive(3.0)
@@ -74,12 +74,18 @@ def test_stale_stop_in_a_gap_needs_a_valid_estimate_to_restart():
     r.step(6)                                           # no estimates: stale
     assert r.sup.reason == Reason.STALE and r.sup.speed == 0.0
     cmds = [r.step(feed=lambda: r.est(valid=False)) for _ in range(30)]
+    assert r.sup.latched == Reason.STALE                # held although estimates are back
     ok, _ = r.sup.resume()
-    cmds += [r.step(feed=lambda: r.est(valid=False)) for _ in range(30)]
-    assert not ok
-    assert max(c.speed for c in cmds) == 0.0
+    cmds += [r.step(feed=lambda: r.est(valid=False)) for _ in range(10)]
+    assert ok
+    # resumed but no lane: waits acquire_timeout (2 s) at standstill, then latches
     assert cmds[-1].reason == Reason.LANE_NOT_FOUND and cmds[-1].state == State.WAITING
-    assert r.drive(1.0).speed > 0.0                     # a fresh valid estimate: drives
+    cmds += [r.step(feed=lambda: r.est(valid=False)) for _ in range(20)]
+    assert max(c.speed for c in cmds) == 0.0
+    assert cmds[-1].state == State.STOPPED and r.sup.latched == Reason.LANE_NOT_FOUND
+    assert r.drive(1.0).speed == 0.0                    # a valid estimate alone: still held
+    assert r.sup.resume()[0]
+    assert r.drive(1.0).speed > 0.0
 
 
 def test_start_up_on_invalid_estimates_does_not_move():
@@ -110,8 +116,9 @@ def test_resume_after_an_obstacle_stop_drives_once_valid_estimates_show_it_gone(
 # --- e-stop liveness ----------------------------------------------------------
 
 def test_no_heartbeat_no_motion():
-    r = Rig()
+    r = Rig(armed=False)
     r.beat = False
+    assert r.sup.arm() == (False, "no e-stop heartbeat")
     cmds = [r.step(feed=r.est) for _ in range(30)]
     assert max(c.speed for c in cmds) == 0.0
     assert cmds[-1].reason == Reason.E_STOP and cmds[-1].state == State.WAITING
@@ -150,7 +157,7 @@ def test_latch_restored_after_restart():
     ok, _ = r.sup.resume()
     assert ok and r.drive(2.0).speed > 0.0
     with pytest.raises(ValueError):
-        Supervisor(ControllerParams(), SteeringParams(), latched="gap")
+        Supervisor(ControllerParams(), SteeringParams(), latched="hold")
 
 
 # --- clock steps and stamps ---------------------------------------------------
@@ -163,7 +170,7 @@ def test_estimate_slightly_in_the_future_is_accepted_beyond_tolerance_stale():
     assert cmd.speed == 0.0 and cmd.reason == Reason.STALE and "future" in cmd.detail
 
 
-def test_backward_clock_step_stops_then_drives_on_fresh_estimates():
+def test_backward_clock_step_stops_and_latches():
     r = Rig()
     r.drive(3.0)
     old = r.t
@@ -171,6 +178,8 @@ def test_backward_clock_step_stops_then_drives_on_fresh_estimates():
     cmd = r.step(feed=r.est)                            # even with a fresh estimate
     assert cmd.speed == 0.0 and cmd.reason == Reason.STALE and "back" in cmd.detail
     assert r.sup.clock_steps == 1
+    assert r.drive(1.0).speed == 0.0 and r.sup.latched == Reason.STALE
+    assert r.sup.resume()[0]
     assert r.drive(3.0).speed == pytest.approx(0.36)
     assert r.t < old
 
