@@ -390,6 +390,40 @@ class TestArming(unittest.TestCase):
         rig.drive_up(self)
 
 
+class TestReconfigure(unittest.TestCase):
+    def test_speed_change_mid_lane(self):
+        import dynamic_reconfigure.client
+        rig = ControllerRig()
+        rig.drive_up(self)
+        client = dynamic_reconfigure.client.Client("row_controller", timeout=10.0)
+        t0 = rospy.Time.now().to_sec()
+        cfg = client.update_configuration({"speed": 0.8})
+        self.assertAlmostEqual(cfg["speed"], 0.8)
+        c = rig.wait_for(lambda c: c[1] > 0.37, 1.0, since=t0)
+        self.assertIsNotNone(c, "the new speed never reached cmd_vel")
+        print("MEASURED speed change -> first faster cmd_vel %.3f s" % (c[0] - t0))
+        # within one control cycle (0.1 s) plus the service round trip
+        self.assertLess(c[0] - t0, 0.1 + 0.1)
+        top = rig.wait_for(lambda c: c[1] >= 0.8 - 1e-6, 3.0, since=t0)
+        self.assertIsNotNone(top, "never reached 0.8 m/s")
+        ramp = rig.cmds_between(t0, top[0])
+        # within max_accel (0.5 m/s^2): 0.44 m/s take at least 0.88 s
+        print("MEASURED 0.36 -> 0.8 m/s in %.2f s (max_accel 0.5 m/s^2: >= 0.88 s)"
+              % (top[0] - c[0]))
+        self.assertGreater(top[0] - c[0], 0.88 - 0.1 - 0.05)
+        for (_, va, _, wa), (_, vb, _, wb) in zip(ramp, ramp[1:]):
+            # a cycle ramps max_accel x its own length (10 % timer jitter)
+            self.assertLessEqual(vb - va, 0.5 * 0.1 * 1.1, "faster than max_accel")
+        # above tractor.yaml's max_speed (2.0 m/s): clamped to it
+        cfg = client.update_configuration({"speed": 5.0})
+        self.assertAlmostEqual(cfg["speed"], 2.0)
+        cfg = client.update_configuration({"speed": 0.36, "stop_margin": 1.5,
+                                           "lookahead_min": 3.0})
+        self.assertEqual((cfg["stop_margin"], cfg["lookahead_min"]), (1.5, 3.0))
+        self.assertIsNotNone(rig.wait_for(lambda c: abs(c[1] - 0.36) < 1e-6, 5.0),
+                             "did not slow back to 0.36 m/s")
+
+
 class SimClock(object):
     """Publishes /clock from the wall clock, scale sim s per wall s, at 500 Hz
     wall; jump() steps it by a number of simulated seconds."""
@@ -436,7 +470,8 @@ def wait_state(pred, timeout):
 
 SCENARIOS = {"stale": TestStale, "gap": TestGap, "e_stop": TestEStop, "heartbeat": TestHeartbeat,
              "restart": TestRestart, "obstacle": TestObstacle, "clock_jump": TestClockJump,
-             "lane_not_found": TestLaneNotFound, "arming": TestArming}
+             "lane_not_found": TestLaneNotFound, "arming": TestArming,
+             "reconfigure": TestReconfigure}
 
 if __name__ == "__main__":
     rospy.init_node("controller_stops_test")

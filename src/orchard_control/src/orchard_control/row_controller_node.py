@@ -6,6 +6,7 @@ import threading
 
 import rospy
 import diagnostic_updater
+from dynamic_reconfigure.server import Server as ReconfigureServer
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Twist
 from nav_msgs.msg import Odometry
@@ -17,6 +18,7 @@ from orchard_tractor import TractorConfigError, load_tractor
 
 from orchard_control.node_util import run_node
 from orchard_control.params import ParamError, as_float
+from orchard_control.reconfigure import Setting, config_type
 from orchard_control.steering import SteeringParams
 from orchard_control.supervisor import (LATCHING, ControllerParams, Estimate, Guidance, Reason,
                                         State, Supervisor)
@@ -78,10 +80,13 @@ def _read_params():
     if latched not in ("",) + tuple(r.value for r in LATCHING):
         raise ParamError("latched", "must be empty or one of %s, got %r"
                          % ("|".join(r.value for r in LATCHING), latched))
+    if cparams.speed > tractor.max_speed:
+        raise ParamError("speed", "%g m/s is above tractor.yaml's max_speed (%g m/s)"
+                         % (cparams.speed, tractor.max_speed))
     guided = rospy.get_param("~guided", False)
     if not isinstance(guided, bool):
         raise ParamError("guided", "must be true or false, got %r" % (guided,))
-    return cparams, sparams, Reason(latched), guided
+    return cparams, sparams, Reason(latched), guided, tractor.max_speed
 
 
 def _guarded(fn):
@@ -104,7 +109,7 @@ class RowControllerNode(object):
     """
 
     def __init__(self) -> None:
-        cparams, sparams, latched, guided = _read_params()
+        cparams, sparams, latched, guided, max_speed = _read_params()
         self.rate = cparams.rate
         self.sup = Supervisor(cparams, sparams, latched=latched, guided=guided)
         if latched:
@@ -132,6 +137,19 @@ class RowControllerNode(object):
                          for name in ("arm", "stop", "pause", "resume")]
         # reset=True: a backward jump of ROS time (a bag looped with --clock, a
         # simulator restart) restarts the timers instead of killing them
+        # runtime settings (dynamic_reconfigure): the speed within tractor.yaml's max_speed
+        settings = [
+            Setting("speed", cparams.speed, 0.0, max_speed, "m/s, speed set-point"),
+            Setting("lookahead_min", sparams.lookahead_min, 0.5, 20.0,
+                    "m, pure-pursuit look-ahead at standstill"),
+            Setting("lookahead_gain", sparams.lookahead_gain, 0.0, 5.0,
+                    "s, look-ahead added per m/s"),
+            Setting("stop_margin", cparams.stop_margin, 0.0, 10.0,
+                    "m, clearance kept before an obstacle"),
+            Setting("row_end_offset", cparams.row_end_offset, -5.0, 5.0,
+                    "m, base_link stops this far past the row end"),
+        ]
+        self.reconfigure = ReconfigureServer(config_type(settings), self.reconfigure_cb)
         self.timer = rospy.Timer(rospy.Duration(1.0 / self.rate), self.step, reset=True)
         self.watchdog_timer = rospy.Timer(rospy.Duration(0.01), self.watchdog, reset=True)
         rospy.on_shutdown(self.stop)
@@ -151,6 +169,22 @@ class RowControllerNode(object):
             self.sup.set_e_stop(msg.data, rospy.get_time())
         if msg.data:
             self._step()   # zero now, not at the next cycle
+
+    def reconfigure_cb(self, config, _level):
+        """dynamic_reconfigure: apply the settings from the next cycle (m/s, m, s)."""
+        names = ("speed", "lookahead_min", "lookahead_gain", "stop_margin", "row_end_offset")
+        with self.lock:
+            try:
+                self.sup.reconfigure(**{n: config[n] for n in names})
+            except ValueError as exc:
+                rospy.logerr("row_controller: settings refused: %s", exc)
+                for n in names:
+                    config[n] = (getattr(self.sup.sp, n) if n.startswith("lookahead")
+                                 else getattr(self.sup.p, n))
+                return config
+        rospy.loginfo("row_controller: settings: %s",
+                      ", ".join("%s %g" % (n, config[n]) for n in names))
+        return config
 
     def guidance_cb(self, msg):
         """A mission's Guidance (mode, m/s, rad, m) into the supervisor."""
@@ -316,6 +350,10 @@ def main() -> None:
         ``~state`` (orchard_msgs/ControllerState, latched): state, reason,
         detail and latch, at once on every change and at 1 Hz.
         ``/diagnostics``: state, reason, detail and the last stop reason.
+    dynamic_reconfigure (``~set_parameters``): ``speed`` (m/s, 0..tractor.yaml
+    max_speed), ``lookahead_min`` (m), ``lookahead_gain`` (s), ``stop_margin``
+    (m), ``row_end_offset`` (m); applied from the next cycle, the speed within
+    the acceleration limits.
     Services (std_srvs/Trigger):
         ``~arm``: the operator's go-ahead; nothing moves before it, and a
         restarted controller starts disarmed.

@@ -502,6 +502,28 @@ class Supervisor(object):
         if self.latched != Reason.ROW_END:
             self._row_ends.add(t, mark, est.end_of_row_distance)
 
+    def reconfigure(self, **changes: float) -> None:
+        """Change parameters at run time (ControllerParams and the look-ahead
+        of SteeringParams); they apply from the next cycle, the speed within
+        the acceleration limits.
+
+        :raises ValueError: naming a bad value; nothing is changed then.
+        """
+        sp_names = ("lookahead_min", "lookahead_gain")
+        cp = {n: getattr(self.p, n) for n in ControllerParams.names()}
+        sp = {n: getattr(self.sp, n) for n in ("wheelbase", "max_steering_angle",
+                                               "max_steering_rate") + sp_names}
+        for name, value in changes.items():
+            if name in sp_names:
+                sp[name] = value
+            elif name in cp:
+                cp[name] = value
+            else:
+                raise ValueError("unknown parameter %s" % name)
+        params, steering = ControllerParams(**cp), SteeringParams(**sp)
+        self.p, self.sp = params, steering
+        self.law = PurePursuit(steering)
+
     def set_guidance(self, g: Guidance, now: float) -> None:
         """Store the mission's newest :class:`Guidance` received at ROS time now (s).
 
