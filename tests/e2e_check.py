@@ -16,7 +16,14 @@ estimate and cmd_vel, and asserts what the scenario (~mode) must show:
             ~unplug_s: cmd_vel commands zero speed at most ~max_age + 0.1 s
             (sim time) after the stamp of the last scan before the gap, the
             tractor stops, and the driver reconnects (scan and
-            row_estimate_filtered resume).
+            row_estimate_filtered resume); the stale stop holds until
+            row_controller/resume, then the tractor drives on.
+  node_death each node of ~kill_nodes (comma separated) is killed in turn
+            while the tractor drives: cmd_vel commands zero within ~max_age
+            + 0.1 s of the last filtered estimate (sim time), the
+            controller's state says stale and latches; roslaunch respawns
+            the node, the estimates return, the tractor stays at zero until
+            row_controller/resume, then drives on.
 
 All times are sim time except ~timeout_s (wall).
 """
@@ -27,10 +34,11 @@ import threading
 import time
 import unittest
 
+import rosnode
 import rospy
 import rostest
 from geometry_msgs.msg import Twist
-from orchard_msgs.msg import RowEstimate
+from orchard_msgs.msg import ControllerState, RowEstimate
 from diagnostic_msgs.msg import DiagnosticArray
 from sensor_msgs.msg import LaserScan
 from std_msgs.msg import Float64, String
@@ -54,6 +62,8 @@ class Recorder:
         self.estimates = []       # (receive sim time, stamp, valid)
         self.cmds = []            # (receive sim time, linear.x, angular.z)
         self.diagnostics = {}     # name -> latest "message (key=value, ...)"
+        self.states = []          # (receive sim time, ControllerState)
+        rospy.Subscriber("row_controller/state", ControllerState, self.on_state, queue_size=50)
         rospy.Subscriber("sim/status", String, self.on_status, queue_size=100)
         rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=100)
         rospy.Subscriber("row_estimate_filtered", RowEstimate, self.on_estimate, queue_size=100)
@@ -76,6 +86,10 @@ class Recorder:
     def on_cmd(self, msg):
         with self.lock:
             self.cmds.append((rospy.get_time(), msg.linear.x, msg.angular.z))
+
+    def on_state(self, msg):
+        with self.lock:
+            self.states.append((rospy.get_time(), msg))
 
     def on_diagnostics(self, msg):
         with self.lock:
@@ -236,6 +250,63 @@ class EndToEnd(unittest.TestCase):
                             "the tractor to drive on after resume")
         report("held_before_resume_s", "%.1f" % (t_resume - t_back), "s")
         self.assertFalse(s["collision"])
+
+    def resume_and_drive(self, since):
+        """row_controller/resume, then wait until the tractor drives again."""
+        rospy.wait_for_service("row_controller/resume", 10.0)
+        r = rospy.ServiceProxy("row_controller/resume", Trigger)()
+        self.assertTrue(r.success, r.message)
+        t = rospy.get_time()
+        return self.wait_until(lambda s: s["stamp"] > t and s["speed_mps"] > 0.1,
+                               "the tractor to drive on after resume (%.1f s after %.1f)"
+                               % (t - since, since))
+
+    def check_node_death(self):
+        nodes = [n.strip() for n in rospy.get_param("~kill_nodes").split(",") if n.strip()]
+        max_age = float(rospy.get_param("~max_age", 0.3))
+        self.wait_until(lambda s: s["speed_mps"] > 0.1, "the tractor to drive")
+        for node in nodes:
+            self.wait_until(lambda s: s["speed_mps"] > 0.1, "the tractor to drive before "
+                            "killing %s" % node)
+            t_kill = rospy.get_time()
+            self.assertTrue(rosnode.kill_nodes([node])[0], "could not kill %s" % node)
+            s = self.wait_until(lambda s: s["stamp"] > t_kill and abs(s["speed_mps"]) < 1e-3,
+                                "the tractor to stop after %s died" % node)
+            with self.rec.lock:
+                before = [stamp for t, stamp, _ in self.rec.estimates if t <= t_kill + max_age]
+                cmds = list(self.rec.cmds)
+            last = max(before)
+            stop = next((t for t, v, _ in cmds if t > last and v == 0.0), None)
+            self.assertIsNotNone(stop, "no zero cmd_vel after %s died" % node)
+            report("stop_after_last_estimate_s[%s]" % node, "%.3f" % (stop - last), "s")
+            self.assertLessEqual(stop - last, max_age + 0.1, node)
+            state = self.wait_until_state(lambda m: m.latched == "stale", 5.0)
+            self.assertIsNotNone(state, "the controller's state did not latch stale after %s "
+                                 "died" % node)
+            report("state_after[%s]" % node, "%s/%s: %s" % (state.state, state.reason,
+                                                           state.detail.replace(" ", "_")), "")
+            # respawned: estimates come back, the tractor stays put until resume
+            t_back = rospy.get_time()
+            self.wait_until(lambda s: any(t > t_back + 1.0 for t, _, valid in
+                                          self.rec.estimates if valid),
+                            "the estimates to return after %s was respawned" % node)
+            with self.rec.lock:
+                held = [v for t, v, _ in self.rec.cmds if t > t_kill + max_age + 0.2]
+            self.assertTrue(held and max(held) == 0.0,
+                            "drove off by itself after %s was respawned" % node)
+            report("respawned_in_s[%s]" % node, "%.1f" % (rospy.get_time() - t_kill), "s")
+            self.resume_and_drive(t_kill)
+
+    def wait_until_state(self, pred, timeout):
+        """The newest row_controller/state satisfying pred within timeout (wall s), or None."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline and not rospy.is_shutdown():
+            with self.rec.lock:
+                hit = [m for _, m in self.rec.states if pred(m)]
+            if hit:
+                return hit[-1]
+            time.sleep(0.05)
+        return None
 
 
 if __name__ == "__main__":

@@ -9,8 +9,12 @@
      bridge a radio e-stop to that topic. Nothing moves until the operator
      arms: rosservice call /row_controller/arm (or the rviz operator panel);
      a fault stop (stale, gap, lane_not_found, obstacle, e_stop) holds until
-     /row_controller/resume. The hardwired e-stop of the tractor stays
-     outside the stack. -->
+     /row_controller/resume. Every node respawns and none is required (see
+     launch/include/stack.launch and the README: a dead node stops the
+     tractor through the stale latch; a respawned one never restarts it).
+     The tractor's steering/speed interface must brake when cmd_vel is
+     silent for 0.5 s. The hardwired e-stop of the tractor stays outside the
+     stack. -->
 <launch>
   <arg name="port" default="/dev/ttyUSB0" doc="serial device of the LMS"/>
   <arg name="baud" default="500000" doc="serial rate: 9600 | 19200 | 38400 | 500000"/>

@@ -6,14 +6,17 @@
   <arg name="manager" doc="nodelet manager holding the detector"/>
   <arg name="config_dir" default="$(find orchard_bringup)/config"/>
 
-  <node pkg="nodelet" type="nodelet" name="row_detector" output="screen"
-        args="load orchard_perception/RowDetectorNodelet $(arg manager)">
+  <!-- both respawn (see stack.launch: a dead node stops the tractor through
+       the controller's stale latch; a respawned one does not restart it) -->
+  <node pkg="nodelet" type="nodelet" name="row_detector" output="screen" respawn="true"
+        respawn_delay="1" args="load orchard_perception/RowDetectorNodelet $(arg manager)">
     <!-- the package's full defaults, then this tractor's values -->
     <rosparam command="load" file="$(find orchard_perception)/config/row_detector.yaml"/>
     <rosparam command="load" file="$(arg config_dir)/detector.yaml"/>
   </node>
 
-  <node pkg="orchard_control" type="ar_filter" name="ar_filter" output="screen">
+  <node pkg="orchard_control" type="ar_filter" name="ar_filter" output="screen" respawn="true"
+        respawn_delay="1">
     <rosparam command="load" file="$(find orchard_control)/config/ar_filter.yaml"/>
     <rosparam command="load" file="$(arg config_dir)/ar_filter.yaml"/>
   </node>

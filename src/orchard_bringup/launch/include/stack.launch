@@ -2,7 +2,18 @@
 <!-- The navigation stack shared by tractor.launch and sim.launch: scanner
      driver and row detector in one nodelet manager, AR filter, steering
      controller, mounting tfs from config, the tractor model and the
-     diagnostics aggregator. -->
+     diagnostics aggregator.
+
+     Every node here respawns, none is required: a node that dies stops the
+     tractor by itself (its estimates, or the controller's cmd_vel, go
+     silent: the controller stops within max_age with reason stale and
+     latches; a dead controller's silent cmd_vel makes the tractor's own
+     interface brake after its 0.5 s command timeout), and a respawned node
+     never restarts the tractor (the stale latch, and a respawned
+     controller starts disarmed) until the operator resumes. required="true"
+     would take the rest of the stack down with it, the diagnostics and the
+     operator's view included. The nodelet loaders respawn with the manager:
+     they exit when its bond breaks and load into the new one. -->
 <launch>
   <arg name="port" doc="serial device (or emulator pty) of the LMS"/>
   <arg name="baud" default="500000" doc="serial rate: 9600 | 19200 | 38400 | 500000"/>
@@ -15,7 +26,8 @@
   <arg name="e_stop_timeout" default="0.5"
        doc="s of e-stop heartbeat silence that stop and latch (the controller's ~e_stop_timeout)"/>
 
-  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"
+        respawn="true" respawn_delay="1"/>
 
   <group ns="lms_driver">
     <rosparam command="load" file="$(arg config_dir)/driver.yaml"/>
@@ -24,15 +36,16 @@
     <param name="time_offset" value="$(arg time_offset)"/>
   </group>
   <!-- on sim time the driver drops (and counts) scans until /clock runs -->
-  <node pkg="nodelet" type="nodelet" name="lms_driver" output="screen"
-        args="load sick_lms_driver/LmsDriverNodelet $(arg manager)"/>
+  <node pkg="nodelet" type="nodelet" name="lms_driver" output="screen" respawn="true"
+        respawn_delay="1" args="load sick_lms_driver/LmsDriverNodelet $(arg manager)"/>
 
   <include file="$(find orchard_bringup)/launch/include/rows.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="config_dir" value="$(arg config_dir)"/>
   </include>
 
-  <node pkg="orchard_control" type="row_controller" name="row_controller" output="screen">
+  <node pkg="orchard_control" type="row_controller" name="row_controller" output="screen"
+        respawn="true" respawn_delay="1">
     <rosparam command="load" file="$(find orchard_control)/config/row_controller.yaml"/>
     <rosparam command="load" file="$(arg config_dir)/controller.yaml"/>
     <param name="speed" value="$(arg speed)"/>
@@ -40,15 +53,18 @@
     <param name="e_stop_timeout" value="$(arg e_stop_timeout)"/>
   </node>
 
-  <node pkg="orchard_perception" type="mount_tf_publisher" name="mount_tf_publisher" output="screen">
+  <node pkg="orchard_perception" type="mount_tf_publisher" name="mount_tf_publisher" output="screen"
+        respawn="true" respawn_delay="1">
     <param name="tractor_config" value="$(arg tractor_config)"/>
     <param name="calibration" value="$(arg calibration)"/>
   </node>
 
   <param name="robot_description" textfile="$(find orchard_bringup)/urdf/tractor.urdf"/>
-  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"/>
+  <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"
+        respawn="true" respawn_delay="1"/>
 
-  <node pkg="diagnostic_aggregator" type="aggregator_node" name="diagnostic_aggregator">
+  <node pkg="diagnostic_aggregator" type="aggregator_node" name="diagnostic_aggregator"
+        respawn="true" respawn_delay="1">
     <rosparam command="load" file="$(arg config_dir)/analyzers.yaml"/>
   </node>
 </launch>
