@@ -270,8 +270,8 @@ class EndToEnd(unittest.TestCase):
                             "killing %s" % node)
             t_kill = rospy.get_time()
             self.assertTrue(rosnode.kill_nodes([node])[0], "could not kill %s" % node)
-            s = self.wait_until(lambda s: s["stamp"] > t_kill and abs(s["speed_mps"]) < 1e-3,
-                                "the tractor to stop after %s died" % node)
+            self.wait_until(lambda s: s["stamp"] > t_kill and abs(s["speed_mps"]) < 1e-3,
+                            "the tractor to stop after %s died" % node)
             with self.rec.lock:
                 before = [stamp for t, stamp, _ in self.rec.estimates if t <= t_kill + max_age]
                 cmds = list(self.rec.cmds)
@@ -280,11 +280,12 @@ class EndToEnd(unittest.TestCase):
             self.assertIsNotNone(stop, "no zero cmd_vel after %s died" % node)
             report("stop_after_last_estimate_s[%s]" % node, "%.3f" % (stop - last), "s")
             self.assertLessEqual(stop - last, max_age + 0.1, node)
-            state = self.wait_until_state(lambda m: m.latched == "stale", 5.0)
+            state = self.wait_until_state(lambda m: m.latched == "stale", 5.0, since=t_kill)
             self.assertIsNotNone(state, "the controller's state did not latch stale after %s "
                                  "died" % node)
-            report("state_after[%s]" % node, "%s/%s: %s" % (state.state, state.reason,
-                                                           state.detail.replace(" ", "_")), "")
+            detail = state.detail.replace(" ", "_")
+            report("state_after[%s]" % node, "%s/%s: %s" % (state.state, state.reason, detail),
+                   "")
             # respawned: estimates come back, the tractor stays put until resume
             t_back = rospy.get_time()
             self.wait_until(lambda s: any(t > t_back + 1.0 for t, _, valid in
@@ -297,12 +298,13 @@ class EndToEnd(unittest.TestCase):
             report("respawned_in_s[%s]" % node, "%.1f" % (rospy.get_time() - t_kill), "s")
             self.resume_and_drive(t_kill)
 
-    def wait_until_state(self, pred, timeout):
-        """The newest row_controller/state satisfying pred within timeout (wall s), or None."""
+    def wait_until_state(self, pred, timeout, since=0.0):
+        """The newest row_controller/state received after since (sim s) satisfying
+        pred within timeout (wall s), or None."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline and not rospy.is_shutdown():
             with self.rec.lock:
-                hit = [m for _, m in self.rec.states if pred(m)]
+                hit = [m for t, m in self.rec.states if t > since and pred(m)]
             if hit:
                 return hit[-1]
             time.sleep(0.05)
