@@ -24,7 +24,11 @@
   <arg name="path" default="true" doc="record the driven path on driven_path"/>
   <arg name="e_stop_source" default="true"
        doc="run the e-stop heartbeat here (false: a test or the operator provides it)"/>
-  <arg name="arm" default="true"
+  <arg name="mission" default="false"
+       doc="drive the world's block (its block key) with block_mission: send a DriveBlock goal
+            (rosrun orchard_control drive_block) to start; the goal arms the controller"/>
+  <arg name="turn_speed" default="$(arg speed)" doc="m/s on the headland turns of a block"/>
+  <arg name="arm" default="$(eval not mission)"
        doc="arm the controller once the lane is in sight (arm_when_ready, the simulated
             operator); false: nothing moves until row_controller/arm is called"/>
 
@@ -55,6 +59,8 @@
          faster than real time the same wall-clock slack is time_scale times
          more simulated seconds -->
     <arg name="e_stop_timeout" value="$(eval max(0.5, 0.5 * float(arg('time_scale'))))"/>
+    <arg name="mission_file" value="$(eval arg('world') if mission else '')"/>
+    <arg name="turn_speed" value="$(arg turn_speed)"/>
   </include>
 
   <!-- the operator's e-stop heartbeat (the controller stops when it is silent);

@@ -25,6 +25,10 @@
   <arg name="manager" default="lms_manager"/>
   <arg name="e_stop_timeout" default="0.5"
        doc="s of e-stop heartbeat silence that stop and latch (the controller's ~e_stop_timeout)"/>
+  <arg name="mission_file" default=""
+       doc="a block to drive (rows + block, orchard_control's block format): runs block_mission
+            (the DriveBlock action) and the controller guided by it; empty: one lane"/>
+  <arg name="turn_speed" default="$(arg speed)" doc="m/s on the headland turns of a block"/>
 
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"
         respawn="true" respawn_delay="1"/>
@@ -51,6 +55,14 @@
     <param name="speed" value="$(arg speed)"/>
     <param name="tractor_config" value="$(arg tractor_config)"/>
     <param name="e_stop_timeout" value="$(arg e_stop_timeout)"/>
+    <param name="guided" value="$(eval mission_file != '')"/>
+  </node>
+
+  <node if="$(eval mission_file != '')" pkg="orchard_control" type="block_mission"
+        name="block_mission" output="screen" respawn="true" respawn_delay="1">
+    <param name="tractor_config" value="$(arg tractor_config)"/>
+    <param name="mission_file" value="$(arg mission_file)"/>
+    <param name="speed" value="$(arg turn_speed)"/>
   </node>
 
   <node pkg="orchard_perception" type="mount_tf_publisher" name="mount_tf_publisher" output="screen"

@@ -229,6 +229,15 @@ class BlockMissionNode(object):
             rospy.logerr("block_mission: goal refused: %s", exc)
             self.server.set_aborted(result, str(exc))
             return
+        # the goal is the operator's go-ahead: arm the controller
+        armed, why = self._arm()
+        if not armed:
+            with self.lock:
+                mission.cancel()
+            result.reason, result.detail = "not_armed", why
+            rospy.logerr("block_mission: goal aborted: row_controller/arm: %s", why)
+            self.server.set_aborted(result, why)
+            return
         for spec, plan in zip(mission.specs, plans):
             rospy.loginfo("block_mission: lane %d -> %d: %s", spec.from_lane, spec.to_lane,
                           plan.why)
@@ -267,6 +276,15 @@ class BlockMissionNode(object):
             self.server.set_preempted(result)
         else:
             self.server.set_aborted(result, mission.detail)
+
+    def _arm(self):
+        """row_controller/arm; (True, message) when armed (or already)."""
+        try:
+            rospy.wait_for_service("row_controller/arm", 5.0)
+            res = rospy.ServiceProxy("row_controller/arm", Trigger)()
+        except (rospy.ROSException, rospy.ServiceException) as exc:
+            return False, str(exc)
+        return res.success or res.message == "already armed", res.message
 
     # --- cycle ----------------------------------------------------------------
     def step(self, _event):
