@@ -62,6 +62,7 @@
         name="block_mission" output="screen" respawn="true" respawn_delay="1">
     <param name="tractor_config" value="$(arg tractor_config)"/>
     <param name="mission_file" value="$(arg mission_file)"/>
+    <rosparam command="load" file="$(find orchard_control)/config/block_mission.yaml"/>
     <param name="speed" value="$(arg turn_speed)"/>
   </node>
 

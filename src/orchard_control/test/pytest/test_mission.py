@@ -167,3 +167,23 @@ def test_feedback_names_lane_and_phase():
     sim.run(on_cycle=watch)
     assert ("row", 0, "") in seen and ("turn", 0, "k_turn") in seen and ("row", 1, "") in seen
     assert math.isnan(Mission(sim.block, G).step(0.0)[1].remaining_m)
+
+
+def test_package_defaults_file_holds_the_mission_defaults():
+    """config/block_mission.yaml states MissionParams' own defaults (and the
+    README's table is checked against the file in tests/)."""
+    import os
+
+    import yaml
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "config",
+                        "block_mission.yaml")
+    with open(path) as f:
+        loaded = yaml.safe_load(f)
+    core = MissionParams()
+    node_only = {"rate": 10.0, "odom_frame": "odom", "base_frame": "base_link"}
+    for name, value in loaded.items():
+        if name in node_only:
+            assert value == node_only[name], name
+        else:
+            assert getattr(core, name) == pytest.approx(value), name
+    assert set(loaded) - set(node_only) == set(MissionParams.__dataclass_fields__)
