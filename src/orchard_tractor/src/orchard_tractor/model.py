@@ -6,7 +6,9 @@ Two files describe the tractor (REP 103: x forward, y left, z up; metres,
 degrees in the files, radians in the model):
 
 * ``tractor.yaml``: the geometry, the steering actuator, the drive limits and
-  the footprint under ``tractor:``, and the RTK-GPS antenna on base_link
+  the footprint under ``tractor:`` (and, optional, the chassis' suspension,
+  the steering's dead band and backlash and the side slip on a cross slope,
+  which only the simulator uses), and the RTK-GPS antenna on base_link
   (the rear-axle centre on the ground) under ``gps_antenna: {x, y, z,
   yaw_deg}`` (``yaw_deg`` optional, 0: the antenna frame has base_link's
   axes, which is how the wall calibration defines it).
@@ -23,9 +25,9 @@ import math
 from dataclasses import dataclass
 from typing import Any, Mapping, Optional, Sequence, Tuple
 
-__all__ = ["TractorConfigError", "PlanarPose", "Footprint", "TractorModel", "load_yaml",
-           "parse_tractor", "load_tractor", "parse_laser_in_antenna", "load_laser_in_antenna",
-           "laser_on_base", "load_mount", "corners"]
+__all__ = ["TractorConfigError", "PlanarPose", "Footprint", "Suspension", "TractorModel",
+           "load_yaml", "parse_tractor", "load_tractor", "parse_laser_in_antenna",
+           "load_laser_in_antenna", "laser_on_base", "load_mount", "corners"]
 
 
 class TractorConfigError(ValueError):
@@ -78,6 +80,15 @@ class Footprint:
 
 
 @dataclass(frozen=True)
+class Suspension:
+    """The chassis on its tyres, in pitch and in roll: a base-excited
+    mass-spring-damper of this natural frequency and damping ratio."""
+
+    natural_frequency_hz: float   #: Hz, > 0
+    damping_ratio: float          #: > 0 (1: critically damped)
+
+
+@dataclass(frozen=True)
 class TractorModel:
     """Geometry and actuator limits of the tractor (SI units, angles in rad)."""
 
@@ -91,6 +102,12 @@ class TractorModel:
     max_accel: float            #: m/s^2, drive-train acceleration
     footprint: Footprint
     antenna: PlanarPose         #: base_link -> gps_antenna
+    #: the chassis' pitch and roll on the ground; None: rigid (they are the ground's)
+    suspension: Optional[Suspension] = None
+    steering_deadband: float = 0.0    #: rad, full width of the steering servo's dead zone
+    steering_backlash: float = 0.0    #: rad, play between the steering actuator and the wheels
+    #: drift angle (rad) per unit sin(cross slope): the downhill side slip on a slope
+    side_slip_coefficient: float = 0.0
 
     @property
     def min_turning_radius(self) -> float:
@@ -162,6 +179,12 @@ def parse_tractor(data: Mapping[str, Any], source: Optional[str] = None) -> Trac
     max_angle = _checked(data, t + "max_steering_angle_deg", source,
                          lambda v: 0.0 < v < 90.0, "in (0, 90)")
     max_decel = positive("max_decel")
+
+    def steering_play(key):
+        return math.radians(_checked(data, t + key, source,
+                                     lambda v: 0.0 <= v < max_angle,
+                                     ">= 0 and < max_steering_angle_deg (%g)" % max_angle, 0.0))
+
     return TractorModel(
         wheelbase=positive("wheelbase"),
         track_width=positive("track_width"),
@@ -178,7 +201,32 @@ def parse_tractor(data: Mapping[str, Any], source: Optional[str] = None) -> Trac
         antenna=PlanarPose(_number(data, "gps_antenna.x", source),
                            _number(data, "gps_antenna.y", source),
                            _number(data, "gps_antenna.z", source),
-                           math.radians(_number(data, "gps_antenna.yaw_deg", source, 0.0))))
+                           math.radians(_number(data, "gps_antenna.yaw_deg", source, 0.0))),
+        suspension=_suspension(data, source),
+        steering_deadband=steering_play("steering_deadband_deg"),
+        steering_backlash=steering_play("steering_backlash_deg"),
+        side_slip_coefficient=_checked(data, t + "side_slip_coefficient", source,
+                                       lambda v: 0.0 <= v <= 5.0, "in [0, 5]", 0.0))
+
+
+def _suspension(data: Mapping[str, Any], source: Optional[str]) -> Optional[Suspension]:
+    """tractor.suspension, or None (rigid) when the key is absent."""
+    tractor = data.get("tractor")
+    if not isinstance(tractor, dict) or "suspension" not in tractor:
+        return None
+    if not isinstance(tractor["suspension"], dict):
+        _fail(source, "tractor.suspension", "must be a mapping {natural_frequency_hz, "
+              "damping_ratio}, got %r" % (tractor["suspension"],))
+    p = "tractor.suspension."
+    unknown = sorted(set(tractor["suspension"]) - {"natural_frequency_hz", "damping_ratio"})
+    if unknown:
+        _fail(source, p + str(unknown[0]),
+              "unknown key (allowed: natural_frequency_hz, damping_ratio)")
+    return Suspension(
+        natural_frequency_hz=_checked(data, p + "natural_frequency_hz", source,
+                                      lambda v: 0.0 < v <= 50.0, "in (0, 50]"),
+        damping_ratio=_checked(data, p + "damping_ratio", source,
+                               lambda v: 0.0 < v <= 5.0, "in (0, 5]"))
 
 
 def load_tractor(path: str) -> TractorModel:

@@ -7,7 +7,7 @@ import os
 
 import pytest
 
-from orchard_tractor import (PlanarPose, TractorConfigError, corners, laser_on_base,
+from orchard_tractor import (PlanarPose, Suspension, TractorConfigError, corners, laser_on_base,
                              load_laser_in_antenna, load_mount, load_tractor,
                              parse_laser_in_antenna, parse_tractor)
 
@@ -41,6 +41,24 @@ def test_max_accel_defaults_to_max_decel():
     assert parse_tractor(tractor_dict()).max_accel == 1.0
 
 
+def test_field_keys_default_to_an_ideal_rigid_tractor():
+    t = load_tractor(TRACTOR)
+    assert t.suspension is None
+    assert (t.steering_deadband, t.steering_backlash, t.side_slip_coefficient) == (0, 0, 0)
+
+
+def test_field_keys_values_and_units():
+    d = tractor_dict()
+    d["tractor"].update(suspension={"natural_frequency_hz": 2.0, "damping_ratio": 0.3},
+                        steering_deadband_deg=0.5, steering_backlash_deg=1.0,
+                        side_slip_coefficient=0.25)
+    t = parse_tractor(d)
+    assert t.suspension == Suspension(natural_frequency_hz=2.0, damping_ratio=0.3)
+    assert t.steering_deadband == pytest.approx(math.radians(0.5))
+    assert t.steering_backlash == pytest.approx(math.radians(1.0))
+    assert t.side_slip_coefficient == 0.25
+
+
 def test_antenna_yaw_optional():
     t = parse_tractor(tractor_dict(yaw_deg=5.0))
     assert t.antenna.yaw == pytest.approx(math.radians(5.0))
@@ -58,6 +76,27 @@ def test_antenna_yaw_optional():
     (lambda d: d.pop("gps_antenna"), "gps_antenna.x: required key is missing"),
     (lambda d: d["gps_antenna"].update(z=float("nan")), "gps_antenna.z: must be a finite"),
     (lambda d: d["gps_antenna"].update(y=True), "gps_antenna.y: must be a finite"),
+    (lambda d: d["tractor"].update(suspension=2.0),
+     "tractor.suspension: must be a mapping {natural_frequency_hz, damping_ratio}, got 2.0"),
+    (lambda d: d["tractor"].update(suspension={"natural_frequency_hz": 2.0}),
+     "tractor.suspension.damping_ratio: required key is missing"),
+    (lambda d: d["tractor"].update(suspension={"natural_frequency_hz": 0.0,
+                                               "damping_ratio": 0.3}),
+     "tractor.suspension.natural_frequency_hz: must be in (0, 50], got 0"),
+    (lambda d: d["tractor"].update(suspension={"natural_frequency_hz": 2.0,
+                                               "damping_ratio": -0.1}),
+     "tractor.suspension.damping_ratio: must be in (0, 5], got -0.1"),
+    (lambda d: d["tractor"].update(suspension={"natural_frequency_hz": 2.0,
+                                               "damping_ratio": 0.3, "mass": 1}),
+     "tractor.suspension.mass: unknown key"),
+    (lambda d: d["tractor"].update(steering_deadband_deg=-0.5),
+     "tractor.steering_deadband_deg: must be >= 0 and < max_steering_angle_deg (35), got -0.5"),
+    (lambda d: d["tractor"].update(steering_backlash_deg=40.0),
+     "tractor.steering_backlash_deg: must be >= 0 and < max_steering_angle_deg (35), got 40"),
+    (lambda d: d["tractor"].update(steering_backlash_deg="some"),
+     "tractor.steering_backlash_deg: must be a finite number, got 'some'"),
+    (lambda d: d["tractor"].update(side_slip_coefficient=7.0),
+     "tractor.side_slip_coefficient: must be in [0, 5], got 7"),
 ])
 def test_errors_name_the_key(mutate, message):
     d = tractor_dict()
