@@ -27,9 +27,16 @@ class WorldError(ValueError):
     """A world file that cannot be used; the message names the key."""
 
 
+INF = float("inf")
+
+
 @dataclass
 class RowSpec:
-    """One straight line of trees."""
+    """One straight line of trees.
+
+    Heights are above the ground at each trunk (m); absent, a trunk and its
+    canopy are infinitely tall, as in the planar simulator.
+    """
     start: Tuple[float, float]
     end: Tuple[float, float]
     tree_spacing: float
@@ -37,6 +44,16 @@ class RowSpec:
     canopy_radius: float = 0.0
     position_jitter: float = 0.0
     missing: List[Tuple[float, float]] = field(default_factory=list)
+    trunk_height: float = INF
+    canopy_bottom: float = -INF   # absent: the canopy reaches down to the ground
+    canopy_top: float = INF
+
+    @property
+    def has_heights(self) -> bool:
+        """True when a trunk or canopy height is finite (the 3D ray-cast is needed)."""
+        return (math.isfinite(self.trunk_height)
+                or (self.canopy_radius > 0.0 and (math.isfinite(self.canopy_bottom)
+                                                  or math.isfinite(self.canopy_top))))
 
     @property
     def length(self) -> float:
@@ -68,19 +85,59 @@ class ObstacleSpec:
     radius: float
     appear_at_s: float = 0.0
     surface: str = "normal"
+    height: float = INF       #: m above the ground; absent: infinitely tall
+
+
+#: When each beam of a scan is taken (ScannerSpec.beam_timing).
+BEAM_TIMINGS = ("instant", "sweep")
 
 
 @dataclass
 class ScannerSpec:
-    """Scanner settings of the simulated LMS."""
+    """Scanner settings of the simulated LMS.
+
+    The sensor model (package README, "The field models"): Gaussian range
+    noise ``noise_std`` (m); each beam read invalid (NaN, as the driver reads
+    the LMS's error codes) with probability ``dropout_prob``; a beam passes
+    through each canopy it meets with probability ``foliage_porosity``; a
+    beam ``beam_width_deg`` wide (0: a line) returns the mean range of what
+    its footprint covers (mixed pixels at edges); ``beam_timing`` ``sweep``
+    takes each beam at its own time in the mirror's rotation.
+    """
     noise_std: float = 0.025
     resolution_deg: float = 1.0
     range_mode: str = "80m"
+    dropout_prob: float = 0.0
+    foliage_porosity: float = 0.0
+    beam_width_deg: float = 0.0
+    beam_timing: str = "instant"
 
     @property
     def max_range(self) -> float:
         """Largest range (m) the scanner reports; beyond it: no return."""
         return RANGE_MODES[self.range_mode]
+
+
+@dataclass
+class TerrainSpec:
+    """The ground: a plane sloped along and across the lane plus a seeded
+    roughness (RMS height amplitude_m, central wavelength wavelength_m)."""
+    slope_along_deg: float = 0.0     #: positive: uphill in the rows' direction
+    slope_across_deg: float = 0.0    #: positive: rising to the lane's left
+    roughness_amplitude_m: float = 0.0
+    roughness_wavelength_m: float = 1.0
+
+
+@dataclass
+class MountSpec:
+    """Where the laser really is in the gps_antenna frame (m, deg), when it
+    differs from the stack's calibration.yaml. ``z`` None: the calibration's."""
+    x: float
+    y: float
+    yaw_deg: float
+    z: Optional[float] = None
+    roll_deg: float = 0.0
+    pitch_deg: float = 0.0      #: positive: the scan plane tilted nose down
 
 
 @dataclass
@@ -98,6 +155,24 @@ class WorldSpec:
     scanner: ScannerSpec = field(default_factory=ScannerSpec)
     seed: int = 0
     name: str = ""
+    clutter_height: float = INF      #: m above the ground; absent: infinitely tall
+    terrain: Optional[TerrainSpec] = None   #: None: flat ground at z = 0
+    true_mount: Optional[MountSpec] = None  #: None: the laser is where calibration.yaml says
+
+    @property
+    def needs_3d(self) -> bool:
+        """True when a scan needs the 3D ray-cast: terrain, heights, a tilted
+        true mount, wide beams, porous canopies or beams taken during the sweep.
+        Without any of them the scan plane is level, everything is infinitely
+        tall, and the planar ray-cast gives the same ranges."""
+        sc = self.scanner
+        tilted = self.true_mount is not None and (self.true_mount.roll_deg != 0.0
+                                                  or self.true_mount.pitch_deg != 0.0)
+        return (self.terrain is not None or tilted or sc.beam_width_deg > 0.0
+                or sc.foliage_porosity > 0.0 or sc.beam_timing != "instant"
+                or any(r.has_heights for r in self.rows)
+                or math.isfinite(self.clutter_height)
+                or any(math.isfinite(o.height) for o in self.obstacles))
 
 
 # ----------------------------------------------------------------------------
@@ -155,7 +230,7 @@ def _interval(value, path, minimum=None):
 def _parse_row(raw, path):
     _mapping(raw, path,
              ("start", "end", "tree_spacing", "trunk_radius", "canopy_radius",
-              "position_jitter", "missing"),
+              "position_jitter", "missing", "trunk_height", "canopy_bottom", "canopy_top"),
              ("start", "end", "tree_spacing", "trunk_radius"))
     row = RowSpec(
         start=_vector(raw["start"], path + ".start", 2),
@@ -178,7 +253,79 @@ def _parse_row(raw, path):
         _fail(path + ".missing", "must be a list of [from, to] intervals")
     row.missing = [_interval(m, "%s.missing[%d]" % (path, i), 0.0)
                    for i, m in enumerate(missing)]
+    if "trunk_height" in raw:
+        row.trunk_height = _number(raw["trunk_height"], path + ".trunk_height", 0.0, strict=True)
+    for key in ("canopy_bottom", "canopy_top"):
+        if key in raw and not row.canopy_radius:
+            _fail("%s.%s" % (path, key), "needs canopy_radius > 0")
+    if "canopy_bottom" in raw:
+        row.canopy_bottom = _number(raw["canopy_bottom"], path + ".canopy_bottom", 0.0)
+    if "canopy_top" in raw:
+        row.canopy_top = _number(raw["canopy_top"], path + ".canopy_top", 0.0, strict=True)
+        if row.canopy_top <= max(row.canopy_bottom, 0.0):
+            _fail(path + ".canopy_top", "must be > canopy_bottom (%g), got %g"
+                  % (max(row.canopy_bottom, 0.0), row.canopy_top))
     return row
+
+
+def _parse_terrain(raw):
+    _mapping(raw, "terrain", ("slope_deg", "roughness"))
+    spec = TerrainSpec()
+    if raw.get("slope_deg") is not None:
+        sl = _mapping(raw["slope_deg"], "terrain.slope_deg", ("along", "across"))
+        spec.slope_along_deg = _number(sl.get("along", 0.0), "terrain.slope_deg.along",
+                                       -30.0, maximum=30.0)
+        spec.slope_across_deg = _number(sl.get("across", 0.0), "terrain.slope_deg.across",
+                                        -30.0, maximum=30.0)
+    if raw.get("roughness") is not None:
+        ro = _mapping(raw["roughness"], "terrain.roughness", ("amplitude_m", "wavelength_m"),
+                      ("amplitude_m", "wavelength_m"))
+        spec.roughness_amplitude_m = _number(ro["amplitude_m"], "terrain.roughness.amplitude_m",
+                                             0.0, maximum=0.5)
+        spec.roughness_wavelength_m = _number(ro["wavelength_m"],
+                                              "terrain.roughness.wavelength_m", 0.2,
+                                              maximum=100.0)
+    return spec
+
+
+def _parse_true_mount(raw):
+    _mapping(raw, "true_mount", ("x", "y", "z", "yaw_deg", "roll_deg", "pitch_deg"),
+             ("x", "y", "yaw_deg"))
+    return MountSpec(
+        x=_number(raw["x"], "true_mount.x"), y=_number(raw["y"], "true_mount.y"),
+        yaw_deg=_number(raw["yaw_deg"], "true_mount.yaw_deg", -180.0, maximum=180.0),
+        z=_number(raw["z"], "true_mount.z") if raw.get("z") is not None else None,
+        roll_deg=_number(raw.get("roll_deg", 0.0), "true_mount.roll_deg", -30.0, maximum=30.0),
+        pitch_deg=_number(raw.get("pitch_deg", 0.0), "true_mount.pitch_deg", -30.0,
+                          maximum=30.0))
+
+
+def _parse_scanner(raw):
+    s = _mapping(raw, "scanner", ("noise_std", "resolution_deg", "range_mode", "dropout_prob",
+                                  "foliage_porosity", "beam_width_deg", "beam_timing"))
+    sc = ScannerSpec()
+    sc.noise_std = _number(s.get("noise_std", sc.noise_std), "scanner.noise_std", 0.0)
+    res = _number(s.get("resolution_deg", sc.resolution_deg), "scanner.resolution_deg")
+    if res not in RESOLUTIONS_DEG:
+        _fail("scanner.resolution_deg", "must be one of 1.0, 0.5, 0.25, got %g" % res)
+    sc.resolution_deg = res
+    mode = s.get("range_mode", sc.range_mode)
+    if mode not in RANGE_MODES:
+        _fail("scanner.range_mode", "must be one of %s, got %r"
+              % (", ".join(sorted(RANGE_MODES)), mode))
+    sc.range_mode = mode
+    sc.dropout_prob = _number(s.get("dropout_prob", 0.0), "scanner.dropout_prob", 0.0,
+                              maximum=1.0)
+    sc.foliage_porosity = _number(s.get("foliage_porosity", 0.0), "scanner.foliage_porosity",
+                                  0.0, maximum=1.0)
+    sc.beam_width_deg = _number(s.get("beam_width_deg", 0.0), "scanner.beam_width_deg", 0.0,
+                                maximum=5.0)
+    timing = s.get("beam_timing", sc.beam_timing)
+    if timing not in BEAM_TIMINGS:
+        _fail("scanner.beam_timing", "must be one of %s, got %r"
+              % ("|".join(BEAM_TIMINGS), timing))
+    sc.beam_timing = timing
+    return sc
 
 
 def parse_world(raw: Optional[Dict[str, Any]], name: str = "") -> WorldSpec:
@@ -193,7 +340,7 @@ def parse_world(raw: Optional[Dict[str, Any]], name: str = "") -> WorldSpec:
         _fail("world", "file is empty")
     _mapping(raw, "",
              ("rows", "clutter", "obstacles", "start_pose", "goal_along_lane",
-              "specified_segment", "scanner", "seed"),
+              "specified_segment", "scanner", "seed", "terrain", "true_mount"),
              ("rows", "start_pose", "goal_along_lane"))
     rows_raw = raw["rows"]
     if not isinstance(rows_raw, list) or not rows_raw:
@@ -212,7 +359,7 @@ def parse_world(raw: Optional[Dict[str, Any]], name: str = "") -> WorldSpec:
                       name=name)
     if "clutter" in raw and raw["clutter"] is not None:
         c = _mapping(raw["clutter"], "clutter",
-                     ("density_per_m2", "radius", "radius_max", "clear_width"))
+                     ("density_per_m2", "radius", "radius_max", "clear_width", "height"))
         world.clutter_density_per_m2 = _number(c.get("density_per_m2", 0.0),
                                                "clutter.density_per_m2", 0.0)
         world.clutter_radius = _number(c.get("radius", 0.02), "clutter.radius", 0.0)
@@ -220,12 +367,15 @@ def parse_world(raw: Optional[Dict[str, Any]], name: str = "") -> WorldSpec:
                                            "clutter.radius_max", world.clutter_radius)
         world.clutter_clear_width = _number(c.get("clear_width", 0.0), "clutter.clear_width",
                                             0.0)
+        if "height" in c:
+            world.clutter_height = _number(c["height"], "clutter.height", 0.0, strict=True)
     obstacles = raw.get("obstacles", []) or []
     if not isinstance(obstacles, list):
         _fail("obstacles", "must be a list")
     for i, o in enumerate(obstacles):
         p = "obstacles[%d]" % i
-        _mapping(o, p, ("x", "y", "radius", "appear_at_s", "surface"), ("x", "y", "radius"))
+        _mapping(o, p, ("x", "y", "radius", "appear_at_s", "surface", "height"),
+                 ("x", "y", "radius"))
         surface = o.get("surface", "normal")
         if surface not in OBSTACLE_SURFACES:
             _fail(p + ".surface", "must be one of %s, got %r"
@@ -234,23 +384,17 @@ def parse_world(raw: Optional[Dict[str, Any]], name: str = "") -> WorldSpec:
             x=_number(o["x"], p + ".x"), y=_number(o["y"], p + ".y"),
             radius=_number(o["radius"], p + ".radius", 0.0, strict=True),
             appear_at_s=_number(o.get("appear_at_s", 0.0), p + ".appear_at_s", 0.0),
-            surface=surface))
+            surface=surface,
+            height=_number(o["height"], p + ".height", 0.0, strict=True) if "height" in o
+            else INF))
     if raw.get("specified_segment") is not None:
         world.specified_segment = _interval(raw["specified_segment"], "specified_segment")
     if raw.get("scanner") is not None:
-        s = _mapping(raw["scanner"], "scanner", ("noise_std", "resolution_deg", "range_mode"))
-        sc = ScannerSpec()
-        sc.noise_std = _number(s.get("noise_std", sc.noise_std), "scanner.noise_std", 0.0)
-        res = _number(s.get("resolution_deg", sc.resolution_deg), "scanner.resolution_deg")
-        if res not in RESOLUTIONS_DEG:
-            _fail("scanner.resolution_deg", "must be one of 1.0, 0.5, 0.25, got %g" % res)
-        sc.resolution_deg = res
-        mode = s.get("range_mode", sc.range_mode)
-        if mode not in RANGE_MODES:
-            _fail("scanner.range_mode", "must be one of %s, got %r"
-                  % (", ".join(sorted(RANGE_MODES)), mode))
-        sc.range_mode = mode
-        world.scanner = sc
+        world.scanner = _parse_scanner(raw["scanner"])
+    if raw.get("terrain") is not None:
+        world.terrain = _parse_terrain(raw["terrain"])
+    if raw.get("true_mount") is not None:
+        world.true_mount = _parse_true_mount(raw["true_mount"])
     if "seed" in raw:
         seed = raw["seed"]
         if isinstance(seed, bool) or not isinstance(seed, int) or seed < 0:
@@ -373,11 +517,45 @@ class Scene:
     obstacles: np.ndarray         # (J, 3)
     obstacle_appear_s: np.ndarray  # (J,)
     obstacle_unreadable: Optional[np.ndarray] = None  # (J,) bool: beams hitting it read NaN
+    # (., 2) lowest and highest point above the ground at each centre (m);
+    # None: -inf, +inf (infinitely tall)
+    trunk_z: Optional[np.ndarray] = None
+    canopy_z: Optional[np.ndarray] = None
+    clutter_z: Optional[np.ndarray] = None
+    obstacle_z: Optional[np.ndarray] = None
 
     def __post_init__(self):
         self._cache = {}
         if self.obstacle_unreadable is None:
             self.obstacle_unreadable = np.zeros(len(self.obstacles), dtype=bool)
+        tall = np.array([-np.inf, np.inf])
+        for name, circles in (("trunk", self.trunks), ("canopy", self.canopies),
+                              ("clutter", self.clutter), ("obstacle", self.obstacles)):
+            if getattr(self, name + "_z") is None:
+                setattr(self, name + "_z", np.tile(tall, (len(circles), 1)))
+
+    def visible_cylinders(self, t: float) -> Tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The circles of visible_circles(t) as vertical cylinders.
+
+        :param t: sim time (s).
+        :returns: (cylinders (N, 5): x, y, r, z_lo, z_hi with the z range
+            above the ground at the centre (m, +-inf: unbounded); porous (N,)
+            bool: canopies; unreadable (N,) bool: obstacles whose hits read NaN),
+            in the order of visible_circles(t).
+        """
+        n = int(np.count_nonzero(self.obstacle_appear_s <= t))
+        key = ("cylinders", n)
+        if key not in self._cache:
+            shown = self.obstacle_appear_s <= t
+            xy = self.visible_circles(t)
+            z = np.vstack([self.trunk_z, self.canopy_z, self.clutter_z,
+                           self.obstacle_z[shown]])
+            porous = np.zeros(len(xy), dtype=bool)
+            porous[len(self.trunks):len(self.trunks) + len(self.canopies)] = True
+            unreadable = np.zeros(len(xy), dtype=bool)
+            unreadable[len(xy) - int(shown.sum()):] = self.obstacle_unreadable[shown]
+            self._cache[key] = (np.column_stack([xy, z]), porous, unreadable)
+        return self._cache[key]
 
     def _stack(self, kind, t):
         # Rebuild only when another obstacle has appeared.
@@ -437,16 +615,19 @@ def build_scene(world: WorldSpec) -> Scene:
     :returns: a Scene (m, map); the same world and seed always give the same scene.
     """
     rng = np.random.default_rng(world.seed)
-    trunks, canopies = [], []
+    trunks, canopies, trunk_z, canopy_z = [], [], [], []
     for row in world.rows:
         d = trunk_positions(row)
         pts = np.asarray(row.start) + d[:, None] * row.direction[None, :]
         if row.position_jitter > 0.0:
             pts = pts + rng.normal(0.0, row.position_jitter, pts.shape)
         trunks.append(np.column_stack([pts, np.full(len(d), row.trunk_radius)]))
+        trunk_z.append(np.tile([-np.inf, row.trunk_height], (len(d), 1)))
         if row.canopy_radius > 0.0:
             canopies.append(np.column_stack([pts, np.full(len(d), row.canopy_radius)]))
+            canopy_z.append(np.tile([row.canopy_bottom, row.canopy_top], (len(d), 1)))
     empty = np.zeros((0, 3))
+    empty_z = np.zeros((0, 2))
     clutter = empty
     if world.clutter_density_per_m2 > 0.0 and len(world.rows) >= 2:
         lane = Lane(world)
@@ -478,4 +659,9 @@ def build_scene(world: WorldSpec) -> Scene:
     return Scene(trunks=np.vstack(trunks) if trunks else empty,
                  canopies=np.vstack(canopies) if canopies else empty,
                  clutter=clutter, obstacles=obstacles, obstacle_appear_s=appear,
-                 obstacle_unreadable=unreadable)
+                 obstacle_unreadable=unreadable,
+                 trunk_z=np.vstack(trunk_z) if trunk_z else empty_z,
+                 canopy_z=np.vstack(canopy_z) if canopy_z else empty_z,
+                 clutter_z=np.tile([-np.inf, world.clutter_height], (len(clutter), 1)),
+                 obstacle_z=np.array([[-np.inf, o.height] for o in world.obstacles])
+                 .reshape(-1, 2))

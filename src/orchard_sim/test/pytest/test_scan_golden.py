@@ -18,7 +18,6 @@ import os
 import sys
 
 import numpy as np
-import pytest
 import yaml
 
 from orchard_sim.family import draw_world, load_family
