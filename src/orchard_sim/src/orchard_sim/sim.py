@@ -1,21 +1,82 @@
 # Copyright (c) 2026, orchard_nav maintainers
 # SPDX-License-Identifier: BSD-3-Clause
-"""The orchard simulator, free of ROS: world + tractor + scanner + referee."""
+"""The orchard simulator, free of ROS: world + tractor + scanner + IMU + referee."""
 
+import collections
 import math
 from dataclasses import dataclass
-from typing import Any, Dict, Tuple
+from typing import Any, Dict, List, Optional, Tuple
 
 import numpy as np
 
 from orchard_tractor import PlanarPose, TractorModel
 
 from . import raycast
-from .vehicle import Bicycle, footprint_hits
+from .terrain import Terrain, ground_attitude
+from .vehicle import Bicycle, ChassisAttitude, footprint_hits
 from .world import Lane, WorldSpec, build_scene
 
 #: A cmd_vel older than this (s, sim time) no longer drives the tractor.
 CMD_TIMEOUT_S = 0.5
+#: Standard gravity (m/s^2), what the IMU's accelerometer reads at rest.
+GRAVITY = 9.80665
+#: Steps of chassis pose kept for the beams taken during the sweep.
+HISTORY_STEPS = 16
+
+
+@dataclass
+class ImuNoise:
+    """White Gaussian noise of the simulated IMU, per sample (1-sigma).
+
+    The defaults are a MEMS AHRS of the class fitted to tractors: roll and
+    pitch to 0.2 deg, heading to 1 deg, gyro 0.002 rad/s (about 0.01 deg/s
+    per sqrt(Hz) at 100 Hz), accelerometer 0.02 m/s^2.
+    """
+    orientation_std: float = math.radians(0.2)   #: rad, roll and pitch
+    yaw_std: float = math.radians(1.0)           #: rad
+    gyro_std: float = 0.002                      #: rad/s, each axis
+    accel_std: float = 0.02                      #: m/s^2, each axis
+
+
+@dataclass
+class ImuSample:
+    """One IMU reading on base_link (REP 103, REP 145).
+
+    orientation: (x, y, z, w) of base_link in map from the measured roll,
+    pitch, yaw; angular_velocity (rad/s) and linear_acceleration (m/s^2,
+    the specific force: +g up at rest) in base_link; each covariance a
+    row-major 3x3 diagonal of the noise's variances; truth_rpy the
+    simulator's own attitude (rad) the reading was taken from.
+    """
+    orientation: Tuple[float, float, float, float]
+    angular_velocity: Tuple[float, float, float]
+    linear_acceleration: Tuple[float, float, float]
+    orientation_covariance: List[float]
+    angular_velocity_covariance: List[float]
+    linear_acceleration_covariance: List[float]
+    truth_rpy: Tuple[float, float, float]
+
+
+Quaternion = Tuple[float, float, float, float]
+
+
+def quaternion_from_rpy(roll: float, pitch: float, yaw: float) -> Quaternion:
+    """(x, y, z, w) of Rz(yaw) Ry(pitch) Rx(roll).
+
+    :param roll: rad.
+    :param pitch: rad.
+    :param yaw: rad.
+    :returns: the unit quaternion (x, y, z, w).
+    """
+    cr, sr = math.cos(0.5 * roll), math.sin(0.5 * roll)
+    cp, sp = math.cos(0.5 * pitch), math.sin(0.5 * pitch)
+    cy, sy = math.cos(0.5 * yaw), math.sin(0.5 * yaw)
+    return (sr * cp * cy - cr * sp * sy, cr * sp * cy + sr * cp * sy,
+            cr * cp * sy - sr * sp * cy, cr * cp * cy + sr * sp * sy)
+
+
+def _diag(v):
+    return [v, 0.0, 0.0, 0.0, v, 0.0, 0.0, 0.0, v]
 
 
 @dataclass
@@ -59,11 +120,14 @@ class Simulator:
         """
         :param world: the world to drive in.
         :param tractor_cfg: the tractor's geometry and limits.
-        :param mount: base_link -> laser (from orchard_tractor.laser_on_base).
+        :param mount: base_link -> laser (from orchard_tractor.laser_on_base):
+            the stack's calibration; the scans are cast from it unless the
+            world has a true_mount.
         """
         self.world = world
         self.cfg = tractor_cfg
         self.mount = mount
+        self.cast_mount, self.mount_tilt = cast_mount(world, tractor_cfg, mount)
         self.scene = build_scene(world)
         self.lane = Lane(world)
         self.lane_bounds = tuple(sorted(self.lane.row_n))
@@ -74,11 +138,50 @@ class Simulator:
         self.tractor = Bicycle(tractor_cfg, x, y, math.radians(yaw_deg))
         self.angles = raycast.beam_angles(world.scanner.resolution_deg)
         self.rng = np.random.default_rng(world.seed + 1)
+        self.imu_rng = np.random.default_rng([world.seed, 2])
         self.t = 0.0
         self.last_cmd_t = None
         self.collision = False
         self.left_lane = False
         self.goal_reached = False
+        # the 3D body: ground, chassis attitude, velocity, and a short history
+        self.terrain = Terrain(world.terrain, self.lane, world.seed) \
+            if world.terrain is not None else None
+        self.ground = self.terrain or Terrain(None, self.lane, world.seed)
+        self.chassis = ChassisAttitude(tractor_cfg.suspension)
+        self.z = 0.0
+        self.ground_roll = self.ground_pitch = 0.0
+        if self.terrain is not None:
+            self.z, self.ground_roll, self.ground_pitch = self._ground_under()
+        self.chassis.settle(self.ground_roll, self.ground_pitch)
+        self.velocity = (0.0, 0.0, 0.0)        # m/s, map, base_link
+        self.acceleration = (0.0, 0.0, 0.0)    # m/s^2, map, base_link
+        self.history = collections.deque(maxlen=HISTORY_STEPS)
+        self._remember()
+        self._cylinders = {}
+        self.offsets = raycast.footprint_offsets(world.scanner.beam_width_deg)
+        #: s between two beams of a scan (the mirror turns 360 deg in LMS_ROTATION_S)
+        self.beam_dt = raycast.LMS_ROTATION_S * world.scanner.resolution_deg / 360.0
+
+    def _ground_under(self):
+        tr = self.tractor
+        return ground_attitude(self.terrain, tr.x, tr.y, tr.yaw, self.cfg.wheelbase,
+                               self.cfg.track_width)
+
+    def _remember(self):
+        tr = self.tractor
+        self.history.append((self.t, tr.x, tr.y, self.z, self.chassis.roll, self.chassis.pitch,
+                             tr.yaw))
+
+    def _move_body(self, dt, x0, y0, z0):
+        tr = self.tractor
+        if self.terrain is not None:
+            self.z, self.ground_roll, self.ground_pitch = self._ground_under()
+            self.chassis.step(self.ground_roll, self.ground_pitch, dt)
+        vel = ((tr.x - x0) / dt, (tr.y - y0) / dt, (self.z - z0) / dt)
+        self.acceleration = tuple((a - b) / dt for a, b in zip(vel, self.velocity))
+        self.velocity = vel
+        self._remember()
 
     def command(self, v: float, omega: float) -> None:
         """A cmd_vel, received at the current sim time.
@@ -100,9 +203,12 @@ class Simulator:
         """
         if self.cmd_stale():
             self.tractor.command(0.0, self.tractor.steer_cmd)
+        tr = self.tractor
+        x0, y0, z0 = tr.x, tr.y, self.z
         if not self.collision:
-            self.tractor.step(dt)
+            tr.step(dt, self.ground_roll)
         self.t += dt
+        self._move_body(dt, x0, y0, z0)
         self._referee()
 
     def _referee(self):
@@ -127,12 +233,21 @@ class Simulator:
             self.goal_reached = True
 
     def scan(self) -> np.ndarray:
-        """One scan from the current pose.
+        """One scan from the current pose (the planar ray-cast when the world
+        needs no 3D one, see WorldSpec.needs_3d).
 
-        :returns: (B,) ranges (m), +inf = no return, NaN = unreadable obstacle.
+        :returns: (B,) ranges (m), +inf = no return, NaN = unreadable obstacle
+            or a dropout.
         """
+        if self.world.needs_3d:
+            r = self._scan3d()
+        else:
+            r = self._scan2d()
+        return raycast.dropouts(r, self.world.scanner.dropout_prob, self.rng)
+
+    def _scan2d(self):
         tr = self.tractor
-        ox, oy, oyaw = raycast.scan_origin(tr.x, tr.y, tr.yaw, self.mount)
+        ox, oy, oyaw = raycast.scan_origin(tr.x, tr.y, tr.yaw, self.cast_mount)
         max_range = self.world.scanner.max_range
         clean = raycast.cast(ox, oy, oyaw, self.angles, self.scene.visible_circles(self.t),
                              max_range)
@@ -143,6 +258,120 @@ class Simulator:
             ru = raycast.cast(ox, oy, oyaw, self.angles, unreadable, max_range)
             r[np.isfinite(ru) & (ru <= clean + 1e-9)] = np.nan
         return r
+
+    def beam_poses(self) -> Tuple[np.ndarray, np.ndarray]:
+        """The laser's 3D pose for each beam of a scan taken now.
+
+        With ``beam_timing: instant`` every beam is taken now; with
+        ``sweep`` beam i is taken at t - (B - 1 - i) * beam_dt, the sweep
+        ending now (right to left, as the LMS turns), from the chassis pose
+        then (linear between steps).
+
+        :returns: (origins (n, 3) m map, rotations (n, 3, 3) laser -> map),
+            n = 1 (instant) or B (sweep).
+        """
+        hist = np.array(self.history)
+        if self.world.scanner.beam_timing == "sweep":
+            n = len(self.angles)
+            times = self.t - (n - 1 - np.arange(n)) * self.beam_dt
+            yaw = np.unwrap(hist[:, 6])
+            st = [np.interp(times, hist[:, 0], hist[:, i]) for i in range(1, 6)]
+            st.append(np.interp(times, hist[:, 0], yaw))
+        else:
+            st = [hist[-1:, i] for i in range(1, 7)]
+        x, y, z, roll, pitch, yaw = st
+        rot = raycast.rpy_matrices(roll, pitch, yaw)
+        m = self.cast_mount
+        mount_xyz = np.array([m.x, m.y, m.z])
+        origins = np.column_stack([x, y, z]) + rot @ mount_xyz
+        mr, mp = self.mount_tilt
+        rot_mount = raycast.rpy_matrices(np.array([mr]), np.array([mp]), np.array([m.yaw]))[0]
+        return origins, rot @ rot_mount
+
+    def _absolute_cylinders(self):
+        cyl, porous, unreadable = self.scene.visible_cylinders(self.t)
+        key = len(cyl)
+        if key not in self._cylinders:
+            out = cyl.copy()
+            base = self.ground.height(cyl[:, 0], cyl[:, 1])
+            out[:, 3] += base
+            out[:, 4] += base
+            self._cylinders[key] = (out, porous, unreadable)
+        return self._cylinders[key]
+
+    def _scan3d(self):
+        sc = self.world.scanner
+        origins, rot = self.beam_poses()
+        n_beams, k = len(self.angles), len(self.offsets)
+        a = self.angles[:, None] + self.offsets[None, :]
+        local = np.stack([np.cos(a), np.sin(a), np.zeros_like(a)], axis=-1)   # (B, K, 3)
+        if len(rot) == 1:
+            dirs = local @ rot[0].T
+            org = np.broadcast_to(origins[0], dirs.shape)
+        else:
+            dirs = np.einsum("bij,bkj->bki", rot, local)
+            org = np.broadcast_to(origins[:, None, :], dirs.shape)
+        dirs = dirs.reshape(-1, 3)
+        org = np.ascontiguousarray(org.reshape(-1, 3))
+        beam_of_ray = np.repeat(np.arange(n_beams), k)
+        cyl, porous, unread = self._absolute_cylinders()
+        t, which = raycast.cast_rays(org, dirs, cyl, sc.max_range, porous, sc.foliage_porosity,
+                                     beam_of_ray, self.rng)
+        if k == 1:
+            tg = self.ground.first_hit(org, dirs, np.minimum(t, sc.max_range))
+        else:
+            # The ground is met by the beam's axis for its whole footprint (a
+            # few tenths of a degree wide, the ground smooth across it),
+            # searched as far as any of its sub-rays reaches.
+            axis = (np.arange(n_beams) * k + k // 2)
+            reach = np.minimum(t, sc.max_range).reshape(n_beams, k).max(axis=1)
+            tg = np.repeat(self.ground.first_hit(org[axis], dirs[axis], reach), k)
+        on_ground = tg < t
+        t = np.where(on_ground, tg, t)
+        dazzled = (which >= 0) & ~on_ground & unread[np.maximum(which, 0)]
+        clean = raycast.footprint_ranges(t.reshape(n_beams, k), dazzled.reshape(n_beams, k))
+        clean[clean > sc.max_range] = np.inf
+        return raycast.add_noise(clean, sc.noise_std, self.rng)
+
+    def attitude(self) -> Tuple[float, float, float]:
+        """:returns: (roll, pitch, yaw) of the chassis (rad, REP 103: pitch positive nose down)."""
+        return self.chassis.roll, self.chassis.pitch, self.tractor.yaw
+
+    def imu(self, noise: Optional[ImuNoise] = None) -> ImuSample:
+        """An IMU reading on base_link now, with white noise drawn from the
+        IMU's own generator (the scans' draws are not disturbed).
+
+        Angular velocity: the body rates of the chassis' Euler rates (roll
+        and pitch rates of the suspension, the bicycle's yaw rate);
+        acceleration: base_link's acceleration in map (finite differences
+        over the step) less gravity, turned into base_link.
+
+        :param noise: the noise model; None: ImuNoise() defaults.
+        :returns: the ImuSample.
+        """
+        nz = noise or ImuNoise()
+        roll, pitch, yaw = self.attitude()
+        dr, dp, dy = self.chassis.roll_rate, self.chassis.pitch_rate, self.tractor.yaw_rate
+        sr, cr = math.sin(roll), math.cos(roll)
+        sp, cp = math.sin(pitch), math.cos(pitch)
+        w = np.array([dr - sp * dy, cr * dp + sr * cp * dy, -sr * dp + cr * cp * dy])
+        rot = raycast.rpy_matrices(np.array([roll]), np.array([pitch]), np.array([yaw]))[0]
+        ax, ay, az = self.acceleration
+        f = rot.T @ np.array([ax, ay, az + GRAVITY])
+        rng = self.imu_rng
+        e = rng.normal(0.0, 1.0, 9)
+        q = quaternion_from_rpy(roll + nz.orientation_std * e[0], pitch + nz.orientation_std * e[1],
+                                yaw + nz.yaw_std * e[2])
+        w = w + nz.gyro_std * e[3:6]
+        f = f + nz.accel_std * e[6:9]
+        ocov = _diag(nz.orientation_std ** 2)
+        ocov[8] = nz.yaw_std ** 2
+        return ImuSample(orientation=q, angular_velocity=tuple(float(v) for v in w),
+                         linear_acceleration=tuple(float(v) for v in f),
+                         orientation_covariance=ocov,
+                         angular_velocity_covariance=_diag(nz.gyro_std ** 2),
+                         linear_acceleration_covariance=_diag(nz.accel_std ** 2),
+                         truth_rpy=(roll, pitch, yaw))
 
     def truth(self) -> Tuple[float, float, float]:
         """:returns: (lateral_error m, heading_error rad, along_lane m) of base_link now."""
@@ -156,3 +385,23 @@ class Simulator:
                       heading_error_rad=float(head), collision=self.collision,
                       left_lane=self.left_lane, goal_reached=self.goal_reached,
                       cmd_stale=self.cmd_stale(), speed_mps=self.tractor.v)
+
+
+def cast_mount(world: WorldSpec, tractor: TractorModel,
+               mount: PlanarPose) -> Tuple[PlanarPose, Tuple[float, float]]:
+    """Where the scans are cast from: the world's true_mount on the antenna,
+    else the stack's mount.
+
+    :param world: the world (true_mount: the laser in gps_antenna).
+    :param tractor: the tractor (its antenna on base_link).
+    :param mount: base_link -> laser from calibration.yaml.
+    :returns: (base_link -> laser as cast (m, rad), (roll, pitch) of the laser
+        on its mount (rad)).
+    """
+    tm = world.true_mount
+    if tm is None:
+        return mount, (0.0, 0.0)
+    # the calibration's z (in the antenna) unless the world gives its own
+    z = tm.z if tm.z is not None else mount.z - tractor.antenna.z
+    laser = tractor.antenna.compose(PlanarPose(tm.x, tm.y, z, math.radians(tm.yaw_deg)))
+    return laser, (math.radians(tm.roll_deg), math.radians(tm.pitch_deg))
