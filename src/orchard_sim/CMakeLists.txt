@@ -12,3 +12,8 @@ catkin_install_python(PROGRAMS scripts/${PROJECT_NAME} scripts/run_trials script
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY families worlds
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  add_rostest(test/sim_imu.test)
+endif()

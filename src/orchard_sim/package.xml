@@ -33,4 +33,5 @@
   <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>rostest</test_depend>
 </package>

@@ -15,10 +15,10 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import TransformStamped, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
-from sensor_msgs.msg import LaserScan
+from sensor_msgs.msg import Imu, LaserScan
 from std_msgs.msg import String
 
-from .sim import Simulator
+from .sim import ImuNoise, Simulator
 from orchard_control.params import ParamError, as_float
 from orchard_tractor import (TractorConfigError, laser_on_base, load_laser_in_antenna,
                              load_tractor)
@@ -100,6 +100,7 @@ class SimNode:
             raise ValueError("~survey_topic: must be a topic name, got %r" % (survey,))
         self.survey_pub = rospy.Publisher(survey, Odometry, queue_size=20) if survey else None
         self.status_pub = rospy.Publisher("sim/status", String, queue_size=5, latch=True)
+        self._init_imu(number)
         self.tf_pub = tf2_ros.TransformBroadcaster()
         self.cmd_sub = rospy.Subscriber("cmd_vel", Twist, self._cmd_cb, queue_size=5)
         self.updater = diagnostic_updater.Updater()
@@ -108,6 +109,42 @@ class SimNode:
         self.wall_late_s = 0.0
         rospy.loginfo("orchard_sim: world %s, %d trunks, time_scale %.2f, scans %.1f Hz",
                       world_path, len(self.sim.scene.trunks), self.time_scale, self.scan_rate)
+
+    def _init_imu(self, number):
+        """imu/data: its rate, frame and noise model from the parameters."""
+        self.imu_rate = number("imu_rate", 100.0, 0.0, 1000.0)
+        self.imu_frame_id = rospy.get_param("~imu_frame_id", "base_link")
+        if not isinstance(self.imu_frame_id, str) or not self.imu_frame_id:
+            raise ValueError("~imu_frame_id: must be a non-empty frame name, got %r"
+                             % (self.imu_frame_id,))
+        d = ImuNoise()
+        self.imu_noise = ImuNoise(
+            orientation_std=math.radians(number("imu_orientation_noise_deg",
+                                                math.degrees(d.orientation_std), 0.0, 10.0,
+                                                False)),
+            yaw_std=math.radians(number("imu_yaw_noise_deg", math.degrees(d.yaw_std), 0.0,
+                                        30.0, False)),
+            gyro_std=number("imu_gyro_noise", d.gyro_std, 0.0, 1.0, False),
+            accel_std=number("imu_accel_noise", d.accel_std, 0.0, 10.0, False))
+        self.imu_pub = rospy.Publisher("imu/data", Imu, queue_size=20)
+        self.imu_msg = Imu()
+        self.imu_msg.header.frame_id = self.imu_frame_id
+        self.next_imu = 0.0
+
+    def _publish_imu(self, stamp):
+        m = self.sim.imu(self.imu_noise)
+        msg = self.imu_msg
+        msg.header.stamp = stamp
+        o = msg.orientation
+        o.x, o.y, o.z, o.w = m.orientation
+        w = msg.angular_velocity
+        w.x, w.y, w.z = m.angular_velocity
+        a = msg.linear_acceleration
+        a.x, a.y, a.z = m.linear_acceleration
+        msg.orientation_covariance = m.orientation_covariance
+        msg.angular_velocity_covariance = m.angular_velocity_covariance
+        msg.linear_acceleration_covariance = m.linear_acceleration_covariance
+        self.imu_pub.publish(msg)
 
     def _cmd_cb(self, msg):
         with self.lock:
@@ -208,6 +245,9 @@ class SimNode:
             if t >= next_truth:
                 self._publish_truth(stamp)
                 next_truth += 1.0 / self.truth_rate
+            if t >= self.next_imu:
+                self._publish_imu(stamp)
+                self.next_imu += 1.0 / self.imu_rate
             if t >= next_scan:
                 now = time.monotonic()
                 if now - last_scan_wall >= min_scan_wall:
@@ -243,7 +283,12 @@ def main() -> None:
         /clock (rosgraph_msgs/Clock): sim time, when ~publish_clock.
         sim/scan (sensor_msgs/LaserScan): ray-cast ranges in ``~frame_id``
             (angle_min -pi/2, 0 ahead, the world's resolution; +Inf = no return).
-        sim/ground_truth (nav_msgs/Odometry): base_link in map.
+        sim/ground_truth (nav_msgs/Odometry): base_link in map (planar: x, y, yaw).
+        imu/data (sensor_msgs/Imu): in ``~imu_frame_id``, at ~imu_rate (sim
+            time): orientation of base_link in map from the chassis' roll,
+            pitch and yaw, body angular rates (rad/s) and the specific force
+            (m/s^2, +g up at rest), white noise and diagonal covariances of
+            the ~imu_*_noise parameters.
         ``~survey_topic`` (nav_msgs/Odometry, when set): the same, standing
             in for a surveyed pose source (an RTK-GPS) in recordings.
         sim/status (std_msgs/String): JSON {t, along_lane_m, lateral_error_m,
@@ -264,6 +309,12 @@ def main() -> None:
         ~truth_rate (double, 50.0 Hz): rate of sim/ground_truth and the tf.
         ~frame_id (string, laser): frame of sim/scan.
         ~survey_topic (string, ""): also publish the ground truth there.
+        ~imu_rate (double, 100.0 Hz, sim time): rate of imu/data.
+        ~imu_frame_id (string, base_link): frame of imu/data.
+        ~imu_orientation_noise_deg (double, 0.2 deg): roll and pitch noise.
+        ~imu_yaw_noise_deg (double, 1.0 deg): heading noise.
+        ~imu_gyro_noise (double, 0.002 rad/s): per axis.
+        ~imu_accel_noise (double, 0.02 m/s^2): per axis.
         ~publish_clock (bool, /use_sim_time): publish /clock (be the clock master).
         ~tractor_config (string, required): tractor.yaml (sim.launch passes
             orchard_bringup's config/tractor.yaml).
