@@ -163,6 +163,22 @@ class Simulator:
         #: s between two beams of a scan (the mirror turns 360 deg in LMS_ROTATION_S)
         self.beam_dt = raycast.LMS_ROTATION_S * world.scanner.resolution_deg / 360.0
 
+    def place(self, x: float, y: float, yaw: float) -> None:
+        """Stand the tractor still at a pose, settled on the ground there.
+
+        :param x: base_link x (m, map).
+        :param y: base_link y (m, map).
+        :param yaw: heading (rad, map).
+        """
+        tr = self.tractor
+        tr.x, tr.y, tr.yaw, tr.v = float(x), float(y), float(yaw), 0.0
+        if self.terrain is not None:
+            self.z, self.ground_roll, self.ground_pitch = self._ground_under()
+        self.chassis.settle(self.ground_roll, self.ground_pitch)
+        self.velocity = self.acceleration = (0.0, 0.0, 0.0)
+        self.history.clear()
+        self._remember()
+
     def _ground_under(self):
         tr = self.tractor
         return ground_attitude(self.terrain, tr.x, tr.y, tr.yaw, self.cfg.wheelbase,

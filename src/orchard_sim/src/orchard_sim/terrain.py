@@ -28,8 +28,10 @@ from .world import Lane, TerrainSpec
 N_WAVES = 24
 #: Ray marching step along the ground, as a share of the shortest wavelength.
 MARCH_SHARE = 1.0 / 8.0
+#: Samples per ray evaluated at a time (the rays that met the ground stop).
+MARCH_CHUNK = 32
 #: Bisection steps refining a ground crossing (the bracket shrinks 2^-n).
-REFINE_STEPS = 16
+REFINE_STEPS = 10
 #: Points sampled for the roughness's largest excursion from the plane, over
 #: a square of BOUND_AREA_M about the lane origin, with a BOUND_MARGIN.
 BOUND_SAMPLES = 20000
@@ -152,39 +154,47 @@ class Terrain:
         n_ray = np.ceil((hi - lo) * np.maximum(horiz, 1e-6) / self.step).astype(np.int64) + 1
         n_ray = np.maximum(n_ray, 2)
         dt = (hi - lo) / (n_ray - 1)
-        n_max = int(n_ray.max())
         o = origins[active]
         d = dirs[active]
-        j = np.arange(n_max)
-        ts = lo[:, None] + dt[:, None] * j[None, :]
-        # rho at the samples: the phase of each wave grows by the same step
-        # from sample to sample (they are evenly spaced along each ray)
+        # the waves' phases where each ray's samples start and from one sample
+        # to the next (the samples are evenly spaced along each ray)
         p0x, p0y = o[:, 0] + lo * d[:, 0], o[:, 1] + lo * d[:, 1]
         phase0 = (np.multiply.outer(p0x, self.kx) + np.multiply.outer(p0y, self.ky)
                   + self.phase)
-        dphase = np.multiply.outer(d[:, 0] * dt, self.kx) + np.multiply.outer(d[:, 1] * dt,
-                                                                              self.ky)
-        arg = dphase[:, None, :] * j[None, :, None].astype(float)
-        arg += phase0[:, None, :]
-        np.cos(arg, out=arg)
-        rho = self.a * (arg @ np.ones(N_WAVES))
-        plane = (self.h0 + self.grad[0] * (o[:, 0, None] + ts * d[:, 0, None])
-                 + self.grad[1] * (o[:, 1, None] + ts * d[:, 1, None]))
-        fv = o[:, 2, None] + ts * d[:, 2, None] - plane - rho
-        below = (fv <= 0.0) & (j[None, :] < n_ray[:, None])
+        dphase = (np.multiply.outer(d[:, 0] * dt, self.kx)
+                  + np.multiply.outer(d[:, 1] * dt, self.ky))
+        # f at the samples of the rays still searching, MARCH_CHUNK samples
+        # per ray at a time: most rays meet the ground (or leave the slab)
+        # in the first chunks
+        todo = np.arange(len(active))
+        first_j = np.full(len(active), -1, dtype=np.int64)
+        j0 = 0
+        ones = np.ones(N_WAVES)
+        while len(todo):
+            j = j0 + np.arange(MARCH_CHUNK, dtype=float)
+            arg = dphase[todo, None, :] * j[None, :, None]
+            arg += phase0[todo, None, :]
+            np.cos(arg, out=arg)
+            rho = self.a * (arg @ ones)
+            ts = lo[todo, None] + dt[todo, None] * j[None, :]
+            fv = (f0[active[todo], None] + ts * fs[active[todo], None]) - rho
+            below = (fv <= 0.0) & (j[None, :] < n_ray[todo, None])
+            met = below.any(axis=1)
+            first_j[todo[met]] = j0 + np.argmax(below[met], axis=1)
+            j0 += MARCH_CHUNK
+            todo = todo[~met & (n_ray[todo] > j0)]
 
         def f(idx, t):
             # f at distances t (m,) along the active rays idx (m,)
             x, y = o[idx, 0] + t * d[idx, 0], o[idx, 1] + t * d[idx, 1]
             return o[idx, 2] + t * d[idx, 2] - self.height(x, y)
 
-        hit = below.any(axis=1)
-        if not hit.any():
+        rows = np.flatnonzero(first_j >= 0)
+        if len(rows) == 0:
             return out
-        rows = np.flatnonzero(hit)
-        j = np.argmax(below[rows], axis=1)
-        t_b = ts[rows, j]
-        t_a = np.where(j > 0, ts[rows, np.maximum(j - 1, 0)], t_b)
+        j = first_j[rows]
+        t_b = lo[rows] + dt[rows] * j
+        t_a = np.where(j > 0, t_b - dt[rows], t_b)
         first = j == 0          # at or below the ground where the slab starts
         for _ in range(REFINE_STEPS):
             mid = 0.5 * (t_a + t_b)
