@@ -8,7 +8,7 @@ catkin_python_setup()
 catkin_package()
 
 catkin_install_python(PROGRAMS scripts/${PROJECT_NAME} scripts/run_trials scripts/path_recorder
-  scripts/make_world
+  scripts/make_world scripts/wall_survey
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY families worlds
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -139,3 +139,25 @@ def test_simulated_wall_bag_recovers_the_mount(tmp_path):
     assert abs(got["y"] - y) < 0.01, got
     assert abs(got["yaw_deg"] - yaw_deg) < 0.1, got
     assert data["observations_used"] >= 20, data
+
+
+def test_wall_survey_recovers_a_true_mount_the_stack_does_not_know(tmp_path):
+    """The simulator casts from the world's true_mount (5 cm left of and 1 deg
+    turned from calibration.yaml's); rosrun orchard_sim wall_survey records
+    the wall run and calibrate_lms gives the true mount back, not the file's."""
+    bag = str(tmp_path / "wall.bag")
+    x, y, yaw_deg = TRUE_MOUNT[0], TRUE_MOUNT[1] + 0.05, TRUE_MOUNT[2] + 1.0
+    p = subprocess.run(["rosrun", "orchard_sim", "wall_survey", "--world", WALL_WORLD,
+                        "--true-mount", "%g,%g,%g" % (x, y, yaw_deg), "--out", bag],
+                       capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stdout + p.stderr
+    wall = p.stdout.split()
+    assert wall[0] == "--wall", p.stdout
+    out = tmp_path / "calibration.yaml"
+    p = subprocess.run(["rosrun", "orchard_perception", "calibrate_lms", "--bag", bag] + wall
+                       + ["--out", str(out)], capture_output=True, text=True, timeout=120)
+    assert p.returncode == 0, p.stdout + p.stderr
+    got = yaml.safe_load(out.read_text())["laser_in_antenna"]
+    assert abs(got["x"] - x) < 0.01, got
+    assert abs(got["y"] - y) < 0.01, got
+    assert abs(got["yaw_deg"] - yaw_deg) < 0.1, got
