@@ -30,7 +30,8 @@ N_WAVES = 24
 MARCH_SHARE = 1.0 / 8.0
 #: Samples per ray evaluated at a time (the rays that met the ground stop).
 MARCH_CHUNK = 32
-#: Bisection steps refining a ground crossing (the bracket shrinks 2^-n).
+#: Bisection steps refining a ground crossing (the bracket shrinks 2^-n),
+#: then a secant step.
 REFINE_STEPS = 10
 #: Points sampled for the roughness's largest excursion from the plane, over
 #: a square of BOUND_AREA_M about the lane origin, with a BOUND_MARGIN.
@@ -122,7 +123,8 @@ class Terrain:
         first reaches 0. On a plane that is solved exactly. With roughness,
         f is sampled every MARCH_SHARE of the shortest wavelength (along the
         ground) within the slab where the plane +- the roughness's bound can
-        be met, and the first sign change is refined by bisection; bumps
+        be met, and the first sign change is refined by bisection and a
+        secant step; bumps
         narrower than a sampling step may be missed by a grazing ray.
 
         :param origins: (R, 3) ray origins (m, map).
@@ -201,7 +203,12 @@ class Terrain:
             under = f(rows, mid) <= 0.0
             t_b = np.where(under, mid, t_b)
             t_a = np.where(under, t_a, mid)
-        t_hit = np.where(first, t_b, 0.5 * (t_a + t_b))
+        # the secant through the bracket's ends: f is all but straight there
+        f_a, f_b = f(rows, t_a), f(rows, t_b)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t_sec = t_a + f_a * (t_b - t_a) / (f_a - f_b)
+        t_sec = np.where(np.isfinite(t_sec) & (t_sec >= t_a) & (t_sec <= t_b), t_sec, t_b)
+        t_hit = np.where(first, t_b, t_sec)
         out[active[rows]] = t_hit
         return out
 
