@@ -83,6 +83,7 @@ class SimImu(unittest.TestCase):
                  "_calibration:=" + os.path.join(data, "calibration.yaml")]
         exe = os.path.join(rospkg.RosPack().get_path(PKG), "scripts", "orchard_sim")
         cases = [("_imu_rate:=0", "~imu_rate: must be > 0"),
+                 ("_imu_rate:=500", "~imu_rate: must be <= 1 / ~step (200 Hz), got 500"),
                  ("_imu_gyro_noise:=-1", "~imu_gyro_noise: must be >= 0"),
                  ("_imu_frame_id:=5", "~imu_frame_id: must be a non-empty frame name, got 5")]
         for i, (arg, text) in enumerate(cases):

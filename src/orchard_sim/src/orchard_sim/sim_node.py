@@ -112,7 +112,10 @@ class SimNode:
 
     def _init_imu(self, number):
         """imu/data: its rate, frame and noise model from the parameters."""
-        self.imu_rate = number("imu_rate", 100.0, 0.0, 1000.0)
+        self.imu_rate = number("imu_rate", 100.0, 0.0)
+        if self.imu_rate * self.dt > 1.0 + 1e-9:     # one reading per step at most
+            raise ValueError("~imu_rate: must be <= 1 / ~step (%g Hz), got %g"
+                             % (1.0 / self.dt, self.imu_rate))
         self.imu_frame_id = rospy.get_param("~imu_frame_id", "base_link")
         if not isinstance(self.imu_frame_id, str) or not self.imu_frame_id:
             raise ValueError("~imu_frame_id: must be a non-empty frame name, got %r"
@@ -309,7 +312,8 @@ def main() -> None:
         ~truth_rate (double, 50.0 Hz): rate of sim/ground_truth and the tf.
         ~frame_id (string, laser): frame of sim/scan.
         ~survey_topic (string, ""): also publish the ground truth there.
-        ~imu_rate (double, 100.0 Hz, sim time): rate of imu/data.
+        ~imu_rate (double, 100.0 Hz, sim time): rate of imu/data, at most
+            1 / ~step.
         ~imu_frame_id (string, base_link): frame of imu/data.
         ~imu_orientation_noise_deg (double, 0.2 deg): roll and pitch noise.
         ~imu_yaw_noise_deg (double, 1.0 deg): heading noise.
