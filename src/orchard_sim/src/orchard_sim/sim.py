@@ -160,6 +160,10 @@ class Simulator:
         self._remember()
         self._cylinders = {}
         self.offsets = raycast.footprint_offsets(world.scanner.beam_width_deg)
+        # the sub-rays' directions in the laser frame (B, K, 3), the beam of each ray
+        a = self.angles[:, None] + self.offsets[None, :]
+        self._local_dirs = np.stack([np.cos(a), np.sin(a), np.zeros_like(a)], axis=-1)
+        self._beam_of_ray = np.repeat(np.arange(len(self.angles)), len(self.offsets))
         #: s between two beams of a scan (the mirror turns 360 deg in LMS_ROTATION_S)
         self.beam_dt = raycast.LMS_ROTATION_S * world.scanner.resolution_deg / 360.0
 
@@ -319,8 +323,7 @@ class Simulator:
         sc = self.world.scanner
         origins, rot = self.beam_poses()
         n_beams, k = len(self.angles), len(self.offsets)
-        a = self.angles[:, None] + self.offsets[None, :]
-        local = np.stack([np.cos(a), np.sin(a), np.zeros_like(a)], axis=-1)   # (B, K, 3)
+        local = self._local_dirs
         if len(rot) == 1:
             dirs = local @ rot[0].T
             org = np.broadcast_to(origins[0], dirs.shape)
@@ -329,10 +332,9 @@ class Simulator:
             org = np.broadcast_to(origins[:, None, :], dirs.shape)
         dirs = dirs.reshape(-1, 3)
         org = np.ascontiguousarray(org.reshape(-1, 3))
-        beam_of_ray = np.repeat(np.arange(n_beams), k)
         cyl, porous, unread = self._absolute_cylinders()
         t, which = raycast.cast_rays(org, dirs, cyl, sc.max_range, porous, sc.foliage_porosity,
-                                     beam_of_ray, self.rng)
+                                     self._beam_of_ray, self.rng)
         if k == 1:
             tg = self.ground.first_hit(org, dirs, np.minimum(t, sc.max_range))
         else:
