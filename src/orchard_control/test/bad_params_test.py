@@ -31,7 +31,7 @@ CASES = [
     ("row_controller", [TRACTOR, "_rate:=1.0"], "~rate"),
     ("row_controller", [TRACTOR, "_e_stop_timeout:=-1.0"], "~e_stop_timeout"),
     ("row_controller", [TRACTOR, "_future_tolerance:=0.5"], "~future_tolerance"),
-    ("row_controller", [TRACTOR, "_latched:=gap"], "~latched"),
+    ("row_controller", [TRACTOR, "_latched:=tired"], "~latched"),
     ("e_stop_source", ["_rate:=1.0"], "~rate"),
 ]
 
