@@ -12,6 +12,7 @@ import numpy as np
 from orchard_tractor import PlanarPose, TractorModel
 
 from . import raycast
+from .odometry import OdometryErrors, WheelOdometry
 from .terrain import Terrain, ground_attitude
 from .vehicle import Bicycle, ChassisAttitude, footprint_hits
 from .world import Lane, WorldSpec, build_scene
@@ -92,19 +93,21 @@ class Status:
     goal_reached: bool
     cmd_stale: bool
     speed_mps: float
+    left_headland: bool = False   #: a block world's footprint left the block and its headland
 
     def as_dict(self) -> Dict[str, Any]:
         """JSON-ready dict of the fields (t rounded to 0.1 ms).
 
         :returns: {t s, along_lane_m, lateral_error_m, heading_error_rad,
-            collision, left_lane, goal_reached, cmd_stale, speed_mps}.
+            collision, left_lane, goal_reached, cmd_stale, speed_mps,
+            left_headland}.
         """
         return {"t": round(self.t, 4), "along_lane_m": self.along_lane_m,
                 "lateral_error_m": self.lateral_error_m,
                 "heading_error_rad": self.heading_error_rad,
                 "collision": self.collision, "left_lane": self.left_lane,
                 "goal_reached": self.goal_reached, "cmd_stale": self.cmd_stale,
-                "speed_mps": self.speed_mps}
+                "speed_mps": self.speed_mps, "left_headland": self.left_headland}
 
 
 class Simulator:
@@ -116,13 +119,14 @@ class Simulator:
     """
 
     def __init__(self, world: WorldSpec, tractor_cfg: TractorModel,
-                 mount: PlanarPose) -> None:
+                 mount: PlanarPose, odometry: Optional[OdometryErrors] = None) -> None:
         """
         :param world: the world to drive in.
         :param tractor_cfg: the tractor's geometry and limits.
         :param mount: base_link -> laser (from orchard_tractor.laser_on_base):
             the stack's calibration; the scans are cast from it unless the
             world has a true_mount.
+        :param odometry: the wheel odometry's errors (default OdometryErrors()).
         """
         self.world = world
         self.cfg = tractor_cfg
@@ -144,6 +148,13 @@ class Simulator:
         self.collision = False
         self.left_lane = False
         self.goal_reached = False
+        self.left_headland = False
+        self.steer_cmd_t = None     # sim time of the last steering_angle command
+        # wheel odometry in the odom frame, which starts where the tractor does
+        self.odometry = WheelOdometry(tractor_cfg.wheelbase, odometry or OdometryErrors(),
+                                      np.random.default_rng([world.seed, 3]))
+        self.odom_origin = (float(x), float(y), math.radians(yaw_deg))
+        self.headland_box = _headland_box(world) if world.block is not None else None
         # the 3D body: ground, chassis attitude, velocity, and a short history
         self.terrain = Terrain(world.terrain, self.lane, world.seed) \
             if world.terrain is not None else None
@@ -204,13 +215,23 @@ class Simulator:
         self._remember()
 
     def command(self, v: float, omega: float) -> None:
-        """A cmd_vel, received at the current sim time.
+        """A cmd_vel, received at the current sim time. While steering_angle
+        commands come in (command_steering), they set the wheels and the
+        twist only the speed: a twist cannot steer a standing tractor.
 
-        :param v: speed (m/s).
+        :param v: speed (m/s, negative: reverse).
         :param omega: yaw rate (rad/s).
         """
-        self.tractor.command_twist(v, omega)
+        if self.steer_cmd_t is not None and self.t - self.steer_cmd_t <= CMD_TIMEOUT_S:
+            self.tractor.command(v, self.tractor.steer_cmd)
+        else:
+            self.tractor.command_twist(v, omega)
         self.last_cmd_t = self.t
+
+    def command_steering(self, angle: float) -> None:
+        """A steering_angle command (rad, front wheels, + left) at the current sim time."""
+        self.tractor.command(self.tractor.v_cmd, angle)
+        self.steer_cmd_t = self.t
 
     def cmd_stale(self) -> bool:
         """:returns: True when no cmd_vel younger than CMD_TIMEOUT_S (s) drives the tractor."""
@@ -227,6 +248,7 @@ class Simulator:
         x0, y0, z0 = tr.x, tr.y, self.z
         if not self.collision:
             tr.step(dt, self.ground_roll)
+            self.odometry.step(tr.v, tr.steer, dt, tr.yaw_rate)
         self.t += dt
         self._move_body(dt, x0, y0, z0)
         self._referee()
@@ -240,6 +262,14 @@ class Simulator:
         if len(near) and footprint_hits(self.cfg, tr.x, tr.y, tr.yaw, near).any():
             self.collision = True
         lane = self.lane
+        if self.headland_box is not None:
+            # a block: the footprint stays within the rows' extent and the headland
+            (ux, uy), (a_lo, a_hi), (c_lo, c_hi) = self.headland_box
+            for cx, cy in tr.footprint():
+                a, c = ux * cx + uy * cy, -uy * cx + ux * cy
+                if not (a_lo <= a <= a_hi and c_lo <= c <= c_hi):
+                    self.left_headland = True
+            return
         if len(self.world.rows) >= 2:
             ox, oy = lane.origin
             nx, ny = lane.nrm
@@ -402,7 +432,32 @@ class Simulator:
         return Status(t=self.t, along_lane_m=float(s), lateral_error_m=float(lat),
                       heading_error_rad=float(head), collision=self.collision,
                       left_lane=self.left_lane, goal_reached=self.goal_reached,
-                      cmd_stale=self.cmd_stale(), speed_mps=self.tractor.v)
+                      cmd_stale=self.cmd_stale(), speed_mps=self.tractor.v,
+                      left_headland=self.left_headland)
+
+    def odom_pose(self) -> Tuple[float, float, float]:
+        """(x m, y m, yaw rad) of base_link in the odom frame, as the wheels tell it."""
+        return self.odometry.pose
+
+    def map_to_odom(self) -> Tuple[float, float, float]:
+        """The odom frame in the map (x m, y m, yaw rad): the truth composed with
+        the inverse of the odometry, so that map -> odom -> base_link is the truth."""
+        tr = self.tractor
+        ox, oy, oyaw = self.odometry.pose
+        yaw = tr.yaw - oyaw
+        c, s = math.cos(yaw), math.sin(yaw)
+        return tr.x - (c * ox - s * oy), tr.y - (s * ox + c * oy), yaw
+
+
+def _headland_box(world: WorldSpec):
+    """A block world's area: (the block's +x unit vector, (along lo, hi),
+    (across lo, hi)) in m: the rows' extent grown by the headland on every side."""
+    b = world.block
+    ux, uy = b.direction
+    h = b.headland_m
+    along = [ux * p[0] + uy * p[1] for r in world.rows for p in (r.start, r.end)]
+    across = [-uy * p[0] + ux * p[1] for r in world.rows for p in (r.start, r.end)]
+    return (ux, uy), (min(along) - h, max(along) + h), (min(across) - h, max(across) + h)
 
 
 def cast_mount(world: WorldSpec, tractor: TractorModel,

@@ -16,8 +16,9 @@ from geometry_msgs.msg import TransformStamped, Twist
 from nav_msgs.msg import Odometry
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import Imu, LaserScan
-from std_msgs.msg import String
+from std_msgs.msg import Float64, String
 
+from .odometry import OdometryErrors
 from .sim import ImuNoise, Simulator
 from orchard_control.params import ParamError, as_float
 from orchard_tractor import (TractorConfigError, laser_on_base, load_laser_in_antenna,
@@ -84,7 +85,18 @@ class SimNode:
             mount = laser_on_base(cfg, load_laser_in_antenna(calib_path))
         except TractorConfigError as e:
             raise ValueError("~calibration: %s" % e)
-        self.sim = Simulator(world, cfg, mount)
+        defaults = OdometryErrors()
+        try:
+            odometry = OdometryErrors(
+                yaw_from=str(rospy.get_param("~odom_yaw_from", defaults.yaw_from)),
+                **{name: number("odom_" + name, getattr(defaults, name), 0.0, lo_open=False)
+                   for name in ("scale_error_std", "slip", "steering_bias_std_deg",
+                                "steering_noise_deg", "speed_noise_mps", "gyro_bias_std_dps",
+                                "gyro_noise_dps")})
+        except ValueError as e:
+            msg = str(e)
+            raise ValueError("~odom_%s" % msg if not msg.startswith("~") else msg)
+        self.sim = Simulator(world, cfg, mount, odometry)
         self.res = math.radians(world.scanner.resolution_deg)
         self.max_range = world.scanner.max_range
         self.lock = threading.Lock()
@@ -94,6 +106,7 @@ class SimNode:
             if self.publish_clock else None
         self.scan_pub = rospy.Publisher("sim/scan", LaserScan, queue_size=5)
         self.truth_pub = rospy.Publisher("sim/ground_truth", Odometry, queue_size=20)
+        self.odom_pub = rospy.Publisher("odom", Odometry, queue_size=20)
         # standing in for an RTK-GPS: the truth as a surveyed pose, for recordings
         survey = rospy.get_param("~survey_topic", "")
         if not isinstance(survey, str):
@@ -103,6 +116,8 @@ class SimNode:
         self._init_imu(number)
         self.tf_pub = tf2_ros.TransformBroadcaster()
         self.cmd_sub = rospy.Subscriber("cmd_vel", Twist, self._cmd_cb, queue_size=5)
+        self.pending_steer = None
+        self.steer_sub = rospy.Subscriber("steering_angle", Float64, self._steer_cb, queue_size=5)
         self.updater = diagnostic_updater.Updater()
         self.updater.setHardwareID("orchard_sim")
         self.updater.add("run", self._diag_run)
@@ -153,6 +168,10 @@ class SimNode:
         with self.lock:
             self.pending_cmd = (msg.linear.x, msg.angular.z)
             self.cmd_count += 1
+
+    def _steer_cb(self, msg):
+        with self.lock:
+            self.pending_steer = msg.data
 
     def _diag_run(self, stat):
         s = self.sim.status()
@@ -206,13 +225,41 @@ class SimNode:
         self.truth_pub.publish(odom)
         if self.survey_pub is not None:
             self.survey_pub.publish(odom)
-        t = TransformStamped()
-        t.header = odom.header
-        t.child_frame_id = "base_link"
-        t.transform.translation.x, t.transform.translation.y = tr.x, tr.y
-        r = t.transform.rotation
-        r.x, r.y, r.z, r.w = qx, qy, qz, qw
-        self.tf_pub.sendTransform(t)
+        # REP 105: map -> odom (the truth against the drifting odometry) and
+        # odom -> base_link (the wheel odometry)
+        ox, oy, oyaw = self.sim.odom_pose()
+        w = self.sim.odometry
+        wheel = Odometry()
+        wheel.header.stamp = stamp
+        wheel.header.frame_id = "odom"
+        wheel.child_frame_id = "base_link"
+        q = wheel.pose.pose
+        q.position.x, q.position.y = ox, oy
+        o = q.orientation
+        o.x, o.y, o.z, o.w = _quat_z(oyaw)
+        cov = [0.0] * 36
+        cov[0] = cov[7] = w.var_xy
+        cov[35] = w.var_yaw
+        cov[14] = cov[21] = cov[28] = 1e6       # z, roll, pitch: not measured
+        wheel.pose.covariance = cov
+        wheel.twist.twist.linear.x = w.v
+        wheel.twist.twist.angular.z = w.yaw_rate
+        tcov = [0.0] * 36
+        tcov[0] = w.e.speed_noise_mps ** 2 + (w.e.scale_error_std * w.v) ** 2
+        tcov[35] = (math.radians(w.e.steering_bias_std_deg) * abs(w.v) / w.wheelbase) ** 2
+        wheel.twist.covariance = tcov
+        self.odom_pub.publish(wheel)
+        mx, my, myaw = self.sim.map_to_odom()
+        for parent, child, (x, y, yaw) in (("map", "odom", (mx, my, myaw)),
+                                           ("odom", "base_link", (ox, oy, oyaw))):
+            t = TransformStamped()
+            t.header.stamp = stamp
+            t.header.frame_id = parent
+            t.child_frame_id = child
+            t.transform.translation.x, t.transform.translation.y = x, y
+            r = t.transform.rotation
+            r.x, r.y, r.z, r.w = _quat_z(yaw)
+            self.tf_pub.sendTransform(t)
 
     def _publish_status(self):
         d = self.sim.status().as_dict()
@@ -237,6 +284,9 @@ class SimNode:
         while not rospy.is_shutdown():
             with self.lock:
                 cmd, self.pending_cmd = self.pending_cmd, None
+                steer, self.pending_steer = self.pending_steer, None
+            if steer is not None:
+                self.sim.command_steering(steer)
             if cmd is not None:
                 self.sim.command(*cmd)
             self.sim.step(self.dt)
@@ -258,7 +308,7 @@ class SimNode:
                     last_scan_wall = now
                 next_scan += 1.0 / self.scan_rate
             s = self.sim
-            flags = (s.collision, s.left_lane, s.goal_reached)
+            flags = (s.collision, s.left_lane, s.goal_reached, s.left_headland)
             if t >= next_status or flags != last_flags:
                 self._publish_status()
                 next_status = t + 0.1
@@ -281,12 +331,21 @@ def main() -> None:
         cmd_vel (geometry_msgs/Twist): speed (m/s) and yaw rate (rad/s); turned
             into a front-wheel angle atan(omega * L / v). The last command is
             held; a command older than 0.5 s (sim time) brakes the tractor.
+            linear.x < 0 drives in reverse.
+        steering_angle (std_msgs/Float64, rad, + left): while it comes in
+            (younger than 0.5 s) it sets the front wheels and cmd_vel only
+            the speed, so that a standing tractor can steer.
 
     Published Topics
         /clock (rosgraph_msgs/Clock): sim time, when ~publish_clock.
         sim/scan (sensor_msgs/LaserScan): ray-cast ranges in ``~frame_id``
             (angle_min -pi/2, 0 ahead, the world's resolution; +Inf = no return).
         sim/ground_truth (nav_msgs/Odometry): base_link in map (planar: x, y, yaw).
+        odom (nav_msgs/Odometry): the wheel odometry (REP 105), base_link in
+            odom from the wheel speed and the measured steering angle with the
+            errors of orchard_sim.odometry (scale, slip, steering bias and
+            noise, and what the kinematic model does not know); pose
+            covariance growing with the distance driven.
         imu/data (sensor_msgs/Imu): in ``~imu_frame_id``, at ~imu_rate (sim
             time): orientation of base_link in map from the chassis' roll,
             pitch and yaw, body angular rates (rad/s) and the specific force
@@ -296,7 +355,10 @@ def main() -> None:
             in for a surveyed pose source (an RTK-GPS) in recordings.
         sim/status (std_msgs/String): JSON {t, along_lane_m, lateral_error_m,
             heading_error_rad, collision, left_lane, goal_reached, cmd_stale,
-            speed_mps, stamp}; latched, 10 Hz and on every change.
+            speed_mps, left_headland, stamp}; latched, 10 Hz and on every
+            change. In a block world left_lane and goal_reached stay false and
+            left_headland says the footprint left the rows' extent grown by
+            the headland on every side.
         /diagnostics (diagnostic_msgs/DiagnosticArray): run state.
 
     Parameters
@@ -319,6 +381,14 @@ def main() -> None:
         ~imu_yaw_noise_deg (double, 1.0 deg): heading noise.
         ~imu_gyro_noise (double, 0.002 rad/s): per axis.
         ~imu_accel_noise (double, 0.02 m/s^2): per axis.
+        ~odom_scale_error_std (double, 0.01), ~odom_slip (double, 0.02),
+        ~odom_steering_bias_std_deg (double, 0.1 deg),
+        ~odom_steering_noise_deg (double, 0.1 deg), ~odom_speed_noise_mps
+            (double, 0.01 m/s), ~odom_gyro_bias_std_dps (double, 0.01 deg/s),
+            ~odom_gyro_noise_dps (double, 0.05 deg/s): the odometry's errors
+            (all >= 0). ~odom_yaw_from (string, gyro): the heading from a
+            yaw-rate gyro (an interface fusing wheels and IMU) or "wheels"
+            (the steering angle through the kinematic bicycle).
         ~publish_clock (bool, /use_sim_time): publish /clock (be the clock master).
         ~tractor_config (string, required): tractor.yaml (sim.launch passes
             orchard_bringup's config/tractor.yaml).
@@ -326,7 +396,8 @@ def main() -> None:
             gps_antenna, placed on base_link by tractor.yaml's antenna.
 
     Provided tf
-        map -> base_link (truth_rate).
+        map -> odom and odom -> base_link (truth_rate): their product is the
+        truth, the second the wheel odometry.
     """
     rospy.init_node("orchard_sim")
     try:

@@ -17,6 +17,8 @@ import numpy as np
 import numpy.typing as npt
 import yaml
 
+from orchard_control.block import BlockError, parse_block
+
 #: Maximum range (m) of each LMS 2xx range mode: 8183 counts in mm or cm.
 RANGE_MODES = {"8m": 8.183, "80m": 81.83}
 #: Angular resolutions (deg) of a 180 deg LMS 2xx scan.
@@ -158,6 +160,8 @@ class WorldSpec:
     clutter_height: float = INF      #: m above the ground; absent: infinitely tall
     terrain: Optional[TerrainSpec] = None   #: None: flat ground at z = 0
     true_mount: Optional[MountSpec] = None  #: None: the laser is where calibration.yaml says
+    #: the block of lanes to drive (orchard_control.block.Block), None: one lane
+    block: Optional[Any] = None
 
     @property
     def needs_3d(self) -> bool:
@@ -340,8 +344,8 @@ def parse_world(raw: Optional[Dict[str, Any]], name: str = "") -> WorldSpec:
         _fail("world", "file is empty")
     _mapping(raw, "",
              ("rows", "clutter", "obstacles", "start_pose", "goal_along_lane",
-              "specified_segment", "scanner", "seed", "terrain", "true_mount"),
-             ("rows", "start_pose", "goal_along_lane"))
+              "specified_segment", "scanner", "seed", "terrain", "true_mount", "block"),
+             ("rows", "start_pose") + (() if "block" in raw else ("goal_along_lane",)))
     rows_raw = raw["rows"]
     if not isinstance(rows_raw, list) or not rows_raw:
         _fail("rows", "must be a non-empty list of rows")
@@ -352,11 +356,17 @@ def parse_world(raw: Optional[Dict[str, Any]], name: str = "") -> WorldSpec:
             _fail("rows[1]", "must be parallel to rows[0] within 5 deg (the lane)")
         if float(np.dot(rows[0].direction, rows[1].direction)) < 0.0:
             _fail("rows[1]", "must run in the same direction as rows[0]")
+    block = None
+    if "block" in raw:
+        try:
+            block = parse_block(rows_raw, raw["block"])
+        except BlockError as e:
+            raise WorldError(str(e))
+    goal = INF if "goal_along_lane" not in raw else _number(
+        raw["goal_along_lane"], "goal_along_lane", 0.0, strict=True)
     world = WorldSpec(rows=rows,
                       start_pose=_vector(raw["start_pose"], "start_pose", 3),
-                      goal_along_lane=_number(raw["goal_along_lane"], "goal_along_lane", 0.0,
-                                              strict=True),
-                      name=name)
+                      goal_along_lane=goal, name=name, block=block)
     if "clutter" in raw and raw["clutter"] is not None:
         c = _mapping(raw["clutter"], "clutter",
                      ("density_per_m2", "radius", "radius_max", "clear_width", "height"))
@@ -424,18 +434,40 @@ def load_world(path: str) -> WorldSpec:
 # lane frame
 
 
+def sorted_rows(world: WorldSpec) -> List[RowSpec]:
+    """The rows sorted across the block, most negative lateral offset first
+    looking along the block's +x (orchard_control.block's order; without a
+    block, the file's order)."""
+    if world.block is None:
+        return list(world.rows)
+    ux, uy = world.block.direction
+    return sorted(world.rows, key=lambda r: -uy * (r.start[0] + r.end[0])
+                  + ux * (r.start[1] + r.end[1]))
+
+
 class Lane:
-    """The lane between rows[0] and rows[1] (or along rows[0] if it is alone).
+    """The lane between rows[0] and rows[1] (or along rows[0] if it is alone);
+    in a block world the block's first lane.
 
     Lane coordinates: ``s`` along the rows from the midpoint of the two rows'
     start points, ``n`` to the left of the lane direction. The target course is
     the midline (n = 0).
     """
 
-    def __init__(self, world: WorldSpec) -> None:
-        r0 = world.rows[0]
-        if len(world.rows) >= 2:
-            r1 = world.rows[1]
+    def __init__(self, world: WorldSpec, index: Optional[int] = None) -> None:
+        """
+        :param world: the world.
+        :param index: in a block world, the lane (between the sorted rows
+            index and index + 1); default its first lane.
+        """
+        rows = world.rows
+        if world.block is not None:
+            i = world.block.lanes[0] if index is None else index
+            srt = sorted_rows(world)
+            rows = [srt[i], srt[i + 1]]
+        r0 = rows[0]
+        if len(rows) >= 2:
+            r1 = rows[1]
             d = r0.direction + r1.direction
             self.origin = 0.5 * (np.asarray(r0.start) + np.asarray(r1.start))
         else:
@@ -446,7 +478,7 @@ class Lane:
         self.nrm = np.array([-self.u[1], self.u[0]])
         self.yaw = math.atan2(self.u[1], self.u[0])
         # Offsets (n) of the nominal row lines that bound the lane.
-        self.row_n = [self.to_lane(r.start[0], r.start[1])[1] for r in world.rows[:2]]
+        self.row_n = [self.to_lane(r.start[0], r.start[1])[1] for r in rows[:2]]
         if r1 is None:
             self.width = float("nan")
         else:
@@ -608,6 +640,37 @@ def trunk_positions(row: RowSpec) -> np.ndarray:
     return d[keep]
 
 
+def _lane_clutter(world: WorldSpec, rng: np.random.Generator,
+                  index: Optional[int]) -> np.ndarray:
+    """Weeds (N, 3: x, y, radius, m) in one lane (index None: rows[0], rows[1])."""
+    lane = Lane(world, index)
+    if index is None:
+        r0, r1 = world.rows[0], world.rows[1]
+    else:
+        r0, r1 = sorted_rows(world)[index:index + 2]
+    s0 = min(lane.to_lane(*r0.start)[0], lane.to_lane(*r1.start)[0])
+    s1 = max(lane.to_lane(*r0.end)[0], lane.to_lane(*r1.end)[0])
+    n_lo, n_hi = sorted(lane.row_n)
+    # Keep weeds clear of the trunks themselves: inside the lane only.
+    margin = max(r0.trunk_radius, r1.trunk_radius) + world.clutter_radius_max
+    n_lo, n_hi = n_lo + margin, n_hi - margin
+    # Two strips along the rows, clear_width kept free around the midline
+    # (the driven track); sampled as one interval with the middle cut out.
+    mid, half_clear = 0.5 * (n_lo + n_hi), 0.5 * world.clutter_clear_width
+    strip = max(0.0, mid - half_clear - n_lo)
+    area = max(0.0, (s1 - s0) * 2.0 * strip)
+    k = rng.poisson(world.clutter_density_per_m2 * area)
+    s = rng.uniform(s0, s1, k)
+    w = rng.uniform(0.0, 2.0 * strip, k)
+    n = np.where(w < strip, n_lo + w, mid + half_clear + (w - strip))
+    xy = lane.origin[None, :] + s[:, None] * lane.u[None, :] + n[:, None] * lane.nrm[None, :]
+    if world.clutter_radius_max > world.clutter_radius:
+        radii = rng.uniform(world.clutter_radius, world.clutter_radius_max, k)
+    else:
+        radii = np.full(k, world.clutter_radius)
+    return np.column_stack([xy, radii])
+
+
 def build_scene(world: WorldSpec) -> Scene:
     """Place trunks, canopies, clutter and obstacles with the world's seed.
 
@@ -630,29 +693,9 @@ def build_scene(world: WorldSpec) -> Scene:
     empty_z = np.zeros((0, 2))
     clutter = empty
     if world.clutter_density_per_m2 > 0.0 and len(world.rows) >= 2:
-        lane = Lane(world)
-        r0, r1 = world.rows[0], world.rows[1]
-        s0 = min(lane.to_lane(*r0.start)[0], lane.to_lane(*r1.start)[0])
-        s1 = max(lane.to_lane(*r0.end)[0], lane.to_lane(*r1.end)[0])
-        n_lo, n_hi = sorted(lane.row_n)
-        # Keep weeds clear of the trunks themselves: inside the lane only.
-        margin = max(r0.trunk_radius, r1.trunk_radius) + world.clutter_radius_max
-        n_lo, n_hi = n_lo + margin, n_hi - margin
-        # Two strips along the rows, clear_width kept free around the midline
-        # (the driven track); sampled as one interval with the middle cut out.
-        mid, half_clear = 0.5 * (n_lo + n_hi), 0.5 * world.clutter_clear_width
-        strip = max(0.0, mid - half_clear - n_lo)
-        area = max(0.0, (s1 - s0) * 2.0 * strip)
-        k = rng.poisson(world.clutter_density_per_m2 * area)
-        s = rng.uniform(s0, s1, k)
-        w = rng.uniform(0.0, 2.0 * strip, k)
-        n = np.where(w < strip, n_lo + w, mid + half_clear + (w - strip))
-        xy = lane.origin[None, :] + s[:, None] * lane.u[None, :] + n[:, None] * lane.nrm[None, :]
-        if world.clutter_radius_max > world.clutter_radius:
-            radii = rng.uniform(world.clutter_radius, world.clutter_radius_max, k)
-        else:
-            radii = np.full(k, world.clutter_radius)
-        clutter = np.column_stack([xy, radii])
+        # one lane, or every lane of a block
+        lanes = [None] if world.block is None else range(len(world.block.lane_table))
+        clutter = np.vstack([_lane_clutter(world, rng, i) for i in lanes])
     obstacles = np.array([[o.x, o.y, o.radius] for o in world.obstacles]).reshape(-1, 3)
     appear = np.array([o.appear_at_s for o in world.obstacles], dtype=float)
     unreadable = np.array([o.surface == "unreadable" for o in world.obstacles], dtype=bool)

@@ -9,12 +9,13 @@ import pytest
 
 from orchard_sim.odometry import OdometryErrors, WheelOdometry
 
-NONE = OdometryErrors(0.0, 0.0, 0.0, 0.0, 0.0)
+NONE = OdometryErrors(0.0, 0.0, 0.0, 0.0, 0.0, gyro_bias_std_dps=0.0, gyro_noise_dps=0.0)
 
 
 def drive(odo, v, steer, seconds, dt=0.01):
+    """The true chassis: the kinematic bicycle with wheelbase 2.1 m."""
     for _ in range(int(round(seconds / dt))):
-        odo.step(v, steer, dt)
+        odo.step(v, steer, dt, v * math.tan(steer) / 2.1)
 
 
 def test_without_errors_it_is_the_kinematic_bicycle():
@@ -59,6 +60,32 @@ def test_default_errors_drift_over_a_lane_like_a_tractor():
     assert math.sqrt(o.var_xy) == pytest.approx(0.03 * 40.0, rel=0.05)
 
 
+@pytest.mark.parametrize("yaw_from", ["gyro", "wheels"])
+def test_without_errors_both_headings_agree(yaw_from):
+    o = WheelOdometry(2.1, OdometryErrors(0.0, 0.0, 0.0, 0.0, 0.0, yaw_from, 0.0, 0.0),
+                      np.random.default_rng(1))
+    drive(o, 1.0, 0.3, 8.0, dt=0.001)
+    assert o.yaw == pytest.approx(8.0 * math.tan(0.3) / 2.1)
+
+
+def test_gyro_heading_ignores_the_speed_error_of_a_half_turn():
+    # a 4 % overcount of the speed (slip): the wheels' heading after a half
+    # turn at full lock is off by 4 % of pi (7 deg); the gyro's by its bias
+    steer = math.radians(33.0)
+    seconds = math.pi / (math.tan(steer) / 2.1)     # at 1 m/s
+    out, odo = {}, {}
+    for yaw_from in ("gyro", "wheels"):
+        e = OdometryErrors(0.0, 0.04, 0.0, 0.0, 0.0, yaw_from, 0.01, 0.05)
+        o = WheelOdometry(2.1, e, np.random.default_rng(3))
+        drive(o, 1.0, steer, seconds, dt=0.01)
+        odo[yaw_from] = o
+        out[yaw_from] = abs(math.atan2(math.sin(o.yaw - math.pi), math.cos(o.yaw - math.pi)))
+    assert out["wheels"] == pytest.approx(0.04 * math.pi, rel=0.05)
+    assert out["gyro"] < math.radians(0.5)
+    # its variance grows with the time driven
+    assert math.sqrt(odo["gyro"].var_yaw) == pytest.approx(math.radians(0.01) * seconds, rel=0.01)
+
+
 def test_same_seed_same_odometry():
     a = WheelOdometry(2.1, OdometryErrors(), np.random.default_rng(5))
     b = WheelOdometry(2.1, OdometryErrors(), np.random.default_rng(5))
@@ -68,7 +95,8 @@ def test_same_seed_same_odometry():
 
 
 @pytest.mark.parametrize("bad", [{"slip": -0.1}, {"slip": 0.6}, {"scale_error_std": float("nan")},
-                                 {"speed_noise_mps": True}])
+                                 {"speed_noise_mps": True}, {"yaw_from": "compass"},
+                                 {"gyro_bias_std_dps": -1.0}])
 def test_bad_errors(bad):
     with pytest.raises(ValueError) as err:
         OdometryErrors(**bad)
