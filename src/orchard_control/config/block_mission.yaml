@@ -15,6 +15,8 @@ anchor_range: 15.0        # m, row-end sightings nearer than this anchor a turn
 anchor_count: 9           # newest sightings whose median anchors it
 path_margin: 0.1          # m, footprint grown by this for the path obstacle check
 obstacle_min_cells: 3     # 0.1 m grid cells a return must fill to count
+obstacle_cluster_radius: 0.15  # m, a larger jump between consecutive returns splits clusters
+obstacle_min_width: 0.12  # m, a cluster this wide is an obstacle (weeds are not)
 obstacle_lookahead: 10.0  # m of remaining path checked
 curvature_use: 0.9        # share of full lock the turns are planned with
 margin: 0.3               # m kept from the headland's far edge and the row ends

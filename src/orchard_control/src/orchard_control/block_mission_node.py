@@ -94,6 +94,7 @@ class BlockMissionNode(object):
         self.mission = self._mission(self.params)
         self.laser_mount = {}        # scan frame -> (x, y, yaw) on base_link
         self.last_scan_t = -1.0
+        self.obstacle_reported = None
         self.driven = Path()
         self.driven.header.frame_id = self.odom_frame
         self.last_driven = None
@@ -292,6 +293,11 @@ class BlockMissionNode(object):
         now = rospy.get_time()
         with self.lock:
             g, _ = self.mission.step(now)
+            seen = self.mission.obstacle_at
+        if seen is not None and self.obstacle_reported is None:
+            rospy.logwarn("block_mission: return on the path %.2f m ahead, at (%.2f, %.2f) m "
+                          "in the turn frame", g.obstacle_distance, seen[0], seen[1])
+        self.obstacle_reported = seen
         msg = GuidanceMsg()
         msg.header.stamp = rospy.Time.from_sec(g.stamp)
         msg.mode, msg.speed, msg.steering_angle = g.mode, g.speed, g.steering_angle
@@ -352,6 +358,8 @@ class BlockMissionNode(object):
             stat.add("turn kind", fb.turn_kind)
             stat.add("turn remaining (m)", "%.2f" % fb.remaining_m)
             stat.add("path obstacle (m)", "%.2f" % m.obstacle_distance)
+            if m.obstacle_at is not None:
+                stat.add("path obstacle at (turn frame, m)", "%.2f, %.2f" % m.obstacle_at)
             stat.add("confirmations", str(m.confirmed))
         return stat
 

@@ -6,6 +6,7 @@ import argparse
 import json
 import math
 import sys
+import time
 
 import actionlib
 import rospy
@@ -42,10 +43,15 @@ def main(argv=None) -> int:
     ap.add_argument("--no-reversing", action="store_true", help="never plan a K-turn")
     ap.add_argument("--speed", type=float, default=0.0, help="m/s on the turns (0: the node's)")
     ap.add_argument("--timeout", type=float, default=0.0,
-                    help="s to wait for the result (0: no limit); the goal is cancelled then")
+                    help="s of ROS time to wait for the result (0: no limit); the goal is cancelled then")
     ap.add_argument("--server", default="drive_block", help="action name")
     args = ap.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
     rospy.init_node("drive_block", anonymous=True)
+    # on sim time the clock reads 0 until /clock arrives: a deadline taken
+    # then would expire at the clock's first jump
+    deadline = time.monotonic() + 30.0
+    while rospy.Time.now().is_zero() and time.monotonic() < deadline and not rospy.is_shutdown():
+        time.sleep(0.05)
     client = actionlib.SimpleActionClient(args.server, DriveBlockAction)
     if not client.wait_for_server(rospy.Duration(30.0)):
         print("drive_block: no action server %s" % args.server, file=sys.stderr)

@@ -23,8 +23,10 @@ controller's supervisor what to do through a
   within ``acquire_timeout`` of standing at the end of the entry (reason
   ``lane_not_found``).
 
-Obstacles on the turn: the points of every scan, in the turn frame, are kept
-on a 0.1 m grid for the turn; the first pose of the remaining path whose
+Obstacles on the turn: the returns of every scan are cut into clusters where
+consecutive returns lie more than ``obstacle_cluster_radius`` apart; the
+clusters at least ``obstacle_min_width`` wide (weeds are not, as in the row
+detector) are kept, in the turn frame, on a 0.1 m grid for the turn; the first pose of the remaining path whose
 footprint (grown by ``path_margin``) holds ``obstacle_min_cells`` of them
 gives the guidance's obstacle distance. The scanner looks forwards: what
 lies behind the tractor when it reverses is known only from what it saw
@@ -76,6 +78,26 @@ def with_entry(plan: TurnPlan, length: float, x0: float) -> TurnPlan:
                     reasons=plan.reasons)
 
 
+def wide_clusters(points: np.ndarray, split: float, min_width: float) -> np.ndarray:
+    """The returns of the clusters at least min_width wide.
+
+    :param points: (N, 2) returns in beam order (m).
+    :param split: m, a larger gap between consecutive returns starts a new cluster.
+    :param min_width: m, the least diagonal of a cluster's bounding box.
+    :returns: (M, 2) the returns of the wide clusters, in order.
+    """
+    points = np.asarray(points, dtype=float).reshape(-1, 2)
+    if len(points) < 2:
+        return points[:0]
+    gaps = np.hypot(*np.diff(points, axis=0).T)
+    starts = np.concatenate([[0], np.flatnonzero(gaps > split) + 1])
+    lo = np.minimum.reduceat(points, starts, axis=0)
+    hi = np.maximum.reduceat(points, starts, axis=0)
+    wide = np.hypot(*(hi - lo).T) >= min_width
+    keep = np.repeat(wide, np.diff(np.concatenate([starts, [len(points)]])))
+    return points[keep]
+
+
 class Phase(str, enum.Enum):
     """Where the mission is (compares equal to its string value)."""
 
@@ -109,18 +131,22 @@ class MissionParams:
     anchor_count: int = 9            #: newest sightings whose median anchors it
     path_margin: float = 0.1         #: m, the footprint grown by this on the path check
     obstacle_min_cells: int = 3      #: grid cells (0.1 m) a return must fill to count
+    obstacle_cluster_radius: float = 0.15  #: m, a larger jump between returns splits clusters
+    obstacle_min_width: float = 0.12  #: m, a cluster this wide is an obstacle (weeds are not)
     obstacle_lookahead: float = 10.0  #: m of remaining path checked
     curvature_use: float = 0.9       #: share of full lock turns are planned with
     margin: float = 0.3              #: m kept from the headland's edge and the row ends
 
     def __post_init__(self) -> None:
         for name in ("speed", "entry_length", "acquire_timeout", "max_lateral", "max_heading",
-                     "max_disagreement", "anchor_range", "obstacle_lookahead", "curvature_use"):
+                     "max_disagreement", "anchor_range", "obstacle_lookahead", "curvature_use",
+                     "obstacle_cluster_radius"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (
                     math.isfinite(v) and v > 0.0):
                 raise ValueError("%s must be a finite number > 0, got %r" % (name, v))
-        for name in ("turn_start", "path_margin", "margin", "min_confidence"):
+        for name in ("turn_start", "path_margin", "margin", "min_confidence",
+                     "obstacle_min_width"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (
                     math.isfinite(v) and v >= 0.0):
@@ -252,6 +278,7 @@ class Mission(object):
         self.grid: Dict[Tuple[int, int], int] = {}
         self.last_cmd = None
         self.obstacle_distance = float("inf")
+        self.obstacle_at: Optional[Tuple[float, float]] = None   # turn frame, m
 
     # --- mission ----------------------------------------------------------
     def start(self, now: float, lanes: Optional[Sequence[int]] = None,
@@ -389,12 +416,16 @@ class Mission(object):
         self.confirmed = self.confirmed + 1 if ok else 0
 
     def set_points(self, stamp: float, points: np.ndarray) -> None:
-        """Scan returns (N, 2) in base_link (m) at ROS time stamp: kept, in the
-        turn frame, while a turn is driven."""
+        """Scan returns (N, 2) in base_link (m), in beam order, at ROS time
+        stamp: the wide clusters among them are kept, in the turn frame,
+        while a turn is driven."""
         if self.phase not in (Phase.TURN, Phase.ACQUIRE, Phase.PAUSED) or self.frame is None:
             return
         pose = self.odom.at(stamp)
-        if pose is None or len(points) == 0:
+        if pose is None:
+            return
+        points = wide_clusters(points, self.p.obstacle_cluster_radius, self.p.obstacle_min_width)
+        if len(points) == 0:
             return
         x, y, th = compose(inverse(self.frame), pose)
         c, s = math.cos(th), math.sin(th)
@@ -417,7 +448,9 @@ class Mission(object):
 
     def _path_obstacle(self, x, y) -> float:
         """m along the remaining path to the first pose whose grown footprint
-        holds obstacle_min_cells grid cells; +Inf when clear."""
+        holds obstacle_min_cells grid cells; +Inf when clear. Sets
+        obstacle_at to the centre of those cells (turn frame, m), else None."""
+        self.obstacle_at = None
         f = self.follower
         if f is None or not self.grid:
             return float("inf")
@@ -442,6 +475,8 @@ class Mission(object):
                 inside = ((lx <= g.front + m) & (lx >= -g.rear - m)
                           & (np.abs(ly) <= g.half_width + m))
                 if int(np.count_nonzero(inside)) >= self.p.obstacle_min_cells:
+                    self.obstacle_at = (float(np.mean(cells[inside, 0])),
+                                        float(np.mean(cells[inside, 1])))
                     return d
             travelled += pc.length - s0
         return float("inf")

@@ -88,12 +88,14 @@ class BlockSim(object):
                 max(eor + self.rng.normal(0, n), 0.0))
 
     def scan_points(self):
-        """Returns (N, 2) in base_link of trees and obstacles within 10 m ahead."""
+        """Returns (N, 2) in base_link of trees and obstacles within 10 m
+        ahead: a trunk as one return, an obstacle as the half of its outline
+        that faces the tractor, each in order around it (as a scan's beams)."""
         objs = [self.trees[:, :2]]
         if len(self.obstacles):
-            # a ring of points around each obstacle's centre
-            ang = np.linspace(0, 2 * math.pi, 24, endpoint=False)
             for ox, oy, r in self.obstacles:
+                facing = math.atan2(self.y - oy, self.x - ox)
+                ang = facing + np.linspace(-0.5 * math.pi, 0.5 * math.pi, 13)
                 objs.append(np.column_stack([ox + r * np.cos(ang), oy + r * np.sin(ang)]))
         pts = np.vstack(objs)
         c, s = math.cos(self.th), math.sin(self.th)

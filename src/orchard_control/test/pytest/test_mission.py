@@ -4,9 +4,12 @@
 
 import math
 
+import numpy as np
+
 import pytest
 
-from orchard_control.mission import Mission, MissionParams, Phase, compose, inverse
+from orchard_control.mission import (Mission, MissionParams, Phase, compose, inverse,
+                                     wide_clusters)
 from orchard_control.turn_planner import TurnInfeasible
 
 from block_sim import G, BlockSim
@@ -74,6 +77,36 @@ def test_an_obstacle_on_the_headland_stops_the_turn():
     assert sim.sup.reason == "obstacle" and sim.sup.speed == 0.0 and abs(sim.v) < 1e-6
     # stopped short of it, with the stop margin
     assert sim.mission.obstacle_distance >= 0.9
+
+
+def test_weeds_on_the_headland_do_not_stop_the_turn():
+    plan = BlockSim(lanes=(0, 1), headland=14.5, speed=0.5).plans[0]
+    # tufts of three 2 cm weeds, 0.25 m apart, every few metres along the
+    # omega's loop: driven over, as in a lane
+    weeds = [(30.0 + x + dx, 1.5 + y + dy, 0.02) for x, y in plan.poses[::40, :2] if x > 1.0
+             for dx, dy in ((0.0, 0.0), (0.25, 0.0), (0.0, 0.25))]
+    assert len(weeds) >= 15
+    for min_width, stops in ((0.12, False), (0.0, True)):
+        sim = BlockSim(lanes=(0, 1), headland=14.5, speed=0.5, obstacle_min_width=min_width)
+        sim.obstacles = np.array(weeds, dtype=float)
+        m = sim.run(limit_s=300.0)
+        if stops:
+            # every return counted: the tufts fill the cells and stop it
+            assert sim.sup.reason == "obstacle" and m.phase == Phase.TURN
+        else:
+            assert m.phase == Phase.DONE and m.lanes_completed == 2
+
+
+def test_wide_clusters_keep_posts_and_drop_weeds():
+    ang = np.linspace(-0.5 * math.pi, 0.5 * math.pi, 9)
+    post = np.column_stack([5.0 + 0.2 * np.cos(ang), 0.2 * np.sin(ang)])
+    weed = np.column_stack([3.0 + 0.02 * np.cos(ang), 1.0 + 0.02 * np.sin(ang)])
+    lone = np.array([[2.0, -1.0]])
+    pts = np.vstack([lone, weed, post, lone + 1.0])
+    kept = wide_clusters(pts, 0.15, 0.12)
+    np.testing.assert_array_equal(kept, post)
+    assert len(wide_clusters(np.zeros((0, 2)), 0.15, 0.12)) == 0
+    assert len(wide_clusters(lone, 0.15, 0.12)) == 0
 
 
 def test_lane_not_confirmed_after_the_turn_stops_with_lane_not_found():
