@@ -231,6 +231,11 @@ bool RowDetector::choosePair(int* left, int* right, bool gated)
       const double w = c[i].offset - c[j].offset;
       if (w < config_.min_row_width || w > config_.max_row_width)
         continue;
+      // A lane is bounded by its nearest rows: a pair with a row between
+      // them spans two lanes, whatever width was learned (after a headland
+      // turn the learned width may be two lanes').
+      if (rowBetween(i, j))
+        continue;
       double weight = 1.0;
       if (!width_.pairWeight(w, &weight))
       {
@@ -249,6 +254,27 @@ bool RowDetector::choosePair(int* left, int* right, bool gated)
     }
   }
   return *left >= 0;
+}
+
+bool RowDetector::rowBetween(std::size_t left, std::size_t right) const
+{
+  const std::vector<Line>& c = *candidates_;
+  for (std::size_t k = 0; k < c.size(); ++k)
+  {
+    // at least as well supported as the pair's weaker row
+    if (k == left || k == right || support_[k] < std::min(support_[left], support_[right]) ||
+        c[k].votes < config_.single_row_min_votes)
+      continue;
+    // Along the pair's direction, twice as loosely as a pair's own rows: a
+    // spurious pair through trees of several rows is itself askew.
+    if (std::fabs(wrapLineAngle(c[k].angle - pairHeading(c[left], c[right]))) > 2.0 * config_.max_parallel_error)
+      continue;
+    // a lane of at least min_row_width on either side of it
+    if (c[k].offset - c[right].offset >= config_.min_row_width &&
+        c[left].offset - c[k].offset >= config_.min_row_width)
+      return true;
+  }
+  return false;
 }
 
 int RowDetector::chooseSingle(bool gated) const

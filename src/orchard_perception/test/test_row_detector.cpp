@@ -565,6 +565,56 @@ TEST_P(BothMethods, RejectsPairsInconsistentWithLearnedWidth)
   }
 }
 
+// A width learned over two lanes (the middle row hidden, as on a headland
+// turn) does not hold once the middle row is seen: a pair with a row between
+// its rows spans two lanes, and the nearest rows are taken.
+TEST_P(BothMethods, PairWithARowBetweenIsNotALane)
+{
+  std::mt19937 rng(43);
+  RowDetectorConfig c = configFor(GetParam());
+  RowDetector det(c);
+  syn::ScanParams sp;
+  sp.resolution = 0.5 * kDeg;
+  sp.noise = 0.025;
+  auto row = [](double y, std::vector<syn::Circle>* out) {
+    for (double x = -4.0; x < 40.0; x += 1.0)
+      out->push_back({ x, y, 0.1 });
+  };
+  for (int k = 0; k < 10; ++k)
+  {
+    std::vector<syn::Circle> circles;
+    row(-1.5, &circles);
+    row(4.5, &circles);
+    Scan s;
+    syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+    ASSERT_TRUE(det.detect(s.view, sp.laser).valid);
+  }
+  ASSERT_NEAR(det.learnedRowWidth(), 6.0 - 0.2, 0.2);
+  int scans = 0;
+  double lateral = NAN;
+  for (; scans < c.relearn_after + 10; ++scans)
+  {
+    std::vector<syn::Circle> circles;
+    row(-1.5, &circles);
+    row(1.5, &circles);
+    row(4.5, &circles);
+    Scan s;
+    syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+    const RowEstimateResult& r = det.detect(s.view, sp.laser);
+    // never the two-lane pair
+    if (r.valid && r.left_valid && r.right_valid)
+      EXPECT_LT(r.row_width, 4.0) << "scan " << scans;
+    if (r.valid && r.left_valid && r.right_valid && std::fabs(r.lateral_error) < 0.1)
+    {
+      lateral = r.lateral_error;
+      break;
+    }
+  }
+  EXPECT_NEAR(lateral, 0.0, 0.1);
+  EXPECT_LE(scans, c.relearn_after + 5);
+  EXPECT_NEAR(det.learnedRowWidth(), 3.0 - 0.2, 0.2);
+}
+
 TEST_P(BothMethods, MountTransformIsApplied)
 {
   std::mt19937 rng(3);

@@ -149,6 +149,11 @@ private:
   void computeSupport();
   Choice choose();
   bool choosePair(int* left, int* right, bool gated);
+  /** True when a candidate at least as well supported as the pair's weaker
+   *  row, along the pair's direction (within
+   *  2 max_parallel_error, rad) lies between the left and right candidates
+   *  with at least min_row_width (m) to each. */
+  bool rowBetween(std::size_t left, std::size_t right) const;
   int chooseSingle(bool gated) const;
   const RowEstimateResult& takePair(const Choice& c, const ScanView& scan, const Pose2D& laser_in_ref, double stamp);
   const RowEstimateResult& takeSingle(int single, const ScanView& scan, const Pose2D& laser_in_ref, double stamp);
