@@ -270,8 +270,7 @@ bool RowDetector::rowBetween(std::size_t left, std::size_t right) const
     if (std::fabs(wrapLineAngle(c[k].angle - pairHeading(c[left], c[right]))) > 2.0 * config_.max_parallel_error)
       continue;
     // a lane of at least min_row_width on either side of it
-    if (c[k].offset - c[right].offset >= config_.min_row_width &&
-        c[left].offset - c[k].offset >= config_.min_row_width)
+    if (c[k].offset - c[right].offset >= config_.min_row_width && c[left].offset - c[k].offset >= config_.min_row_width)
       return true;
   }
   return false;

@@ -576,7 +576,8 @@ TEST_P(BothMethods, PairWithARowBetweenIsNotALane)
   syn::ScanParams sp;
   sp.resolution = 0.5 * kDeg;
   sp.noise = 0.025;
-  auto row = [](double y, std::vector<syn::Circle>* out) {
+  auto row = [](double y, std::vector<syn::Circle>* out)
+  {
     for (double x = -4.0; x < 40.0; x += 1.0)
       out->push_back({ x, y, 0.1 });
   };
