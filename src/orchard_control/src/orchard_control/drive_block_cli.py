@@ -43,7 +43,8 @@ def main(argv=None) -> int:
     ap.add_argument("--no-reversing", action="store_true", help="never plan a K-turn")
     ap.add_argument("--speed", type=float, default=0.0, help="m/s on the turns (0: the node's)")
     ap.add_argument("--timeout", type=float, default=0.0,
-                    help="s of ROS time to wait for the result (0: no limit); the goal is cancelled then")
+                    help="s of ROS time to wait for the result (0: no limit); "
+                         "the goal is cancelled then")
     ap.add_argument("--server", default="drive_block", help="action name")
     args = ap.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
     rospy.init_node("drive_block", anonymous=True)

@@ -799,6 +799,10 @@ class Supervisor(object):
                 self._hold_speed = v_set
                 v_target = v_set
                 self._moving = True
+            elif self.latched in (Reason.ROW_END, Reason.OBSTACLE) and not self._moving:
+                # held by its latch: past a row end no rows are in view, and
+                # that is not a lane that cannot be found
+                self._searching = None
             elif self._moving:
                 self.gap_travel += travel
                 if self.gap_travel >= self._gap_allowance():

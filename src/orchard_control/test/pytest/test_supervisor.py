@@ -205,6 +205,24 @@ def test_row_end_stop_at_offset():
     assert r.drive(2.0).speed > 0.0
 
 
+def test_standing_at_a_row_end_without_rows_keeps_the_row_end_latch():
+    """Past the row end no rows are in view: that is no lane_not_found."""
+    r = Rig(row_end_offset=0.5, gap_distance=3.0, acquire_timeout=2.0)
+    r.drive(3.0)
+    odo0 = r.sup.odometer
+    for _ in range(400):
+        moved = r.sup.odometer - odo0
+        cmd = r.step(feed=lambda: r.est(eor=2.0 - moved))
+        if cmd.state == "stopped":
+            break
+    assert cmd.reason == "row_end"
+    cmd = r.step(50, feed=lambda: r.est(valid=False))     # 5 s, past acquire_timeout
+    assert (cmd.reason, cmd.state, cmd.speed) == ("row_end", "stopped", 0.0)
+    assert r.sup.latched == "row_end"
+    r.sup.resume()
+    assert r.drive(2.0).speed > 0.0
+
+
 @pytest.mark.parametrize("eor, offset", [(4.1, 0.5), (4.9, 0.5)])
 def test_rows_lost_before_their_end_still_stop_at_row_end(eor, offset):
     """The detector loses the rows with the last tree ~4 m ahead of base_link."""
