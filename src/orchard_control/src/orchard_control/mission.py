@@ -28,9 +28,9 @@ consecutive returns lie more than ``obstacle_cluster_radius`` apart; the
 clusters at least ``obstacle_min_width`` wide (weeds are not, as in the row
 detector) are kept, in the turn frame, on a 0.1 m grid for the turn; the
 first pose of the remaining path whose footprint (grown by ``path_margin``)
-holds ``obstacle_min_cells`` of them gives the guidance's obstacle distance. The scanner looks forwards: what
-lies behind the tractor when it reverses is known only from what it saw
-before.
+holds ``obstacle_min_cells`` of them gives the guidance's obstacle distance.
+The scanner looks forwards: what lies behind the tractor when it reverses is
+known only from what it saw before.
 """
 
 import bisect
