@@ -37,6 +37,9 @@
   <node pkg="orchard_sim" type="orchard_sim" name="orchard_sim" output="screen" required="true">
     <param name="world" value="$(arg world)"/>
     <param name="time_scale" value="$(arg time_scale)"/>
+    <!-- the emulator runs on sim time and samples one sim/scan per 13.3 ms simulated
+         rotation at any time scale: every scan is cast (none skipped for wall rate) -->
+    <param name="max_wall_scan_rate" value="1000000.0"/>
     <param name="tractor_config" value="$(arg tractor_config)"/>
     <param name="calibration" value="$(arg calibration)"/>
     <param if="$(arg record)" name="survey_topic" value="$(arg pose_topic)"/>

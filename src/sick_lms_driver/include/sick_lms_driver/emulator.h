@@ -21,6 +21,7 @@
 #define SICK_LMS_DRIVER_EMULATOR_H
 
 #include <atomic>
+#include <functional>
 #include <memory>
 #include <string>
 #include <thread>
@@ -53,6 +54,20 @@ public:
   /// \brief Replace the range source (default OrchardScene). Thread-safe.
   void setRangeSource(std::shared_ptr<RangeSource> source);
 
+  /// \brief Run the device (its rotations and its line) on \p clock instead of the
+  /// steady clock; call before start().
+  ///
+  /// Everything the device times (the 13.33 ms rotation, the byte time of its line,
+  /// the reset, unplug durations) is then in that clock's seconds: on simulated time
+  /// a 75 Hz scanner sends 75 scans per simulated second whatever the simulation's
+  /// speed, and its bytes reach the pty time_scale times faster in wall time (a pty
+  /// carries far more than any LMS rate, see the README). The clock may stand still
+  /// or step; a clock that steps back is held at its newest reading.
+  /// \param clock      the device's time [s], thread-safe, called from the device thread
+  /// \param max_sleep  longest wait of the device loop [wall s]: the clock's seconds are
+  ///                   not wall seconds, so the loop re-reads it at least this often
+  void setClock(std::function<double()> clock, double max_sleep);
+
   /// \brief Unplug now: close the master, wait \p seconds, re-create the pty
   /// and re-link the path. Asynchronous; returns immediately.
   /// \param seconds  unplug duration [s]
@@ -72,11 +87,15 @@ public:
 
 private:
   void run();
+  double now();
 
   EmulatorOptions opt_;
   EmulatorCounters counters_;
   DeviceModel device_;
   PtyLink link_;
+  std::function<double()> clock_;
+  double max_sleep_;
+  double last_now_ = -1.0;
   std::thread thread_;
   std::atomic<bool> stop_flag_{ false };
   std::atomic<bool> running_{ false };

@@ -26,8 +26,23 @@ double monotonicNow()
 }  // namespace
 
 Lms2xxEmulator::Lms2xxEmulator(const EmulatorOptions& options)
-  : opt_(options), device_(options, counters_), link_(options.link)
+  : opt_(options), device_(options, counters_), link_(options.link), clock_(monotonicNow), max_sleep_(kIdlePoll)
 {
+}
+
+void Lms2xxEmulator::setClock(std::function<double()> clock, double max_sleep)
+{
+  if (running_.load())
+    return;
+  clock_ = clock ? std::move(clock) : std::function<double()>(monotonicNow);
+  max_sleep_ = std::max(1e-4, std::min(max_sleep, kIdlePoll));
+}
+
+double Lms2xxEmulator::now()
+{
+  // The device's timeline never runs backwards (a simulation reset holds it).
+  last_now_ = std::max(last_now_, clock_());
+  return last_now_;
 }
 
 Lms2xxEmulator::~Lms2xxEmulator() { stop(); }
@@ -50,9 +65,10 @@ bool Lms2xxEmulator::start(std::string* error)
   }
   if (!link_.create(error))
     return false;
-  const double now = monotonicNow();
-  device_.lineReset(now);
-  device_.start(now);
+  last_now_ = -1.0;
+  const double t0 = now();
+  device_.lineReset(t0);
+  device_.start(t0);
   stop_flag_.store(false);
   running_.store(true);
   thread_ = std::thread([this] { run(); });
@@ -79,43 +95,46 @@ void Lms2xxEmulator::run()
   uint8_t buf[1024];
   while (!stop_flag_.load())
   {
-    double now = monotonicNow();
-    const double unplug_for = device_.takeUnplug(now);
+    double t = now();
+    const double unplug_for = device_.takeUnplug(t);
     if (unplug_for >= 0.0 && link_.isOpen())
     {
       // A cable pulled, not the power: the device keeps its state.
       link_.close(true);
-      replug_at = now + unplug_for;
+      replug_at = t + unplug_for;
       counters_.update([](EmulatorStats& s) { ++s.unplugs; });
     }
     if (!link_.isOpen())
     {
-      if (now >= replug_at)
+      if (t >= replug_at)
       {
         if (link_.create(nullptr))
-          device_.lineReset(now);
+          device_.lineReset(t);
         else
-          replug_at = now + kRelinkRetry;
+          replug_at = t + kRelinkRetry;
       }
       else
       {
-        std::this_thread::sleep_for(std::chrono::duration<double>(std::min(kIdlePoll, replug_at - now)));
+        std::this_thread::sleep_for(std::chrono::duration<double>(std::min(max_sleep_, replug_at - t)));
       }
       continue;
     }
-    double wake = device_.tick(now);
-    wake = std::min(wake, device_.pump(now, link_));
+    double wake = device_.tick(t);
+    wake = std::min(wake, device_.pump(t, link_));
     wake = std::min(wake, device_.nextUnplugAt());
-    now = monotonicNow();
-    const int timeout_ms = static_cast<int>(std::ceil(std::max(0.0, std::min(wake - now, kIdlePoll)) * 1000.0));
+    t = now();
+    // A clock other than the steady one may run faster than wall time: wait at most
+    // max_sleep_ wall seconds before reading it again.
+    const int timeout_us = static_cast<int>(std::ceil(std::max(0.0, std::min(wake - t, max_sleep_)) * 1e6));
+    const int timeout_ms = (timeout_us + 999) / 1000;
     pollfd pfd{ link_.fd(), POLLIN, 0 };
     const int pr = ::poll(&pfd, 1, timeout_ms);
     if (pr > 0 && (pfd.revents & POLLIN))
     {
-      const double t = monotonicNow();
+      const double rx = now();
       std::size_t n = 0;
       while ((n = link_.read(buf, sizeof(buf))) > 0)
-        device_.receive(buf, n, link_.hostBaud(), t);
+        device_.receive(buf, n, link_.hostBaud(), rx);
     }
   }
   link_.close(true);

@@ -17,6 +17,9 @@ namespace sick_lms_driver
 {
 namespace
 {
+// Longest wait of the device loop on simulated time [wall s]: /clock steps every few
+// ms of wall time, and the loop must see each step.
+constexpr double kSimClockPoll = 0.001;
 
 /// Ranges from the newest sensor_msgs/LaserScan, sampled at the nearest ray;
 /// the built-in scene until the first message arrives (so the node also
@@ -85,6 +88,16 @@ int runRosEmulator(int argc, char** argv, EmulatorOptions options)
   Lms2xxEmulator emulator(options);
   auto source = std::make_shared<LaserScanSource>();
   emulator.setRangeSource(source);
+  const bool sim_time = ros::Time::isSimTime();
+  if (sim_time)
+  {
+    // On simulated time the device lives on it: its rotations (75 Hz), the byte time of
+    // its line and its reset are simulated seconds, so a faster or slower simulation
+    // sees the same scanner. Its timeline starts at the first /clock.
+    if (!ros::Time::waitForValid())
+      return 0;
+    emulator.setClock([] { return ros::Time::now().toSec(); }, kSimClockPoll);
+  }
   std::string error;
   if (!emulator.start(&error))
   {
@@ -95,7 +108,8 @@ int runRosEmulator(int argc, char** argv, EmulatorOptions options)
       "sim/scan", 1, [source](const sensor_msgs::LaserScan::ConstPtr& m) { source->update(m); });
   ros::Subscriber unplug_sub = pnh.subscribe<std_msgs::Float64>(
       "unplug", 1, [&emulator](const std_msgs::Float64::ConstPtr& m) { emulator.unplug(m->data); });
-  ROS_INFO("lms2xx_emulator: %s -> %s at %u Bd", options.link.c_str(), emulator.slaveName().c_str(), options.baud);
+  ROS_INFO("lms2xx_emulator: %s -> %s at %u Bd, on %s time", options.link.c_str(), emulator.slaveName().c_str(),
+           options.baud, sim_time ? "simulated" : "wall");
   ros::spin();
   emulator.stop();
   return 0;
