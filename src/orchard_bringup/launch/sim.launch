@@ -56,6 +56,8 @@
     <arg name="baud" value="$(arg baud)"/>
     <arg name="speed" value="$(arg speed)"/>
     <arg name="time_offset" value="$(arg time_offset)"/>
+    <!-- on sim time the emulator paces its line in simulated seconds -->
+    <arg name="line_clock" value="$(eval 'ros' if use_sim_time else 'wall')"/>
     <arg name="tractor_config" value="$(arg tractor_config)"/>
     <arg name="calibration" value="$(arg calibration)"/>
     <!-- the heartbeat's liveness is a wall-clock matter (a link, a process):

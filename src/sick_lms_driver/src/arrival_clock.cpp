@@ -41,13 +41,13 @@ ArrivalClock::Clock::time_point ArrivalClock::arrivalOf(uint64_t offset) const
     oldest = &m;
     if (offset >= m.start && offset < m.start + m.size)
     {
-      const double back = static_cast<double>(m.start + m.size - 1 - offset) * byte_seconds_;
+      const double back = static_cast<double>(m.start + m.size - 1 - offset) * byte_seconds_ / line_rate_;
       return std::max(m.read - toDuration(back), m.prev);
     }
   }
   if (oldest == nullptr)
     return Clock::now();
-  const double back = static_cast<double>(oldest->start + oldest->size - 1 - offset) * byte_seconds_;
+  const double back = static_cast<double>(oldest->start + oldest->size - 1 - offset) * byte_seconds_ / line_rate_;
   return oldest->read - toDuration(back);
 }
 

@@ -261,6 +261,7 @@ Outcome LmsDriver::stream()
   uint64_t scans_at_stall = 0;
   for (;;)
   {
+    link_.setLineRate(line_rate_.load());
     Outcome o = link_.readSome(kReadSlice);
     if (o == Outcome::kDeviceLost || o == Outcome::kStopping)
       return o;

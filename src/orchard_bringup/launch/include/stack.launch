@@ -19,6 +19,8 @@
   <arg name="baud" default="500000" doc="serial rate: 9600 | 19200 | 38400 | 500000"/>
   <arg name="speed" default="0.36" doc="m/s, driving speed along the lane"/>
   <arg name="time_offset" default="0.0" doc="s, latency subtracted from the scan stamps"/>
+  <arg name="line_clock" default="wall"
+       doc="clock the scanner's line is paced on: wall (a real LMS) | ros (the emulator on sim time)"/>
   <arg name="config_dir" default="$(find orchard_bringup)/config"/>
   <arg name="tractor_config" default="$(arg config_dir)/tractor.yaml"/>
   <arg name="calibration" default="$(arg config_dir)/calibration.yaml"/>
@@ -38,6 +40,7 @@
     <param name="serial_port" value="$(arg port)"/>
     <param name="serial_baud" value="$(arg baud)"/>
     <param name="time_offset" value="$(arg time_offset)"/>
+    <param name="line_clock" value="$(arg line_clock)"/>
   </group>
   <!-- on sim time the driver drops (and counts) scans until /clock runs -->
   <node pkg="nodelet" type="nodelet" name="lms_driver" output="screen" respawn="true"

@@ -39,6 +39,17 @@ public:
   double byteSeconds() const { return byte_seconds_; }
 
   /**
+   * Sets how fast the line's own clock runs against the steady clock [line s per
+   * steady s]: 1 for a real line; on an emulated line paced on simulated time, the
+   * simulation's rate, so that a byte takes byteSeconds() / rate steady seconds.
+   * Non-positive or non-finite values are taken as 1. Applies to later look-ups.
+   */
+  void setLineRate(double rate) { line_rate_ = (rate > 0.0 && rate < 1e6) ? rate : 1.0; }
+
+  /// The line's clock rate [line s per steady s] (see setLineRate()).
+  double lineRate() const { return line_rate_; }
+
+  /**
    * Marks a chunk of @p size bytes that read() returned at @p read.
    * @return the stream offset of the chunk's first byte
    */
@@ -79,6 +90,7 @@ private:
   uint64_t received_ = 0;
   Clock::time_point prev_read_;
   double byte_seconds_;
+  double line_rate_ = 1.0;
 };
 
 }  // namespace sick_lms_driver

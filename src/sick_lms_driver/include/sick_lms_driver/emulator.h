@@ -82,6 +82,9 @@ public:
   /// \return the path of the pty slave currently linked (empty when unplugged)
   std::string slaveName() const { return link_.slaveName(); }
 
+  /// \return when the device's rotation 0 began, on its clock [s] (valid after start())
+  double timelineStart() const { return t0_; }
+
   /// \return true while the device thread runs
   bool running() const { return running_.load(); }
 
@@ -96,6 +99,7 @@ private:
   std::function<double()> clock_;
   double max_sleep_;
   double last_now_ = -1.0;
+  double t0_ = 0.0;
   std::thread thread_;
   std::atomic<bool> stop_flag_{ false };
   std::atomic<bool> running_{ false };

@@ -5,6 +5,7 @@
 #ifndef SICK_LMS_DRIVER_LMS_DRIVER_H
 #define SICK_LMS_DRIVER_LMS_DRIVER_H
 
+#include <atomic>
 #include <chrono>
 #include <cstdint>
 #include <functional>
@@ -109,6 +110,14 @@ public:
   /// A snapshot of counters and device facts (thread-safe).
   LmsDriverStatus status() const;
 
+  /**
+   * Sets how fast the line's clock runs against the steady clock [line s per steady s]
+   * (thread-safe; applied before the next read). 1 (the default) for a real LMS; for
+   * an emulator that paces its line on simulated time, the simulation's rate, so that
+   * the first byte of a telegram is dated byte time / rate steady seconds per byte back.
+   */
+  void setLineRate(double rate) { line_rate_.store(rate); }
+
   /// The configuration in use.
   const LmsDriverConfig& config() const { return config_; }
 
@@ -159,6 +168,7 @@ private:
   bool ever_connected_ = false;
 
   std::thread thread_;
+  std::atomic<double> line_rate_{ 1.0 };
 
   mutable std::mutex status_mutex_;
   LmsDriverStatus status_;

@@ -64,6 +64,7 @@ private:
   LmsDriverConfig config_;
   std::string frame_id_ = "laser";
   double time_offset_ = 0.0;
+  bool line_on_ros_time_ = false;  // ~line_clock "ros": the line is paced on ROS time
   double tolerance_ = 0.25;
   double expected_rate_ = 0.0;
   double min_freq_ = 0.0;

@@ -162,6 +162,9 @@ public:
   /// The arrival clock of the received stream.
   const ArrivalClock& arrival() const { return arrival_; }
 
+  /// Sets the line's clock rate (ArrivalClock::setLineRate()); call from the reading thread.
+  void setLineRate(double rate) { arrival_.setLineRate(rate); }
+
   /// The decoder's counters.
   const DecoderStats& decoderStats() const { return decoder_.stats(); }
 

@@ -66,9 +66,9 @@ bool Lms2xxEmulator::start(std::string* error)
   if (!link_.create(error))
     return false;
   last_now_ = -1.0;
-  const double t0 = now();
-  device_.lineReset(t0);
-  device_.start(t0);
+  t0_ = now();
+  device_.lineReset(t0_);
+  device_.start(t0_);
   stop_flag_.store(false);
   running_.store(true);
   thread_ = std::thread([this] { run(); });

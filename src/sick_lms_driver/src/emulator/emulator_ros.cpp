@@ -108,8 +108,8 @@ int runRosEmulator(int argc, char** argv, EmulatorOptions options)
       "sim/scan", 1, [source](const sensor_msgs::LaserScan::ConstPtr& m) { source->update(m); });
   ros::Subscriber unplug_sub = pnh.subscribe<std_msgs::Float64>(
       "unplug", 1, [&emulator](const std_msgs::Float64::ConstPtr& m) { emulator.unplug(m->data); });
-  ROS_INFO("lms2xx_emulator: %s -> %s at %u Bd, on %s time", options.link.c_str(), emulator.slaveName().c_str(),
-           options.baud, sim_time ? "simulated" : "wall");
+  ROS_INFO("lms2xx_emulator: %s -> %s at %u Bd, on %s time (rotations from %.6f s)", options.link.c_str(),
+           emulator.slaveName().c_str(), options.baud, sim_time ? "simulated" : "wall", emulator.timelineStart());
   ros::spin();
   emulator.stop();
   return 0;

@@ -138,6 +138,11 @@ void LmsDriverRos::readParameters(ros::NodeHandle& pnh)
   readInt(pnh, baud_param_, &config_.baud);
   readString(pnh, "frame_id", &frame_id_);
   readDouble(pnh, "time_offset", &time_offset_);
+  std::string line_clock = "wall";
+  readString(pnh, "line_clock", &line_clock);
+  if (line_clock != "wall" && line_clock != "ros")
+    throw BadParameter("line_clock", "must be wall or ros, got '" + line_clock + "'");
+  line_on_ros_time_ = line_clock == "ros";
   // A device latency is milliseconds; a second or more is a unit or sign mistake
   // that would stamp every scan far from its acquisition time.
   if (std::fabs(time_offset_) >= 1.0)
@@ -191,6 +196,10 @@ void LmsDriverRos::scanCallback(const LmsScan& scan)
   const StampClock::Result result = stamp_clock_.stamp(steady_s, now.toSec(), steady_age, time_offset_, &back);
   double rate = 0.0;
   clock_rate_ = stamp_clock_.rate(&rate) ? rate : std::numeric_limits<double>::quiet_NaN();
+  // An emulated line paced on ROS time carries its bytes rate times faster in steady
+  // time: the next telegram's first byte is dated back at that speed.
+  if (line_on_ros_time_ && ros::Time::isSimTime() && std::isfinite(clock_rate_.load()) && clock_rate_.load() > 0.0)
+    driver_->setLineRate(clock_rate_.load());
   clock_jumps_ = stamp_clock_.jumps();
   if (result != StampClock::Result::kStamped)
   {
