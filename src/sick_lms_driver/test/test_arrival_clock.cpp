@@ -115,3 +115,19 @@ int main(int argc, char** argv)
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }
+
+// A line paced on a clock three times the steady one (an emulator on simulated time at
+// time scale 3): each byte is a third of its byte time back in steady time.
+TEST(ArrivalClock, LineRateShortensTheByteTimeInSteadyTime)
+{
+  ArrivalClock c(0.003);
+  c.addChunk(1, at(1.0));
+  c.addChunk(10, at(2.0));  // bytes 1..10
+  EXPECT_NEAR(seconds(c.arrivalOf(1)), 2.0 - 9 * 0.003, 1e-9);
+  c.setLineRate(3.0);
+  EXPECT_DOUBLE_EQ(c.lineRate(), 3.0);
+  EXPECT_NEAR(seconds(c.arrivalOf(1)), 2.0 - 9 * 0.001, 1e-9);
+  c.setLineRate(0.0);  // not a rate: a real line
+  EXPECT_DOUBLE_EQ(c.lineRate(), 1.0);
+  EXPECT_NEAR(seconds(c.arrivalOf(1)), 2.0 - 9 * 0.003, 1e-9);
+}

@@ -82,11 +82,13 @@ double measureRate(Client& c, double seconds, std::vector<ScanData>* scans = nul
 class EmulatorTest : public ::testing::Test
 {
 protected:
-  void startEmulator(const char* name, EmulatorOptions o = EmulatorOptions())
+  void startEmulator(const char* name, EmulatorOptions o = EmulatorOptions(), double clock_rate = 0.0)
   {
     o.link = linkPath(name);
     link_ = o.link;
     emu_.reset(new Lms2xxEmulator(o));
+    if (clock_rate > 0.0)
+      emu_->setClock([clock_rate] { return clock_rate * now(); }, 0.001);
     std::string err;
     ASSERT_TRUE(emu_->start(&err)) << err;
     ASSERT_TRUE(client_.open(link_, o.baud));
@@ -278,6 +280,30 @@ TEST_F(EmulatorTest, StreamingRateAt500k)
   EXPECT_NEAR(rate, expected, 0.1 * expected);
   ASSERT_FALSE(scans.empty());
   EXPECT_EQ(scans[0].size, 361u);
+  EXPECT_EQ(client_.stats().crc_errors, 0u);
+}
+
+// On a clock three times faster than wall time (simulated time at time scale 3) the
+// device keeps its rate per second of that clock: 75 Hz at 500000 Bd, the wire-limited
+// 10.3 Hz at 38400 Bd; in wall time the pty carries three times as many telegrams.
+TEST_F(EmulatorTest, RatePerSecondOfItsClock)
+{
+  const double scale = 3.0;
+  startEmulator("rate_clock", EmulatorOptions(), scale);
+  switchBaud(client_, 500000);
+  auto ev = client_.transact(makeVariant(180, 100), kReplyVariant);
+  ASSERT_NE(findTelegram(ev, kReplyVariant), nullptr);
+  ev = client_.transact(makeStartContinuous(), kReplySwitchMode);
+  ASSERT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
+  double expected = 1.0 / streamPeriod(181, 1, 500000);
+  EXPECT_NEAR(measureRate(client_, 1.0) / scale, expected, 0.05 * expected);
+  ev = client_.transact(makeStopContinuous(), kReplySwitchMode);
+  ASSERT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
+  switchBaud(client_, 38400);
+  ev = client_.transact(makeStartContinuous(), kReplySwitchMode);
+  ASSERT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
+  expected = 1.0 / streamPeriod(181, 1, 38400);
+  EXPECT_NEAR(measureRate(client_, 1.5) / scale, expected, 0.05 * expected);
   EXPECT_EQ(client_.stats().crc_errors, 0u);
 }
 
