@@ -88,7 +88,11 @@ int runRosEmulator(int argc, char** argv, EmulatorOptions options)
   Lms2xxEmulator emulator(options);
   auto source = std::make_shared<LaserScanSource>();
   emulator.setRangeSource(source);
-  const bool sim_time = ros::Time::isSimTime();
+  // ~wall_clock: stay on the steady clock on sim time (a real unit's line against a
+  // simulated ROS clock, as the driver's sim-clock test wants it).
+  bool wall_clock = false;
+  pnh.param("wall_clock", wall_clock, wall_clock);
+  const bool sim_time = ros::Time::isSimTime() && !wall_clock;
   if (sim_time)
   {
     // On simulated time the device lives on it: its rotations (75 Hz), the byte time of
