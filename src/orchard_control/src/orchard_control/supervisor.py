@@ -490,10 +490,12 @@ class Supervisor(object):
 
         Distances of a valid estimate enter the median windows, marked with
         the odometer at the estimate's stamp; an invalid estimate knows no
-        corridor and adds nothing (what was seen is kept).
+        corridor and adds nothing (what was seen is kept). Off the lane (a
+        mission's path or hold) the detector's corridor runs along whatever
+        rows are in view, not along the tractor's way: nothing is added.
         """
         self.estimate = est
-        if not est.valid:
+        if not est.valid or self.mode != "row":
             return
         t = self._mono_at(now)
         mark = self.odometer_at(est.stamp)
@@ -535,6 +537,11 @@ class Supervisor(object):
             self.latch_detail = ""
             self._row_end = None
             self._row_ends.clear()
+        if g.mode == "row" and self.mode != "row":
+            # a new lane: the distances remembered belong to the last one
+            self._obstacles.clear()
+            self._row_ends.clear()
+            self._row_end = None
         self.guidance = g
 
     @property

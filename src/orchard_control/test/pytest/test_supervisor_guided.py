@@ -157,6 +157,23 @@ def test_path_mode_takes_the_tractor_on_from_a_row_end_only():
     assert r.step(30).speed == 0.0 and r.sup.latched == Reason.OBSTACLE
 
 
+def test_what_the_detector_saw_on_a_turn_is_not_an_obstacle_in_the_next_lane():
+    """On the headland the detector's 'corridor' runs along whatever rows are
+    in view, not along the path: its obstacle distances are not the lane's."""
+    r = GuidedRig(distance_window=0.3)
+    r.guide = {"mode": "path", "speed": 0.8}
+    # the row-end trees in a corridor fitted across the turn, 4 m ahead
+    r.step(40, feed=lambda: r.est(obs=4.0))
+    assert r.sup.speed == pytest.approx(0.8)          # path mode: not its stop
+    r.guide = {"mode": "row"}
+    cmd = r.step(20, feed=r.est)                       # the lane, clear
+    assert cmd.state == State.RUNNING and cmd.speed > 0.3
+    assert r.sup.latched == Reason.NONE
+    # what the lane's own estimates show still stops it
+    cmd = r.step(40, feed=lambda: r.est(obs=2.0))
+    assert r.sup.latched == Reason.OBSTACLE
+
+
 def test_row_mode_under_guidance_follows_the_lane():
     r = GuidedRig()
     r.guide = {"mode": "row"}
