@@ -1,0 +1,45 @@
+# Copyright (c) 2026, orchard_nav maintainers
+# SPDX-License-Identifier: BSD-3-Clause
+cmake_minimum_required(VERSION 3.10)
+project(orchard_rviz)
+
+find_package(catkin REQUIRED COMPONENTS dynamic_reconfigure orchard_msgs pluginlib roscpp rviz std_srvs)
+find_package(Qt5 REQUIRED COMPONENTS Widgets)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES orchard_rviz_model
+  CATKIN_DEPENDS dynamic_reconfigure orchard_msgs pluginlib roscpp rviz std_srvs
+)
+
+include_directories(include)
+
+# ---- the panel's logic: no Qt, no ROS ----
+add_library(orchard_rviz_model src/panel_model.cpp)
+target_compile_features(orchard_rviz_model PUBLIC cxx_std_17)
+target_compile_options(orchard_rviz_model PRIVATE -Wall -Wextra)
+
+# ---- the rviz panel (pluginlib plugin orchard_rviz/OperatorPanel) ----
+set(CMAKE_AUTOMOC ON)
+add_library(orchard_rviz_panel src/operator_panel.cpp include/orchard_rviz/operator_panel.h)
+target_include_directories(orchard_rviz_panel SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_compile_options(orchard_rviz_panel PRIVATE -Wall -Wextra)
+target_link_libraries(orchard_rviz_panel orchard_rviz_model Qt5::Widgets ${catkin_LIBRARIES})
+add_dependencies(orchard_rviz_panel ${catkin_EXPORTED_TARGETS})
+set(CMAKE_AUTOMOC OFF)
+
+install(TARGETS orchard_rviz_model orchard_rviz_panel
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
+)
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES plugin_description.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  catkin_add_gtest(test_panel_model test/test_panel_model.cpp)
+  target_link_libraries(test_panel_model orchard_rviz_model)
+
+  find_package(rostest REQUIRED)
+  add_rostest(test/operator_panel.test DEPENDENCIES orchard_rviz_panel)
+endif()
