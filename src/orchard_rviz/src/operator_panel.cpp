@@ -4,7 +4,6 @@
 
 #include <QDoubleSpinBox>
 #include <QFormLayout>
-#include <QGridLayout>
 #include <QHBoxLayout>
 #include <QLabel>
 #include <QPushButton>
@@ -24,9 +23,18 @@ namespace
 QLabel* valueLabel(QWidget* parent)
 {
   auto* l = new QLabel("-", parent);
-  l->setWordWrap(true);
+  // one line that never widens the dock: long texts are elided (setElided)
+  l->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Preferred);
   l->setTextInteractionFlags(Qt::TextSelectableByMouse);
   return l;
+}
+
+/// Shows text in l, elided to its width; the whole text is its tooltip.
+void setElided(QLabel* l, const std::string& text)
+{
+  const QString full = QString::fromStdString(text);
+  l->setText(l->fontMetrics().elidedText(full, Qt::ElideRight, l->width()));
+  l->setToolTip(full);
 }
 
 QPushButton* button(const QString& text, const QString& name, const QString& tip, QWidget* parent)
@@ -34,6 +42,9 @@ QPushButton* button(const QString& text, const QString& name, const QString& tip
   auto* b = new QPushButton(text, parent);
   b->setObjectName(name);
   b->setToolTip(tip);
+  // the four share the dock's width instead of widening it
+  b->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+  b->setMinimumWidth(50);
   return b;
 }
 }  // namespace
@@ -43,15 +54,13 @@ OperatorPanel::OperatorPanel(QWidget* parent)
 {
   auto* form = new QFormLayout;
   form->setFieldGrowthPolicy(QFormLayout::AllNonFixedFieldsGrow);
+  // one line each, so that the panel leaves room in the dock for the others
   form->addRow("State", state_ = valueLabel(this));
-  form->addRow("Mode", mode_ = valueLabel(this));
-  form->addRow("Armed", armed_ = valueLabel(this));
   form->addRow("Reason", reason_ = valueLabel(this));
   form->addRow("Latched", latched_ = valueLabel(this));
   form->addRow("Lane", lane_label_ = valueLabel(this));
   form->addRow("Speed", speed_label_ = valueLabel(this));
-  form->addRow("Estimate age", age_ = valueLabel(this));
-  form->addRow("Confidence", confidence_ = valueLabel(this));
+  form->addRow("Estimate", estimate_label_ = valueLabel(this));
 
   arm_button_ = button("Arm", "arm", "row_controller/arm: the go-ahead", this);
   pause_button_ = button("Pause", "pause", "row_controller/pause: brake and stand", this);
@@ -61,11 +70,11 @@ OperatorPanel::OperatorPanel(QWidget* parent)
   setStyleSheet(
       "QPushButton#arm:enabled { background-color: rgb(0, 150, 136); color: white; }"
       "QPushButton#stop:enabled { background-color: rgb(198, 40, 40); color: white; }");
-  auto* buttons = new QGridLayout;
-  buttons->addWidget(arm_button_, 0, 0);
-  buttons->addWidget(stop_button_, 0, 1);
-  buttons->addWidget(pause_button_, 1, 0);
-  buttons->addWidget(resume_button_, 1, 1);
+  auto* buttons = new QHBoxLayout;
+  buttons->addWidget(arm_button_);
+  buttons->addWidget(pause_button_);
+  buttons->addWidget(resume_button_);
+  buttons->addWidget(stop_button_);
 
   speed_box_ = new QDoubleSpinBox(this);
   speed_box_->setObjectName("speed");
@@ -74,12 +83,15 @@ OperatorPanel::OperatorPanel(QWidget* parent)
   speed_box_->setRange(0.0, 10.0);  // narrowed by row_controller/parameter_descriptions
   speed_box_->setSuffix(" m/s");
   speed_button_ = button("Set speed", "set_speed", "row_controller/set_parameters: speed", this);
+  speed_button_->setSizePolicy(QSizePolicy::Preferred, QSizePolicy::Fixed);
+  speed_box_->setSizePolicy(QSizePolicy::Ignored, QSizePolicy::Fixed);
+  speed_box_->setMinimumWidth(80);
   auto* speed_row = new QHBoxLayout;
   speed_row->addWidget(speed_box_, 1);
   speed_row->addWidget(speed_button_);
 
   status_ = valueLabel(this);
-  status_->setText("");
+  setElided(status_, "");
 
   auto* top = new QVBoxLayout;
   top->addLayout(form);
@@ -260,9 +272,13 @@ void OperatorPanel::onSetSpeed()
   }).detach();
 }
 
-std::string OperatorPanel::status() const { return status_->text().toStdString(); }
+std::string OperatorPanel::status() const { return status_line_; }
 
-void OperatorPanel::setStatus(const std::string& line) { status_->setText(QString::fromStdString(line)); }
+void OperatorPanel::setStatus(const std::string& line)
+{
+  status_line_ = line;
+  setElided(status_, line);
+}
 
 void OperatorPanel::refresh()
 {
@@ -276,15 +292,13 @@ void OperatorPanel::refresh()
   }
   const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - state_arrival_).count();
   const bool alive = controllerAlive(controller_.received, since);
-  state_->setText(QString::fromStdString(stateText(controller_, alive)));
-  mode_->setText(QString::fromStdString(controller_.received ? controller_.mode : "-"));
-  armed_->setText(QString::fromStdString(armedText(controller_)));
-  reason_->setText(QString::fromStdString(reasonText(controller_)));
-  latched_->setText(QString::fromStdString(latchedText(controller_)));
-  lane_label_->setText(QString::fromStdString(laneText(lane_)));
-  speed_label_->setText(QString::fromStdString(speedText(controller_)));
-  age_->setText(QString::fromStdString(ageText(controller_)));
-  confidence_->setText(QString::fromStdString(confidenceText(estimate_)));
+  setElided(state_, stateText(controller_, alive));
+  setElided(reason_, reasonText(controller_));
+  setElided(latched_, latchedText(controller_));
+  setElided(lane_label_, laneText(lane_));
+  setElided(speed_label_, speedText(controller_));
+  setElided(estimate_label_, estimateText(controller_, estimate_));
+  setElided(status_, status_line_);  // again: the width may have changed
   buttons_ = buttonsFor(controller_, alive);
   arm_button_->setEnabled(buttons_.arm);
   pause_button_->setEnabled(buttons_.pause);

@@ -48,7 +48,7 @@ std::string stateText(const ControllerView& c, bool alive)
   {
     return "no controller (row_controller/state)";
   }
-  std::string s = c.state + (c.mode.empty() ? "" : " (" + c.mode + ")");
+  std::string s = c.state + (c.mode.empty() ? "" : " (" + c.mode + ")") + ", " + armedText(c);
   return alive ? s : s + ", no state for " + fixed(kControllerTimeout, 0) + " s";
 }
 
@@ -108,6 +108,16 @@ std::string confidenceText(const EstimateView& e)
     return "-";
   }
   return e.valid ? fixed(e.confidence, 2) : fixed(e.confidence, 2) + " (lane not found)";
+}
+
+std::string estimateText(const ControllerView& c, const EstimateView& e)
+{
+  std::string age = ageText(c);
+  if (c.received && !std::isnan(c.estimate_age))
+  {
+    age += " old";
+  }
+  return age + ", confidence " + confidenceText(e);
 }
 
 std::string laneText(const LaneView& l)

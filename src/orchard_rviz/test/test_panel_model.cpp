@@ -105,8 +105,9 @@ TEST(Text, State)
   EXPECT_EQ(stateText(none, false), "no controller (row_controller/state)");
   ControllerView c = state("running", "", "", true);
   c.mode = "path";
-  EXPECT_EQ(stateText(c, true), "running (path)");
-  EXPECT_EQ(stateText(c, false), "running (path), no state for 3 s");
+  EXPECT_EQ(stateText(c, true), "running (path), armed");
+  EXPECT_EQ(stateText(c, false), "running (path), armed, no state for 3 s");
+  EXPECT_EQ(stateText(state("waiting", "not_armed", "", false), true), "waiting (row), not armed");
   EXPECT_EQ(armedText(c), "armed");
   EXPECT_EQ(armedText(state("waiting", "not_armed", "", false)), "not armed");
   EXPECT_EQ(armedText(none), "-");
@@ -146,9 +147,14 @@ TEST(Text, SpeedAgeConfidence)
   e.valid = true;
   e.confidence = 0.816;
   EXPECT_EQ(confidenceText(e), "0.82");
+  c.estimate_age = 0.081;
+  EXPECT_EQ(estimateText(c, e), "0.08 s old, confidence 0.82");
   e.valid = false;
   e.confidence = 0.0;
   EXPECT_EQ(confidenceText(e), "0.00 (lane not found)");
+  c.estimate_age = kNaN;
+  EXPECT_EQ(estimateText(c, e), "none yet, confidence 0.00 (lane not found)");
+  EXPECT_EQ(estimateText(ControllerView(), EstimateView()), "-, confidence -");
 }
 
 TEST(Text, Lane)
@@ -186,4 +192,10 @@ TEST(Text, Calls)
             "stop failed: row_controller/stop not available");
   EXPECT_EQ(fixed(kNaN, 2), "-");
   EXPECT_EQ(fixed(1.005, 1), "1.0");
+}
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
 }

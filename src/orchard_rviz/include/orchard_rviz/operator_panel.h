@@ -99,8 +99,9 @@ private:
   double min_speed_ = 0.0;                                     // m/s
   double max_speed_ = std::numeric_limits<double>::quiet_NaN();  // m/s, from the description
   bool speed_known_ = false;
+  std::string status_line_;
 
-  QLabel *state_, *mode_, *armed_, *reason_, *latched_, *lane_label_, *speed_label_, *age_, *confidence_, *status_;
+  QLabel *state_, *reason_, *latched_, *lane_label_, *speed_label_, *estimate_label_, *status_;
   QPushButton *arm_button_, *pause_button_, *resume_button_, *stop_button_, *speed_button_;
   QDoubleSpinBox* speed_box_;
   QTimer* timer_;

@@ -71,8 +71,8 @@ bool controllerAlive(bool received, double since_last_s, double timeout_s = kCon
 /// @param alive controllerAlive()
 ButtonEnablement buttonsFor(const ControllerView& c, bool alive);
 
-/// "running (row)", "armed" / "not armed" is separate; "no controller" when
-/// none is alive.
+/// State, mode and arming in one line: "running (row), armed"; "no
+/// controller ..." before any state, and a note when it has gone silent.
 std::string stateText(const ControllerView& c, bool alive);
 
 /// The stop reason with its detail: "none" or "obstacle: 1.20 m ahead".
@@ -92,6 +92,9 @@ std::string ageText(const ControllerView& c);
 
 /// The filtered estimate's confidence: "0.82", "0.00 (lane not found)", "-".
 std::string confidenceText(const EstimateView& e);
+
+/// The estimate in one line: "0.08 s old, confidence 0.82".
+std::string estimateText(const ControllerView& c, const EstimateView& e);
 
 /// The mission's lane: "3 (row)", or "no mission" before any feedback.
 std::string laneText(const LaneView& l);
