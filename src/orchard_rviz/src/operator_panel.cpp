@@ -66,10 +66,12 @@ OperatorPanel::OperatorPanel(QWidget* parent)
   pause_button_ = button("Pause", "pause", "row_controller/pause: brake and stand", this);
   resume_button_ = button("Resume", "resume", "row_controller/resume: clear the latched stop or the pause", this);
   stop_button_ = button("Stop", "stop", "row_controller/stop: zero at once and disarm", this);
-  // the colours tell Arm and Stop apart at a glance (and only while enabled)
+  // the colours tell Arm and Stop apart at a glance (and only while enabled);
+  // with a border of its own Qt paints the flat colour itself, not the style's shade of it
   setStyleSheet(
-      "QPushButton#arm:enabled { background-color: rgb(0, 150, 136); color: white; }"
-      "QPushButton#stop:enabled { background-color: rgb(198, 40, 40); color: white; }");
+      "QPushButton#arm:enabled, QPushButton#stop:enabled { color: white; border-radius: 3px; padding: 4px; }"
+      "QPushButton#arm:enabled { background-color: rgb(0, 150, 136); border: 1px solid rgb(0, 105, 95); }"
+      "QPushButton#stop:enabled { background-color: rgb(198, 40, 40); border: 1px solid rgb(140, 20, 20); }");
   auto* buttons = new QHBoxLayout;
   buttons->addWidget(arm_button_);
   buttons->addWidget(pause_button_);
