@@ -8,27 +8,27 @@ find_package(Qt5 REQUIRED COMPONENTS Widgets)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES orchard_rviz_model
+  LIBRARIES ${PROJECT_NAME}_model
   CATKIN_DEPENDS dynamic_reconfigure orchard_msgs pluginlib roscpp rviz std_srvs
 )
 
 include_directories(include)
 
 # ---- the panel's logic: no Qt, no ROS ----
-add_library(orchard_rviz_model src/panel_model.cpp)
-target_compile_features(orchard_rviz_model PUBLIC cxx_std_17)
-target_compile_options(orchard_rviz_model PRIVATE -Wall -Wextra)
+add_library(${PROJECT_NAME}_model src/panel_model.cpp)
+target_compile_features(${PROJECT_NAME}_model PUBLIC cxx_std_17)
+target_compile_options(${PROJECT_NAME}_model PRIVATE -Wall -Wextra)
 
 # ---- the rviz panel (pluginlib plugin orchard_rviz/OperatorPanel) ----
 set(CMAKE_AUTOMOC ON)
-add_library(orchard_rviz_panel src/operator_panel.cpp include/orchard_rviz/operator_panel.h)
-target_include_directories(orchard_rviz_panel SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_compile_options(orchard_rviz_panel PRIVATE -Wall -Wextra)
-target_link_libraries(orchard_rviz_panel orchard_rviz_model Qt5::Widgets ${catkin_LIBRARIES})
-add_dependencies(orchard_rviz_panel ${catkin_EXPORTED_TARGETS})
+add_library(${PROJECT_NAME}_panel include/${PROJECT_NAME}/operator_panel.h src/operator_panel.cpp)
+target_include_directories(${PROJECT_NAME}_panel SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_compile_options(${PROJECT_NAME}_panel PRIVATE -Wall -Wextra)
+target_link_libraries(${PROJECT_NAME}_panel ${PROJECT_NAME}_model Qt5::Widgets ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_panel ${catkin_EXPORTED_TARGETS})
 set(CMAKE_AUTOMOC OFF)
 
-install(TARGETS orchard_rviz_model orchard_rviz_panel
+install(TARGETS ${PROJECT_NAME}_model ${PROJECT_NAME}_panel
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION}
@@ -38,8 +38,8 @@ install(FILES plugin_description.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINAT
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_panel_model test/test_panel_model.cpp)
-  target_link_libraries(test_panel_model orchard_rviz_model)
+  target_link_libraries(test_panel_model ${PROJECT_NAME}_model)
 
   find_package(rostest REQUIRED)
-  add_rostest(test/operator_panel.test DEPENDENCIES orchard_rviz_panel)
+  add_rostest(test/operator_panel.test DEPENDENCIES ${PROJECT_NAME}_panel)
 endif()

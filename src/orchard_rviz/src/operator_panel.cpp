@@ -198,24 +198,27 @@ void OperatorPanel::trigger(const std::string& name)
   setStatus(name + ": calling " + service);
   std::shared_ptr<Mailbox> box = mailbox_;
   // a blocking call in rviz's thread would freeze the display while it waits
-  std::thread([box, name, service]() {
-    std_srvs::Trigger srv;
-    std::string line;
-    if (!ros::service::exists(service, false))
-    {
-      line = callText(name, false, false, service + " not available");
-    }
-    else if (!ros::service::call(service, srv))
-    {
-      line = callText(name, false, false, "call of " + service + " failed");
-    }
-    else
-    {
-      line = callText(name, true, srv.response.success, srv.response.message);
-    }
-    std::lock_guard<std::mutex> lock(box->mutex);
-    box->lines.push_back(line);
-  }).detach();
+  std::thread(
+      [box, name, service]()
+      {
+        std_srvs::Trigger srv;
+        std::string line;
+        if (!ros::service::exists(service, false))
+        {
+          line = callText(name, false, false, service + " not available");
+        }
+        else if (!ros::service::call(service, srv))
+        {
+          line = callText(name, false, false, "call of " + service + " failed");
+        }
+        else
+        {
+          line = callText(name, true, srv.response.success, srv.response.message);
+        }
+        std::lock_guard<std::mutex> lock(box->mutex);
+        box->lines.push_back(line);
+      })
+      .detach();
 }
 
 void OperatorPanel::onArm() { trigger("arm"); }
@@ -241,37 +244,40 @@ void OperatorPanel::onSetSpeed()
   const std::string service = "row_controller/set_parameters";
   setStatus("speed: calling " + service);
   std::shared_ptr<Mailbox> box = mailbox_;
-  std::thread([box, service, speed]() {
-    dynamic_reconfigure::Reconfigure srv;
-    dynamic_reconfigure::DoubleParameter p;
-    p.name = "speed";
-    p.value = speed;
-    srv.request.config.doubles.push_back(p);
-    std::string line;
-    if (!ros::service::exists(service, false))
-    {
-      line = callText("speed", false, false, service + " not available");
-    }
-    else if (!ros::service::call(service, srv))
-    {
-      line = callText("speed", false, false, "call of " + service + " failed");
-    }
-    else
-    {
-      // the server answers with the settings it applied (it may refuse or clamp)
-      double applied = std::numeric_limits<double>::quiet_NaN();
-      for (const auto& d : srv.response.config.doubles)
+  std::thread(
+      [box, service, speed]()
       {
-        if (d.name == "speed")
+        dynamic_reconfigure::Reconfigure srv;
+        dynamic_reconfigure::DoubleParameter p;
+        p.name = "speed";
+        p.value = speed;
+        srv.request.config.doubles.push_back(p);
+        std::string line;
+        if (!ros::service::exists(service, false))
         {
-          applied = d.value;
+          line = callText("speed", false, false, service + " not available");
         }
-      }
-      line = callText("speed", true, applied == speed, "set-point " + fixed(applied, 2) + " m/s");
-    }
-    std::lock_guard<std::mutex> lock(box->mutex);
-    box->lines.push_back(line);
-  }).detach();
+        else if (!ros::service::call(service, srv))
+        {
+          line = callText("speed", false, false, "call of " + service + " failed");
+        }
+        else
+        {
+          // the server answers with the settings it applied (it may refuse or clamp)
+          double applied = std::numeric_limits<double>::quiet_NaN();
+          for (const auto& d : srv.response.config.doubles)
+          {
+            if (d.name == "speed")
+            {
+              applied = d.value;
+            }
+          }
+          line = callText("speed", true, applied == speed, "set-point " + fixed(applied, 2) + " m/s");
+        }
+        std::lock_guard<std::mutex> lock(box->mutex);
+        box->lines.push_back(line);
+      })
+      .detach();
 }
 
 std::string OperatorPanel::status() const { return status_line_; }

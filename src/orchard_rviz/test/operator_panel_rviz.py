@@ -113,7 +113,8 @@ class OperatorPanelRviz(unittest.TestCase):
         """A screenshot of the whole screen; its path."""
         path = os.path.join(self.shots, name)
         # PNG24: RGB even when the screen is still all grey (no grey-scale file)
-        subprocess.run(["import", "-window", "root", "PNG24:" + path], env=self.env, check=True, timeout=20)
+        subprocess.run(["import", "-window", "root", "PNG24:" + path], env=self.env,
+                       check=True, timeout=20)
         return path
 
     def wait_for_button(self, colour, deadline):

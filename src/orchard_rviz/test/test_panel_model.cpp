@@ -86,7 +86,7 @@ TEST(Buttons, ResumeWhilePaused)
 
 TEST(Buttons, ResumeWhileLatched)
 {
-  for (const char* latch : {"e_stop", "obstacle", "row_end", "stale", "gap", "lane_not_found"})
+  for (const char* latch : { "e_stop", "obstacle", "row_end", "stale", "gap", "lane_not_found" })
   {
     ButtonEnablement b = buttonsFor(state("stopped", latch, latch, true), true);
     EXPECT_TRUE(b.resume) << latch;

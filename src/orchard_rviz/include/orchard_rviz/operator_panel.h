@@ -96,7 +96,7 @@ private:
   LaneView lane_;
   ButtonEnablement buttons_;
   std::chrono::steady_clock::time_point state_arrival_;
-  double min_speed_ = 0.0;                                     // m/s
+  double min_speed_ = 0.0;                                       // m/s
   double max_speed_ = std::numeric_limits<double>::quiet_NaN();  // m/s, from the description
   bool speed_known_ = false;
   std::string status_line_;
