@@ -21,6 +21,12 @@
   <test_depend>orchard_control</test_depend>
   <test_depend>orchard_tractor</test_depend>
   <test_depend>sick_lms_driver</test_depend>
+  <test_depend>orchard_rviz</test_depend>
+  <test_depend>xvfb</test_depend>
+  <test_depend>imagemagick</test_depend>
+  <test_depend>xdotool</test_depend>
+  <test_depend>python3-scipy</test_depend>
+  <test_depend>python3-matplotlib</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosbag</test_depend>
   <test_depend>python3-pytest</test_depend>

@@ -17,6 +17,7 @@
   <exec_depend>robot_state_publisher</exec_depend>
   <exec_depend>diagnostic_aggregator</exec_depend>
   <exec_depend>rviz</exec_depend>
+  <exec_depend>orchard_rviz</exec_depend>
   <exec_depend>sick_lms_driver</exec_depend>
   <exec_depend>orchard_perception</exec_depend>
   <exec_depend>orchard_control</exec_depend>

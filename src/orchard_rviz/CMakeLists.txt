@@ -39,7 +39,4 @@ install(FILES plugin_description.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINAT
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_panel_model test/test_panel_model.cpp)
   target_link_libraries(test_panel_model ${PROJECT_NAME}_model)
-
-  find_package(rostest REQUIRED)
-  add_rostest(test/operator_panel.test DEPENDENCIES ${PROJECT_NAME}_panel)
 endif()

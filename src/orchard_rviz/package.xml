@@ -25,15 +25,6 @@
   <depend>orchard_msgs</depend>
 
   <test_depend>gtest</test_depend>
-  <test_depend>rostest</test_depend>
-  <test_depend>rospy</test_depend>
-  <test_depend>geometry_msgs</test_depend>
-  <test_depend>orchard_bringup</test_depend>
-  <test_depend>xvfb</test_depend>
-  <test_depend>imagemagick</test_depend>
-  <test_depend>xdotool</test_depend>
-  <test_depend>python3-numpy</test_depend>
-  <test_depend>python3-matplotlib</test_depend>
 
   <export>
     <rviz plugin="${prefix}/plugin_description.xml"/>

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 # Copyright (c) 2026, orchard_nav maintainers
 # SPDX-License-Identifier: BSD-3-Clause
-"""The operator panel in real rviz under Xvfb against the simulator, waiting
+"""orchard_rviz's operator panel in real rviz under Xvfb against the simulator, waiting
 for arming (sim.launch arm:=false).
 
 rviz opens ~config (orchard_bringup's orchard.rviz); the screen is
@@ -32,7 +32,7 @@ from nav_msgs.msg import Odometry
 from orchard_msgs.msg import ControllerState
 from scipy import ndimage
 
-PKG = "orchard_rviz"
+PKG = "orchard_tests"
 ARM_COLOUR = (0, 150, 136)    # the panel's style sheet, QPushButton#arm:enabled
 STOP_COLOUR = (198, 40, 40)   # QPushButton#stop:enabled
 MIN_BUTTON_PIXELS = 300       # a button of ~70 x 25 px, less its label
