@@ -9,8 +9,10 @@ screenshotted once a second until the panel shows its enabled Arm button
 (the panel's teal, a compact blob of button size). The screenshot is kept at
 ~output. The test then clicks Arm with xdotool (a real X pointer event) and
 expects the controller to report armed, cmd_vel and the simulator's
-odometry to move forward, and the Arm button to grey out; then it clicks the
-red Stop button and expects the controller disarmed and cmd_vel at zero.
+odometry to move forward, and the Arm button to grey out; then it types a
+speed into the panel's box, clicks Set speed and expects the controller's
+speed_setpoint to follow (dynamic_reconfigure); then it clicks the red Stop
+button and expects the controller disarmed and cmd_vel at zero.
 
 Parameters: ~config (rviz file), ~output (png path), ~timeout (s to wait for
 the panel), ~colour_tolerance (0..255 per channel).
@@ -36,6 +38,7 @@ PKG = "orchard_tests"
 ARM_COLOUR = (0, 150, 136)    # the panel's style sheet, QPushButton#arm:enabled
 STOP_COLOUR = (198, 40, 40)   # QPushButton#stop:enabled
 MIN_BUTTON_PIXELS = 300       # a button of ~70 x 25 px, less its label
+SPEED = 0.6                   # m/s, set through the panel (sim.launch's default 0.36)
 
 
 def find_button(path, colour, tol):
@@ -55,6 +58,29 @@ def find_button(path, colour, tol):
     if sizes[k - 1] < MIN_BUTTON_PIXELS or not (w > h and w < 400 and h < 80):
         return None
     return int((xs.min() + xs.max()) // 2), int((ys.min() + ys.max()) // 2), int(sizes[k - 1])
+
+
+def speed_row(path, stop_xy, max_down=80):
+    """The y (px) of the speed row below the Stop button: the middle between
+    the top and bottom border of the Set speed button, found by walking down
+    from Stop's centre column to the first two dark (border) pixel rows after
+    a light gap; None when they are not found.
+    """
+    img = np.rint(mpimg.imread(path)[:, :, :3] * 255).astype(int)
+    x, y = stop_xy
+    column = img[y:y + max_down, x - 2:x + 3].mean(axis=(1, 2))
+    light = np.nonzero(column > 200)[0]      # the first light row below Stop's face
+    if light.size == 0:
+        return None
+    dark = [i for i in range(light[0], len(column)) if column[i] < 200]
+    if not dark:
+        return None
+    top = dark[0]
+    # the bottom border: the last dark row of the next run after light rows
+    rest = [i for i in dark if i > top + 10]
+    if not rest:
+        return None
+    return y + (top + rest[0]) // 2
 
 
 class OperatorPanelRviz(unittest.TestCase):
@@ -178,11 +204,26 @@ class OperatorPanelRviz(unittest.TestCase):
                         "the simulated tractor does not move (odom %s m/s)" % self.odom_speed)
         print("moving: cmd_vel %.2f m/s, odom %.2f m/s" % (self.cmd, self.odom_speed))
 
-        # armed: the Arm button greys out, and Stop disarms
+        # armed: the Arm button greys out
         stop = self.wait_for_button(STOP_COLOUR, time.monotonic() + 10.0)
         self.assertIsNotNone(stop[0], "no Stop button (colour %s) on the screen" % (STOP_COLOUR,))
         self.assertIsNone(find_button(stop[-1], ARM_COLOUR, self.tol),
                           "Arm still enabled while armed (%s)" % stop[-1])
+
+        # the speed: the box below Arm, Set speed below Stop (dynamic_reconfigure)
+        sy = speed_row(stop[-1], stop[:2])
+        self.assertIsNotNone(sy, "no speed row below Stop in %s" % stop[-1])
+        self.assertNotAlmostEqual(self.state.speed_setpoint, SPEED, places=3)
+        self.click(x, sy)
+        subprocess.run(["xdotool", "key", "ctrl+a", "type", "%.2f" % SPEED], env=self.env,
+                       check=True, timeout=10)
+        self.click(stop[0], sy)
+        self.assertTrue(self.wait_until(
+            lambda: abs(self.state.speed_setpoint - SPEED) < 1e-6, 5.0),
+            "speed_setpoint %.3f m/s, not %.2f, 5 s after Set speed"
+            % (self.state.speed_setpoint, SPEED))
+
+        # Stop disarms
         self.click(stop[0], stop[1])
         self.assertTrue(self.wait_until(lambda: not self.state.armed, 5.0),
                         "controller still armed 5 s after Stop")
