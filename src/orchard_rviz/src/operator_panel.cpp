@@ -14,6 +14,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <std_srvs/Trigger.h>
 
+#include <cmath>
 #include <thread>
 
 namespace orchard_rviz
