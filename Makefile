@@ -26,8 +26,11 @@ demo: build
 bench: build
 	tools/bench.sh
 
+# Every fuzz target (decoder, emulator, assembler), one after the other,
+# FUZZ_S seconds each.
+FUZZ_S ?= 60
 fuzz: deps
-	src/sick_lms_driver/fuzz/run.sh 60
+	src/sick_lms_driver/fuzz/run.sh $(FUZZ_S) all
 
 clean:
 	rm -rf build devel install logs
