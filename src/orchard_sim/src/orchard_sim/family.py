@@ -147,7 +147,7 @@ def parse_family(raw: Any, name: str = "") -> Family:
         if r not in (1.0, 0.5, 0.25):
             _fail("scanner.resolution_deg", "choices must be 1.0, 0.5 or 0.25, got %r" % (r,))
     for k in values["obstacles.kinds"]:
-        if k not in OBSTACLE_KINDS:
+        if not isinstance(k, str) or k not in OBSTACLE_KINDS:
             _fail("obstacles.kinds", "choices must be among %s, got %r"
                   % ("|".join(OBSTACLE_KINDS), k))
     need = 2.0 * (values["swath.half_width_m"] + values["swath.margin_m"]) + 0.4
@@ -167,6 +167,8 @@ def load_family(path: str) -> Family:
             raw = yaml.safe_load(f)
     except OSError as e:
         raise FamilyError("%s: cannot read: %s" % (path, e.strerror))
+    except UnicodeDecodeError as e:
+        raise FamilyError("%s: not UTF-8 text: %s" % (path, e.reason))
     except yaml.YAMLError as e:
         raise FamilyError("%s: not valid YAML: %s" % (path, str(e).splitlines()[0]))
     try:

@@ -314,7 +314,7 @@ def _parse_scanner(raw):
         _fail("scanner.resolution_deg", "must be one of 1.0, 0.5, 0.25, got %g" % res)
     sc.resolution_deg = res
     mode = s.get("range_mode", sc.range_mode)
-    if mode not in RANGE_MODES:
+    if not isinstance(mode, str) or mode not in RANGE_MODES:
         _fail("scanner.range_mode", "must be one of %s, got %r"
               % (", ".join(sorted(RANGE_MODES)), mode))
     sc.range_mode = mode
@@ -342,6 +342,8 @@ def parse_world(raw: Optional[Dict[str, Any]], name: str = "") -> WorldSpec:
     """
     if raw is None:
         _fail("world", "file is empty")
+    if not isinstance(raw, dict):
+        _fail("world", "must be a mapping, got %s" % type(raw).__name__)
     _mapping(raw, "",
              ("rows", "clutter", "obstacles", "start_pose", "goal_along_lane",
               "specified_segment", "scanner", "seed", "terrain", "true_mount", "block"),
@@ -425,6 +427,8 @@ def load_world(path: str) -> WorldSpec:
             raw = yaml.safe_load(f)
     except OSError as e:
         raise WorldError("%s: cannot read: %s" % (path, e.strerror))
+    except UnicodeDecodeError as e:
+        raise WorldError("%s: not UTF-8 text: %s" % (path, e.reason))
     except yaml.YAMLError as e:
         raise WorldError("%s: not valid YAML: %s" % (path, e))
     return parse_world(raw, name=path)
