@@ -96,9 +96,17 @@ def _get(raw: Mapping[str, Any], path: str):
 
 
 def _num(value: Any, path: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not _finite(value):
         _fail(path, "must be a finite number, got %r" % (value,))
     return float(value)
+
+
+def _finite(value: Any) -> bool:
+    """math.isfinite() that is False for an integer beyond the float range."""
+    try:
+        return math.isfinite(value)
+    except OverflowError:
+        return False
 
 
 def parse_family(raw: Any, name: str = "") -> Family:

@@ -203,7 +203,10 @@ def _mapping(value, path, allowed, required=()):
 def _number(value, path, minimum=None, strict=False, maximum=None):
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         _fail(path, "must be a number, got %r" % (value,))
-    value = float(value)
+    try:
+        value = float(value)
+    except OverflowError:  # an integer beyond the float range
+        _fail(path, "must be finite, got %r" % value)
     if not math.isfinite(value):
         _fail(path, "must be finite, got %r" % value)
     if minimum is not None:

@@ -25,6 +25,7 @@ SETTINGS = settings(max_examples=100, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 scalars = (st.none() | st.booleans() | st.integers(-10 ** 6, 10 ** 6)
+           | st.integers(10 ** 300, 10 ** 400)
            | st.floats(allow_nan=True, allow_infinity=True) | st.text(max_size=6))
 junk = st.recursive(
     scalars, lambda c: st.lists(c, max_size=4)

@@ -129,6 +129,8 @@ def load_yaml(path: str) -> dict:
             data = yaml.safe_load(stream)
     except OSError as err:
         raise TractorConfigError("cannot read %s: %s" % (path, err.strerror or err)) from err
+    except UnicodeDecodeError as err:
+        raise TractorConfigError("%s: not UTF-8 text (%s)" % (path, err.reason)) from err
     except yaml.YAMLError as err:
         first = str(err).splitlines()[0] if str(err) else "syntax error"
         raise TractorConfigError("%s: not valid YAML (%s)" % (path, first)) from err
@@ -151,9 +153,17 @@ def _number(data: Mapping[str, Any], path: str, source: Optional[str],
                 return default
             _fail(source, path, "required key is missing")
         cur = cur[part]
-    if isinstance(cur, bool) or not isinstance(cur, (int, float)) or not math.isfinite(cur):
+    if isinstance(cur, bool) or not isinstance(cur, (int, float)) or not _finite(cur):
         _fail(source, path, "must be a finite number, got %r" % (cur,))
     return float(cur)
+
+
+def _finite(value: Any) -> bool:
+    """math.isfinite() that is False for an integer beyond the float range."""
+    try:
+        return math.isfinite(value)
+    except OverflowError:
+        return False
 
 
 def _checked(data, path, source, test, what, default=None):
@@ -218,7 +228,8 @@ def _suspension(data: Mapping[str, Any], source: Optional[str]) -> Optional[Susp
         _fail(source, "tractor.suspension", "must be a mapping {natural_frequency_hz, "
               "damping_ratio}, got %r" % (tractor["suspension"],))
     p = "tractor.suspension."
-    unknown = sorted(set(tractor["suspension"]) - {"natural_frequency_hz", "damping_ratio"})
+    unknown = sorted(str(k) for k in set(tractor["suspension"])
+                     - {"natural_frequency_hz", "damping_ratio"})
     if unknown:
         _fail(source, p + str(unknown[0]),
               "unknown key (allowed: natural_frequency_hz, damping_ratio)")
