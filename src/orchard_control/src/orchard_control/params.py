@@ -53,7 +53,10 @@ def as_float(name: str, value: Any, lo: Optional[float] = None, hi: Optional[flo
     """
     if isinstance(value, bool) or not isinstance(value, (int, float)):
         raise ParamError(name, "must be a number, got %r" % (value,))
-    v = float(value)
+    try:
+        v = float(value)
+    except OverflowError:  # an integer beyond the float range
+        v = math.inf
     if not math.isfinite(v):
         raise ParamError(name, "must be finite, got %r" % (value,))
     if lo is not None and (v <= lo if lo_open else v < lo):

@@ -65,7 +65,10 @@ class SteeringParams(object):
             ("lookahead_gain", lookahead_gain, lambda v: v >= 0.0),
         )
         for name, value, ok in checks:
-            v = float(value)
+            try:
+                v = float(value)
+            except (TypeError, ValueError, OverflowError):
+                raise ValueError("%s out of range: %r" % (name, value)) from None
             if not math.isfinite(v) or not ok(v):
                 raise ValueError("%s out of range: %r" % (name, value))
         self.wheelbase = float(wheelbase)

@@ -263,6 +263,8 @@ class ControllerParams(object):
                 v = float(value)
             except (TypeError, ValueError):
                 raise ValueError("%s is not a number: %r" % (name, value))
+            except OverflowError:  # an integer beyond the float range
+                v = INF
             ok = (v > lo if lo_open else v >= lo) and v <= hi
             if isinstance(value, bool) or not math.isfinite(v) or not ok:
                 raise ValueError("%s out of range: %r (%s; allowed %s%g..%s)"
