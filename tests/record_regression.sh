@@ -17,7 +17,8 @@ duration=${1:-30}
 world=${2:-$here/worlds/gap.yaml}
 export ROS_HOME=${ROS_HOME:-$(mktemp -d)}
 port=$(( 20000 + RANDOM % 20000 ))
-export ROS_MASTER_URI=http://localhost:$port
+# the loopback only, and a master of its own (never one the user runs on 11311)
+export ROS_MASTER_URI=http://127.0.0.1:$port ROS_IP=127.0.0.1 ROS_HOSTNAME=127.0.0.1
 roscore -p "$port" > "$ROS_HOME/roscore.log" 2>&1 &
 core=$!
 trap 'kill $launch $core 2>/dev/null; wait 2>/dev/null' EXIT

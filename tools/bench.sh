@@ -6,6 +6,7 @@
 # build/bench/results.json as {"name": value, ...}.
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
+orchard_private_master
 cd "$ORCHARD_WS"
 mkdir -p build/bench logs
 lines=build/bench/results.txt

@@ -11,6 +11,7 @@
 #   DEMO_TIME_SCALE  sim seconds per wall second (default 3)
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
+orchard_private_master
 cd "$ORCHARD_WS"
 
 out=${DEMO_OUT:-$ORCHARD_WS/out/demo}

@@ -19,3 +19,19 @@ case ":${ROS_PACKAGE_PATH:-}:" in
   *":$ORCHARD_WS/tests:"*) ;;
   *) export ROS_PACKAGE_PATH=$ORCHARD_WS/tests${ROS_PACKAGE_PATH:+:$ROS_PACKAGE_PATH} ;;
 esac
+# Local runs talk over the loopback only: a ROS_HOSTNAME or ROS_IP of the
+# shell (a name that does not resolve, another machine's address) must not
+# reach the tests, the demo or the benchmarks. For rviz from another machine
+# set them again after sourcing this file.
+export ROS_IP=127.0.0.1
+export ROS_HOSTNAME=127.0.0.1
+
+# orchard_private_master: point ROS_MASTER_URI at a free loopback port, so that
+# nothing the tools start registers with a master the user runs (11311 or the
+# shell's ROS_MASTER_URI); rostest and run_trials start masters of their own,
+# anything else that looks for a master finds none instead of the user's.
+orchard_private_master() {
+  local port
+  port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')
+  export ROS_MASTER_URI=http://127.0.0.1:$port
+}

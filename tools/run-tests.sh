@@ -8,6 +8,7 @@
 # even when tests fail); the last line is 'N passed, N failed'.
 set -uo pipefail
 source "$(dirname "$0")/env.sh"
+orchard_private_master
 cd "$ORCHARD_WS"
 results=$ORCHARD_WS/build/test_results
 checks=$results/_checks
