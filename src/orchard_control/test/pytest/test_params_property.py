@@ -13,7 +13,7 @@ from orchard_control.params import ParamError, as_bool, as_float, as_int
 from orchard_control.steering import SteeringParams
 from orchard_control.supervisor import ControllerParams
 
-SETTINGS = settings(max_examples=100, deadline=None,
+SETTINGS = settings(max_examples=200, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 anything = (st.none() | st.booleans() | st.integers(-10 ** 6, 10 ** 6)
@@ -34,15 +34,17 @@ def first_word(e):
 
 
 @SETTINGS
-@given(st.dictionaries(st.sampled_from(CONTROLLER) | st.text(min_size=1, max_size=6),
+@given(st.dictionaries(st.sampled_from(CONTROLLER) | st.from_regex(r"[a-z_]{1,8}", fullmatch=True),
                        anything | plausible, max_size=4))
 def test_controller_params_accept_or_name_the_parameter(kwargs):
     try:
         p = ControllerParams(**kwargs)
     except ValueError as e:
         assert type(e) is ValueError
-        assert first_word(e) in kwargs or first_word(e) == "unknown" and str(e).split()[-1] \
-            in kwargs or first_word(e) in CONTROLLER, str(e)
+        if first_word(e) == "unknown":
+            assert str(e).split()[-1] in kwargs, str(e)
+        else:
+            assert first_word(e) in CONTROLLER, str(e)
     else:
         assert all(math.isfinite(getattr(p, n)) for n in CONTROLLER)
 

@@ -21,7 +21,7 @@ ROOT = os.path.realpath(os.path.join(PKG, "..", ".."))
 WORLD_FILES = sorted(glob.glob(os.path.join(PKG, "worlds", "*.yaml"))
                      + glob.glob(os.path.join(ROOT, "tests", "worlds", "*.yaml")))
 FAMILY_FILE = os.path.join(PKG, "families", "default.yaml")
-SETTINGS = settings(max_examples=100, deadline=None,
+SETTINGS = settings(max_examples=200, deadline=None,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 scalars = (st.none() | st.booleans() | st.integers(-10 ** 6, 10 ** 6)
