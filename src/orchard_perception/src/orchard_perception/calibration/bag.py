@@ -37,6 +37,16 @@ FIT_WALL_LINES_TIMEOUT_S = 600
 Pose = Tuple[float, float, float, float]
 
 
+def _damaged_bag_errors() -> tuple:
+    """What rosbag and genpy raise on a damaged bag besides ROSBagException."""
+    import struct
+    import zlib
+
+    import genpy
+    return (ValueError, KeyError, IndexError, EOFError, struct.error, zlib.error,
+            genpy.DeserializationError)
+
+
 def find_fit_wall_lines() -> Optional[str]:
     """Path of the fit_wall_lines executable in the catkin workspaces.
 
@@ -88,8 +98,15 @@ def read_poses(bag_path: str, topic: str) -> List[Pose]:
                 q = msg.pose.orientation
                 poses.append((stamp, msg.pose.position.x, msg.pose.position.y,
                               yaw_from_quaternion(q.x, q.y, q.z, q.w)))
+    except ObservationFileError:
+        raise
     except (rosbag.ROSBagException, OSError) as err:
         raise ObservationFileError("cannot read bag %s: %s" % (bag_path, err)) from err
+    except _damaged_bag_errors() as err:
+        # rosbag reads a damaged file's headers and records as they come: what
+        # it then trips over is a decoding or unpacking error of its own kind.
+        raise ObservationFileError("cannot read bag %s: damaged (%s: %s)"
+                                   % (bag_path, type(err).__name__, err)) from err
     poses.sort(key=lambda p: p[0])
     return poses
 
