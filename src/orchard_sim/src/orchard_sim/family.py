@@ -96,9 +96,17 @@ def _get(raw: Mapping[str, Any], path: str):
 
 
 def _num(value: Any, path: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not _finite(value):
         _fail(path, "must be a finite number, got %r" % (value,))
     return float(value)
+
+
+def _finite(value: Any) -> bool:
+    """math.isfinite() that is False for an integer beyond the float range."""
+    try:
+        return math.isfinite(value)
+    except OverflowError:
+        return False
 
 
 def parse_family(raw: Any, name: str = "") -> Family:
@@ -147,7 +155,7 @@ def parse_family(raw: Any, name: str = "") -> Family:
         if r not in (1.0, 0.5, 0.25):
             _fail("scanner.resolution_deg", "choices must be 1.0, 0.5 or 0.25, got %r" % (r,))
     for k in values["obstacles.kinds"]:
-        if k not in OBSTACLE_KINDS:
+        if not isinstance(k, str) or k not in OBSTACLE_KINDS:
             _fail("obstacles.kinds", "choices must be among %s, got %r"
                   % ("|".join(OBSTACLE_KINDS), k))
     need = 2.0 * (values["swath.half_width_m"] + values["swath.margin_m"]) + 0.4
@@ -167,6 +175,8 @@ def load_family(path: str) -> Family:
             raw = yaml.safe_load(f)
     except OSError as e:
         raise FamilyError("%s: cannot read: %s" % (path, e.strerror))
+    except UnicodeDecodeError as e:
+        raise FamilyError("%s: not UTF-8 text: %s" % (path, e.reason))
     except yaml.YAMLError as e:
         raise FamilyError("%s: not valid YAML: %s" % (path, str(e).splitlines()[0]))
     try:
