@@ -19,7 +19,12 @@
   <arg name="time_scale" default="1.0" doc="simulated seconds per wall second"/>
   <arg name="baud" default="500000" doc="emulated serial rate: 9600 | 19200 | 38400 | 500000"/>
   <arg name="use_sim_time" default="true" doc="run every node on the simulator's /clock"/>
-  <arg name="link" default="/tmp/orchard_lms_$(anon link)" doc="path of the emulator's pty link"/>
+  <arg name="ns" default=""
+       doc="namespace of the whole stack (topics, nodes, services, parameters); empty: the root"/>
+  <arg name="frame_prefix" default=""
+       doc="tf frames PREFIX/map, PREFIX/odom, PREFIX/base_link, PREFIX/laser, ...; empty: map, odom, ..."/>
+  <arg name="link" default="$(eval '/tmp/orchard_lms_' + (ns.strip('/').replace('/', '_') + '_' if ns.strip('/') else '') + anon('link'))"
+       doc="path of the emulator's pty link"/>
   <arg name="time_offset" default="0.0" doc="s, latency subtracted from the scan stamps"/>
   <arg name="path" default="true" doc="record the driven path on driven_path"/>
   <arg name="e_stop_source" default="true"
@@ -32,54 +37,14 @@
        doc="arm the controller once the lane is in sight (arm_when_ready, the simulated
             operator); false: nothing moves until row_controller/arm is called"/>
 
-  <param name="use_sim_time" value="$(arg use_sim_time)"/>
+  <!-- global: every node of every stack on one master runs on one clock (two
+       simulators on one master: use_sim_time:=false, each on wall time) -->
+  <param name="/use_sim_time" value="$(arg use_sim_time)"/>
 
-  <node pkg="orchard_sim" type="orchard_sim" name="orchard_sim" output="screen" required="true">
-    <param name="world" value="$(arg world)"/>
-    <param name="time_scale" value="$(arg time_scale)"/>
-    <!-- the emulator runs on sim time and samples one sim/scan per 13.3 ms simulated
-         rotation at any time scale: every scan is cast (none skipped for wall rate) -->
-    <param name="max_wall_scan_rate" value="1000000.0"/>
-    <param name="tractor_config" value="$(arg tractor_config)"/>
-    <param name="calibration" value="$(arg calibration)"/>
-    <param if="$(arg record)" name="survey_topic" value="$(arg pose_topic)"/>
-  </node>
-
-  <node pkg="sick_lms_driver" type="lms2xx_emulator" name="lms2xx_emulator" output="screen"
-        args="--ros">
-    <param name="link" value="$(arg link)"/>
-    <param name="baud" value="$(arg baud)"/>
-  </node>
-
-  <include file="$(find orchard_bringup)/launch/include/stack.launch">
-    <arg name="port" value="$(arg link)"/>
-    <arg name="baud" value="$(arg baud)"/>
-    <arg name="speed" value="$(arg speed)"/>
-    <arg name="time_offset" value="$(arg time_offset)"/>
-    <!-- on sim time the emulator paces its line in simulated seconds -->
-    <arg name="line_clock" value="$(eval 'ros' if use_sim_time else 'wall')"/>
-    <arg name="tractor_config" value="$(arg tractor_config)"/>
-    <arg name="calibration" value="$(arg calibration)"/>
-    <!-- the heartbeat's liveness is a wall-clock matter (a link, a process):
-         faster than real time the same wall-clock slack is time_scale times
-         more simulated seconds -->
-    <arg name="e_stop_timeout" value="$(eval max(0.5, 0.5 * float(arg('time_scale'))))"/>
-    <arg name="mission_file" value="$(eval arg('world') if mission else '')"/>
-    <arg name="turn_speed" value="$(arg turn_speed)"/>
-  </include>
-
-  <!-- the operator's e-stop heartbeat (the controller stops when it is silent);
-       rosservice call /e_stop_source/engage true engages the e-stop -->
-  <node if="$(arg e_stop_source)" pkg="orchard_control" type="e_stop_source" name="e_stop_source"/>
-
-  <node if="$(arg arm)" pkg="orchard_control" type="arm_when_ready" name="arm_when_ready"/>
-
-  <node if="$(arg path)" pkg="orchard_sim" type="path_recorder" name="path_recorder"/>
-
-  <include if="$(arg record)" file="$(find orchard_bringup)/launch/include/record.launch">
-    <arg name="bag" value="$(arg bag)"/>
-    <arg name="pose_topic" value="$(arg pose_topic)"/>
-  </include>
-
-  <include if="$(arg rviz)" file="$(find orchard_bringup)/launch/rviz.launch"/>
+  <!-- the stack in ns, or at the root (a group's ns may not be empty): an
+       including file's own namespace is kept either way -->
+  <include unless="$(eval ns.strip('/') != '')" file="$(dirname)/include/sim_stack.launch" pass_all_args="true"/>
+  <group if="$(eval ns.strip('/') != '')" ns="$(arg ns)">
+    <include file="$(dirname)/include/sim_stack.launch" pass_all_args="true"/>
+  </group>
 </launch>

@@ -30,24 +30,17 @@
   <arg name="pose_topic" default="gps/odometry"
        doc="surveyed pose of base_link, recorded for ground truth where there is one"/>
   <arg name="rviz" default="false" doc="open rviz on this machine"/>
+  <arg name="ns" default=""
+       doc="namespace of the whole stack (topics, nodes, services, parameters); empty: the root"/>
+  <arg name="frame_prefix" default=""
+       doc="tf frames PREFIX/base_link, PREFIX/laser, PREFIX/gps_antenna, ...; empty: base_link, ..."/>
   <arg name="e_stop_source" default="false"
        doc="run the e-stop heartbeat on this machine (a bench: a lost link to the operator then goes unnoticed)"/>
 
-  <include file="$(find orchard_bringup)/launch/include/stack.launch">
-    <arg name="port" value="$(arg port)"/>
-    <arg name="baud" value="$(arg baud)"/>
-    <arg name="speed" value="$(arg speed)"/>
-    <arg name="time_offset" value="$(arg time_offset)"/>
-    <arg name="calibration" value="$(arg calibration)"/>
-    <arg name="tractor_config" value="$(arg tractor_config)"/>
-  </include>
-
-  <node if="$(arg e_stop_source)" pkg="orchard_control" type="e_stop_source" name="e_stop_source"/>
-
-  <include if="$(arg record)" file="$(find orchard_bringup)/launch/include/record.launch">
-    <arg name="bag" value="$(arg bag)"/>
-    <arg name="pose_topic" value="$(arg pose_topic)"/>
-  </include>
-
-  <include if="$(arg rviz)" file="$(find orchard_bringup)/launch/rviz.launch"/>
+  <!-- the stack in ns, or at the root (a group's ns may not be empty): an
+       including file's own namespace is kept either way -->
+  <include unless="$(eval ns.strip('/') != '')" file="$(dirname)/include/tractor_stack.launch" pass_all_args="true"/>
+  <group if="$(eval ns.strip('/') != '')" ns="$(arg ns)">
+    <include file="$(dirname)/include/tractor_stack.launch" pass_all_args="true"/>
+  </group>
 </launch>

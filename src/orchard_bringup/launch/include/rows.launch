@@ -5,6 +5,7 @@
 <launch>
   <arg name="manager" doc="nodelet manager holding the detector"/>
   <arg name="config_dir" default="$(find orchard_bringup)/config"/>
+  <arg name="frame_prefix" default="" doc="the detector's reference_frame is PREFIX/base_link"/>
 
   <!-- both respawn (see stack.launch: a dead node stops the tractor through
        the controller's stale latch; a respawned one does not restart it) -->
@@ -13,6 +14,8 @@
     <!-- the package's full defaults, then this tractor's values -->
     <rosparam command="load" file="$(find orchard_perception)/config/row_detector.yaml"/>
     <rosparam command="load" file="$(arg config_dir)/detector.yaml"/>
+    <param name="reference_frame"
+           value="$(eval (frame_prefix.strip('/') + '/' if frame_prefix.strip('/') else '') + 'base_link')"/>
   </node>
 
   <node pkg="orchard_control" type="ar_filter" name="ar_filter" output="screen" respawn="true"

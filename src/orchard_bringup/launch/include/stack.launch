@@ -31,6 +31,15 @@
        doc="a block to drive (rows + block, orchard_control's block format): runs block_mission
             (the DriveBlock action) and the controller guided by it; empty: one lane"/>
   <arg name="turn_speed" default="$(arg speed)" doc="m/s on the headland turns of a block"/>
+  <arg name="ns" default=""
+       doc="namespace the including file starts this stack in (tractor.launch / sim.launch ns:=);
+            here it only selects the diagnostics of this stack for its aggregator"/>
+  <arg name="frame_prefix" default=""
+       doc="tf frames of this stack are PREFIX/base_link, PREFIX/laser, ...; empty: base_link, laser, ..."/>
+  <!-- "P/" or "" -->
+  <arg name="fp" value="$(eval frame_prefix.strip('/') + '/' if frame_prefix.strip('/') else '')"/>
+  <!-- status names of this stack's nodes start with their namespace ("ns/node: task") -->
+  <arg name="diag_ns" value="$(eval ns.strip('/') + '/' if ns.strip('/') else '')"/>
 
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"
         respawn="true" respawn_delay="1"/>
@@ -41,6 +50,7 @@
     <param name="serial_baud" value="$(arg baud)"/>
     <param name="time_offset" value="$(arg time_offset)"/>
     <param name="line_clock" value="$(arg line_clock)"/>
+    <param name="frame_id" value="$(arg fp)laser"/>
   </group>
   <!-- on sim time the driver drops (and counts) scans until /clock runs -->
   <node pkg="nodelet" type="nodelet" name="lms_driver" output="screen" respawn="true"
@@ -49,6 +59,7 @@
   <include file="$(find orchard_bringup)/launch/include/rows.launch">
     <arg name="manager" value="$(arg manager)"/>
     <arg name="config_dir" value="$(arg config_dir)"/>
+    <arg name="frame_prefix" value="$(arg frame_prefix)"/>
   </include>
 
   <node pkg="orchard_control" type="row_controller" name="row_controller" output="screen"
@@ -67,20 +78,41 @@
     <param name="mission_file" value="$(arg mission_file)"/>
     <rosparam command="load" file="$(find orchard_control)/config/block_mission.yaml"/>
     <param name="speed" value="$(arg turn_speed)"/>
+    <param name="odom_frame" value="$(arg fp)odom"/>
+    <param name="base_frame" value="$(arg fp)base_link"/>
   </node>
 
   <node pkg="orchard_perception" type="mount_tf_publisher" name="mount_tf_publisher" output="screen"
         respawn="true" respawn_delay="1">
     <param name="tractor_config" value="$(arg tractor_config)"/>
     <param name="calibration" value="$(arg calibration)"/>
+    <param name="base_frame" value="$(arg fp)base_link"/>
+    <param name="antenna_frame" value="$(arg fp)gps_antenna"/>
+    <param name="laser_frame" value="$(arg fp)laser"/>
   </node>
 
-  <param name="robot_description" textfile="$(find orchard_bringup)/urdf/tractor.urdf"/>
+  <!-- the links named PREFIX/link (robot_state_publisher has no tf_prefix in Noetic) -->
+  <param name="robot_description"
+         command="$(find orchard_bringup)/scripts/urdf_prefix $(find orchard_bringup)/urdf/tractor.urdf $(arg frame_prefix)"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"
         respawn="true" respawn_delay="1"/>
 
   <node pkg="diagnostic_aggregator" type="aggregator_node" name="diagnostic_aggregator"
         respawn="true" respawn_delay="1">
-    <rosparam command="load" file="$(arg config_dir)/analyzers.yaml"/>
+    <!-- /diagnostics is global: this stack's statuses are the ones named
+         "ns/node: ...", grouped under /ns/Scanner, /ns/Perception, ... on
+         ns/diagnostics_agg; another stack's are dropped, not shown as Other -->
+    <remap from="/diagnostics_agg" to="diagnostics_agg"/>
+    <remap from="/diagnostics_agg/add_diagnostics" to="diagnostics_agg/add_diagnostics"/>
+    <remap from="/diagnostics_toplevel_state" to="diagnostics_toplevel_state"/>
+    <rosparam command="load" file="$(arg config_dir)/analyzers.yaml" subst_value="true"/>
+    <rosparam if="$(eval diag_ns != '')" subst_value="true">
+      base_path: $(arg ns)
+      analyzers:
+        other_stacks:
+          type: diagnostic_aggregator/DiscardAnalyzer
+          path: OtherStacks
+          regex: ['(?!$(arg diag_ns)).*']
+    </rosparam>
   </node>
 </launch>

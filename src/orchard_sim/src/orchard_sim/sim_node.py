@@ -67,10 +67,16 @@ class SimNode:
         self.truth_rate = number("truth_rate", 50.0, 0.0)
         self.max_clock_rate = number("max_clock_rate", 200.0, 0.0)
         self.max_wall_scan_rate = number("max_wall_scan_rate", 150.0, 0.0)
-        self.frame_id = rospy.get_param("~frame_id", "laser")
-        if not isinstance(self.frame_id, str) or not self.frame_id:
-            raise ValueError("~frame_id: must be a non-empty frame name, got %r"
-                             % (self.frame_id,))
+        # the frames are parameters so that two tractors can share one tf tree
+        # (each stack's frames carry its prefix)
+        for attr, name, default in (("frame_id", "frame_id", "laser"),
+                                    ("map_frame", "map_frame", "map"),
+                                    ("odom_frame", "odom_frame", "odom"),
+                                    ("base_frame", "base_frame", "base_link")):
+            value = rospy.get_param("~" + name, default)
+            if not isinstance(value, str) or not value:
+                raise ValueError("~%s: must be a non-empty frame name, got %r" % (name, value))
+            setattr(self, attr, value)
         self.publish_clock = bool(rospy.get_param("~publish_clock",
                                                   rospy.get_param("/use_sim_time", False)))
         try:
@@ -215,8 +221,8 @@ class SimNode:
         qx, qy, qz, qw = _quat_z(tr.yaw)
         odom = Odometry()
         odom.header.stamp = stamp
-        odom.header.frame_id = "map"
-        odom.child_frame_id = "base_link"
+        odom.header.frame_id = self.map_frame
+        odom.child_frame_id = self.base_frame
         p = odom.pose.pose
         p.position.x, p.position.y = tr.x, tr.y
         p.orientation.x, p.orientation.y, p.orientation.z, p.orientation.w = qx, qy, qz, qw
@@ -231,8 +237,8 @@ class SimNode:
         w = self.sim.odometry
         wheel = Odometry()
         wheel.header.stamp = stamp
-        wheel.header.frame_id = "odom"
-        wheel.child_frame_id = "base_link"
+        wheel.header.frame_id = self.odom_frame
+        wheel.child_frame_id = self.base_frame
         q = wheel.pose.pose
         q.position.x, q.position.y = ox, oy
         o = q.orientation
@@ -250,8 +256,8 @@ class SimNode:
         wheel.twist.covariance = tcov
         self.odom_pub.publish(wheel)
         mx, my, myaw = self.sim.map_to_odom()
-        for parent, child, (x, y, yaw) in (("map", "odom", (mx, my, myaw)),
-                                           ("odom", "base_link", (ox, oy, oyaw))):
+        for parent, child, (x, y, yaw) in ((self.map_frame, self.odom_frame, (mx, my, myaw)),
+                                           (self.odom_frame, self.base_frame, (ox, oy, oyaw))):
             t = TransformStamped()
             t.header.stamp = stamp
             t.header.frame_id = parent
@@ -373,6 +379,8 @@ def main() -> None:
             /clock is published every ceil(time_scale / (rate * step)) steps.
         ~truth_rate (double, 50.0 Hz): rate of sim/ground_truth and the tf.
         ~frame_id (string, laser): frame of sim/scan.
+        ~map_frame (string, map), ~odom_frame (string, odom), ~base_frame
+            (string, base_link): the frames of the odometries and the tf.
         ~survey_topic (string, ""): also publish the ground truth there.
         ~imu_rate (double, 100.0 Hz, sim time): rate of imu/data, at most
             1 / ~step.
@@ -396,8 +404,8 @@ def main() -> None:
             gps_antenna, placed on base_link by tractor.yaml's antenna.
 
     Provided tf
-        map -> odom and odom -> base_link (truth_rate): their product is the
-        truth, the second the wheel odometry.
+        ~map_frame -> ~odom_frame and ~odom_frame -> ~base_frame (truth_rate):
+        their product is the truth, the second the wheel odometry.
     """
     rospy.init_node("orchard_sim")
     try:
