@@ -5,6 +5,7 @@ the URDF's wheels stand where tractor.yaml says."""
 
 import math
 import os
+import subprocess
 import xml.etree.ElementTree as ET
 
 import pytest
@@ -38,3 +39,38 @@ def test_urdf_wheels_agree_with_tractor_yaml():
     for name, (x, y, _z) in wheels.items():
         assert x == pytest.approx(tractor.wheelbase if "front" in name else 0.0), name
         assert abs(y) == pytest.approx(0.5 * tractor.track_width), name
+
+
+def urdf_prefix(*args):
+    """Output and status of orchard_bringup's scripts/urdf_prefix."""
+    run = subprocess.run([os.path.join(BRINGUP, "scripts", "urdf_prefix")] + list(args),
+                         capture_output=True, text=True)
+    return run.stdout, run.stderr, run.returncode
+
+
+def test_urdf_prefix_names_every_link_and_joint_end():
+    urdf = os.path.join(BRINGUP, "urdf", "tractor.urdf")
+    plain = ET.parse(urdf).getroot()
+    out, _, rc = urdf_prefix(urdf, "stack_a/")
+    assert rc == 0
+    root = ET.fromstring(out)
+    links = [link.get("name") for link in root.iter("link")]
+    assert links == ["stack_a/" + link.get("name") for link in plain.iter("link")]
+    assert "stack_a/base_link" in links
+    for joint in root.iter("joint"):
+        for end in ("parent", "child"):
+            assert joint.find(end).get("link") in links
+    # the geometry is untouched
+    assert ([j.find("origin").get("xyz") for j in root.iter("joint")]
+            == [j.find("origin").get("xyz") for j in plain.iter("joint")])
+
+
+def test_urdf_prefix_without_prefix_prints_the_file_unchanged():
+    urdf = os.path.join(BRINGUP, "urdf", "tractor.urdf")
+    with open(urdf) as f:
+        assert urdf_prefix(urdf) == (f.read(), "", 0)
+
+
+def test_urdf_prefix_bad_file_is_one_line_and_exit_2():
+    _, err, rc = urdf_prefix(os.path.join(BRINGUP, "config", "tractor.yaml"), "p")
+    assert rc == 2 and err.count("\n") == 1 and "urdf_prefix:" in err
