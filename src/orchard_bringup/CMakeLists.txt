@@ -8,9 +8,9 @@ catkin_package()
 
 install(DIRECTORY config launch urdf
   DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-# stack.launch runs it as $(find orchard_bringup)/scripts/urdf_prefix
+# stack.launch runs it with rosrun
 catkin_install_python(PROGRAMS scripts/urdf_prefix
-  DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/scripts)
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   find_package(roslaunch REQUIRED)

@@ -37,6 +37,17 @@
        doc="arm the controller once the lane is in sight (arm_when_ready, the simulated
             operator); false: nothing moves until row_controller/arm is called"/>
 
+  <!-- derived from the arguments above, for include/sim_stack.launch -->
+  <!-- "P/" or "" -->
+  <arg name="fp" value="$(eval frame_prefix.strip('/') + '/' if frame_prefix.strip('/') else '')"/>
+  <!-- on sim time the emulator paces its line in simulated seconds -->
+  <arg name="line_clock" value="$(eval 'ros' if use_sim_time else 'wall')"/>
+  <!-- the heartbeat's liveness is a wall-clock matter (a link, a process):
+       faster than real time the same wall-clock slack is time_scale times
+       more simulated seconds -->
+  <arg name="e_stop_timeout" value="$(eval max(0.5, 0.5 * float(arg('time_scale'))))"/>
+  <arg name="mission_file" value="$(eval arg('world') if mission else '')"/>
+
   <!-- global: every node of every stack on one master runs on one clock (two
        simulators on one master: use_sim_time:=false, each on wall time) -->
   <param name="/use_sim_time" value="$(arg use_sim_time)"/>

@@ -2,8 +2,29 @@
 <!-- The nodes of sim.launch in the namespace it includes this in, with all of its
      arguments (pass_all_args: see sim.launch for what each one means). -->
 <launch>
-  <!-- "P/" or "" -->
-  <arg name="fp" value="$(eval frame_prefix.strip('/') + '/' if frame_prefix.strip('/') else '')"/>
+  <!-- from sim.launch (pass_all_args) -->
+  <arg name="arm"/>
+  <arg name="bag"/>
+  <arg name="baud"/>
+  <arg name="calibration"/>
+  <arg name="e_stop_source"/>
+  <arg name="e_stop_timeout"/>
+  <arg name="fp"/>
+  <arg name="frame_prefix"/>
+  <arg name="line_clock"/>
+  <arg name="link"/>
+  <arg name="mission_file"/>
+  <arg name="ns"/>
+  <arg name="path"/>
+  <arg name="pose_topic"/>
+  <arg name="record"/>
+  <arg name="rviz"/>
+  <arg name="speed"/>
+  <arg name="time_offset"/>
+  <arg name="time_scale"/>
+  <arg name="tractor_config"/>
+  <arg name="turn_speed"/>
+  <arg name="world"/>
 
   <node pkg="orchard_sim" type="orchard_sim" name="orchard_sim" output="screen" required="true">
     <param name="world" value="$(arg world)"/>
@@ -32,15 +53,11 @@
     <arg name="baud" value="$(arg baud)"/>
     <arg name="speed" value="$(arg speed)"/>
     <arg name="time_offset" value="$(arg time_offset)"/>
-    <!-- on sim time the emulator paces its line in simulated seconds -->
-    <arg name="line_clock" value="$(eval 'ros' if use_sim_time else 'wall')"/>
+    <arg name="line_clock" value="$(arg line_clock)"/>
     <arg name="tractor_config" value="$(arg tractor_config)"/>
     <arg name="calibration" value="$(arg calibration)"/>
-    <!-- the heartbeat's liveness is a wall-clock matter (a link, a process):
-         faster than real time the same wall-clock slack is time_scale times
-         more simulated seconds -->
-    <arg name="e_stop_timeout" value="$(eval max(0.5, 0.5 * float(arg('time_scale'))))"/>
-    <arg name="mission_file" value="$(eval arg('world') if mission else '')"/>
+    <arg name="e_stop_timeout" value="$(arg e_stop_timeout)"/>
+    <arg name="mission_file" value="$(arg mission_file)"/>
     <arg name="turn_speed" value="$(arg turn_speed)"/>
     <arg name="ns" value="$(arg ns)"/>
     <arg name="frame_prefix" value="$(arg frame_prefix)"/>

@@ -93,7 +93,7 @@
 
   <!-- the links named PREFIX/link (robot_state_publisher has no tf_prefix in Noetic) -->
   <param name="robot_description"
-         command="$(find orchard_bringup)/scripts/urdf_prefix $(find orchard_bringup)/urdf/tractor.urdf $(arg frame_prefix)"/>
+         command="rosrun orchard_bringup urdf_prefix $(find orchard_bringup)/urdf/tractor.urdf $(arg frame_prefix)"/>
   <node pkg="robot_state_publisher" type="robot_state_publisher" name="robot_state_publisher"
         respawn="true" respawn_delay="1"/>
 

@@ -2,19 +2,16 @@
 <!-- The nodes of tractor.launch in the namespace it includes this in, with all of its
      arguments (pass_all_args: see tractor.launch for what each one means). -->
 <launch>
-  <!-- "P/" or "" -->
-  <arg name="fp" value="$(eval frame_prefix.strip('/') + '/' if frame_prefix.strip('/') else '')"/>
+  <!-- from tractor.launch (pass_all_args) -->
+  <arg name="bag"/>
+  <arg name="e_stop_source"/>
+  <arg name="pose_topic"/>
+  <arg name="record"/>
+  <arg name="rviz"/>
 
-  <include file="$(find orchard_bringup)/launch/include/stack.launch">
-    <arg name="port" value="$(arg port)"/>
-    <arg name="baud" value="$(arg baud)"/>
-    <arg name="speed" value="$(arg speed)"/>
-    <arg name="time_offset" value="$(arg time_offset)"/>
-    <arg name="calibration" value="$(arg calibration)"/>
-    <arg name="tractor_config" value="$(arg tractor_config)"/>
-    <arg name="ns" value="$(arg ns)"/>
-    <arg name="frame_prefix" value="$(arg frame_prefix)"/>
-  </include>
+  <!-- port, baud, speed, time_offset, calibration, tractor_config, ns and
+       frame_prefix are stack.launch's arguments of the same names -->
+  <include file="$(find orchard_bringup)/launch/include/stack.launch" pass_all_args="true"/>
 
   <node if="$(arg e_stop_source)" pkg="orchard_control" type="e_stop_source" name="e_stop_source"/>
 
