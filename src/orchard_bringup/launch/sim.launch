@@ -18,6 +18,12 @@
   <arg name="rviz" default="false" doc="open rviz"/>
   <arg name="time_scale" default="1.0" doc="simulated seconds per wall second"/>
   <arg name="baud" default="500000" doc="emulated serial rate: 9600 | 19200 | 38400 | 500000"/>
+  <arg name="refuse_baud" default="0"
+       doc="the emulated unit answers a switch to this rate with 'not possible' (0: none), as a
+            serial adapter that cannot run it; e.g. 500000 makes the driver fall back to 38400"/>
+  <arg name="status_flags" default="0"
+       doc="emulated status-byte fault bits at start (0x80 pollution, 0x40 implausible values);
+            at run time publish std_msgs/UInt8 on lms2xx_emulator/status_flags"/>
   <arg name="use_sim_time" default="true" doc="run every node on the simulator's /clock"/>
   <arg name="link" default="/tmp/orchard_lms_$(anon link)" doc="path of the emulator's pty link"/>
   <arg name="time_offset" default="0.0" doc="s, latency subtracted from the scan stamps"/>
@@ -49,6 +55,8 @@
         args="--ros">
     <param name="link" value="$(arg link)"/>
     <param name="baud" value="$(arg baud)"/>
+    <param name="refuse_baud" value="$(arg refuse_baud)"/>
+    <param name="status_flags" value="$(arg status_flags)"/>
   </node>
 
   <include file="$(find orchard_bringup)/launch/include/stack.launch">

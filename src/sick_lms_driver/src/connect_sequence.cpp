@@ -21,8 +21,26 @@ constexpr double kBaudSettle = 0.1;  // pause after switching the host UART [s]
 
 ConnectSequence::ConnectSequence(const LmsDriverConfig& config, LmsLink& link, StopSignal& stop,
                                  ConnectObserver& observer)
-  : config_(config), link_(link), stop_(stop), observer_(observer)
+  : config_(config), link_(link), stop_(stop), observer_(observer), fallback_(config.baud, config.baud_attempts)
 {
+  facts_.target_baud = fallback_.target();
+}
+
+bool BaudFallback::switchFailed()
+{
+  ++total_failures_;
+  if (++in_a_row_ < attempts_)
+    return false;
+  // The next lower LMS rate, if there is one.
+  int lower = 0;
+  for (int b : kLmsBauds)
+    if (b < target_)
+      lower = b;
+  if (lower == 0)
+    return false;
+  target_ = lower;
+  in_a_row_ = 0;
+  return true;
 }
 
 Frame ConnectSequence::startFrame() const
@@ -51,6 +69,8 @@ Outcome ConnectSequence::connect()
 void ConnectSequence::takeStatus(int baud, const StatusReply& s)
 {
   facts_.baud = baud;
+  facts_.target_baud = fallback_.target();
+  facts_.baud_switch_failures = fallback_.failures();
   facts_.software_version = s.software_version;
   facts_.angle = s.scan_angle_deg;
   facts_.resolution = s.resolution_centideg / 100.0;
@@ -86,9 +106,9 @@ Outcome ConnectSequence::probeAt(int baud)
 Outcome ConnectSequence::detectBaud()
 {
   link_.setProbing(true);
-  std::vector<int> order{ config_.baud };
+  std::vector<int> order{ fallback_.target() };
   for (int b : kLmsBauds)
-    if (b != config_.baud)
+    if (b != fallback_.target())
       order.push_back(b);
   Outcome result = Outcome::kTimeout;
   for (int b : order)
@@ -134,6 +154,17 @@ Outcome ConnectSequence::switchBaud(int baud)
   return Outcome::kOk;
 }
 
+Outcome ConnectSequence::switchFailed(int baud, Outcome o)
+{
+  if (fallback_.switchFailed())
+    observer_.onError("switch to " + std::to_string(baud) + " Bd failed " + std::to_string(config_.baud_attempts) +
+                      " times: falling back to " + std::to_string(fallback_.target()) + " Bd");
+  facts_.target_baud = fallback_.target();
+  facts_.baud_switch_failures = fallback_.failures();
+  observer_.onFacts(facts_);
+  return o;
+}
+
 Outcome ConnectSequence::fail(const std::string& what, Outcome o)
 {
   if (o == Outcome::kDeviceLost || o == Outcome::kStopping)
@@ -155,25 +186,36 @@ Outcome ConnectSequence::configure()
   const uint8_t adr = static_cast<uint8_t>(config_.address);
   ReplyFrame r;
   Outcome o = Outcome::kOk;
-  if (facts_.baud != config_.baud)
+  const int target = fallback_.target();
+  const bool switching = facts_.baud != target;
+  if (switching)
   {
-    o = switchBaud(config_.baud);
-    if (o != Outcome::kOk)
+    o = switchBaud(target);
+    if (o == Outcome::kDeviceLost || o == Outcome::kStopping)
       return o;
+    if (o != Outcome::kOk)
+      return switchFailed(target, o);
   }
 
   // Status at the final rate doubles as the probe that the switch worked.
   o = link_.request(makeStatusRequest(adr), kReplyStatus, config_.reply_timeout, &r, config_.retries);
   StatusReply st;
   if (o != Outcome::kOk || !decodeStatus(r.view(), &st))
+  {
+    // Silent at the new rate: an adapter that cannot run it counts as a failed switch.
+    if (switching && o != Outcome::kDeviceLost && o != Outcome::kStopping)
+      return switchFailed(target, fail("status (31h) at " + std::to_string(target) + " Bd", o));
     return fail("status (31h)", o);
+  }
+  if (switching)
+    fallback_.switchOk();
 
   o = link_.request(makeTypeRequest(adr), kReplyType, config_.reply_timeout, &r, config_.retries);
   std::string type;
   if (o != Outcome::kOk || !decodeTypeString(r.view(), &type))
     return fail("type (3Ah)", o);
   facts_.type = type;
-  takeStatus(config_.baud, st);
+  takeStatus(target, st);
   observer_.onFacts(facts_);
 
   const bool interlaced = usesInterlaced(config_.angle, config_.resolution);

@@ -49,6 +49,8 @@ std::string validateConfig(const LmsDriverConfig& c)
     return "timeouts: must be > 0";
   if (c.retries < 1)
     return "retries: must be >= 1";
+  if (c.baud_attempts < 1 || c.baud_attempts > 100)
+    return "baud_attempts: must be in 1..100, got " + std::to_string(c.baud_attempts);
   return std::string();
 }
 
@@ -251,7 +253,8 @@ void LmsDriver::deliverScan(const AssembledScan& scan, Clock::time_point first_b
 
 Outcome LmsDriver::stream()
 {
-  const double expected = expectedRate(config_.angle, config_.resolution, config_.baud);
+  // The rate actually run at: the desired one, or its fallback.
+  const double expected = expectedRate(config_.angle, config_.resolution, sequence_.targetBaud());
   const double stall = std::max(config_.stall_min, 5.0 / expected);
   {
     std::lock_guard<std::mutex> lock(status_mutex_);

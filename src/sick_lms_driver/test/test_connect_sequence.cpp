@@ -183,3 +183,29 @@ int main(int argc, char** argv)
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }
+
+TEST_F(ConnectTest, RefusedSwitchFallsBackToTheNextLowerRateAfterBaudAttempts)
+{
+  EmulatorOptions opt;
+  opt.refuse_baud = 500000;
+  startEmulator(opt);
+  cfg_.port = link_path_;
+  cfg_.baud = 500000;
+  cfg_.baud_attempts = 3;
+  ConnectSequence seq(cfg_, link_, stop_, rec_);
+  // Three refused switches, each ending the attempt; the third moves the target.
+  for (int i = 1; i <= 3; ++i)
+  {
+    EXPECT_EQ(seq.targetBaud(), 500000) << "attempt " << i;
+    EXPECT_NE(seq.connect(), Outcome::kOk) << "attempt " << i;
+    EXPECT_EQ(rec_.facts.baud_switch_failures, i);
+    link_.close();
+  }
+  EXPECT_EQ(seq.targetBaud(), 38400);
+  EXPECT_EQ(rec_.facts.target_baud, 38400);
+  EXPECT_NE(rec_.errors.back().find("falling back to 38400 Bd"), std::string::npos) << rec_.errors.back();
+  EXPECT_EQ(seq.connect(), Outcome::kOk) << rec_.errors.back();
+  EXPECT_EQ(rec_.facts.baud, 38400);
+  EXPECT_EQ(emu_->deviceBaud(), 38400u);
+  EXPECT_EQ(emu_->stats().baud_switches, 1u);
+}

@@ -19,6 +19,7 @@ from orchard_tractor import TractorConfigError, load_tractor
 from orchard_control.node_util import run_node
 from orchard_control.params import ParamError, as_float
 from orchard_control.reconfigure import Setting, config_type
+from orchard_control.scan_rate import speed_limit_for_scan_rate
 from orchard_control.steering import SteeringParams
 from orchard_control.supervisor import (LATCHING, ControllerParams, Estimate, Guidance, Reason,
                                         State, Supervisor)
@@ -131,6 +132,9 @@ class RowControllerNode(object):
                                         queue_size=1)
         self.estop_sub = rospy.Subscriber("e_stop", Bool, self.e_stop_cb, queue_size=10)
         self.odom_sub = rospy.Subscriber("odom", Odometry, self.odom_cb, queue_size=1)
+        self.scan_rate = float("nan")   # Hz, as the scanner driver reports it
+        self.scan_rate_sub = rospy.Subscriber("scan_rate", Float64, self.scan_rate_cb,
+                                              queue_size=1)
         self.guidance_sub = (rospy.Subscriber("guidance", GuidanceMsg, self.guidance_cb,
                                               queue_size=1) if guided else None)
         self.services = [rospy.Service("~" + name, Trigger, self._operator(name))
@@ -162,6 +166,20 @@ class RowControllerNode(object):
         with self.lock:
             self.received += 1
             self.sup.set_estimate(est, rospy.get_time())
+
+    def scan_rate_cb(self, msg):
+        """The scanner's scan rate (Hz, latched by the driver) -> the speed limit
+        (m/s): at most ~max_travel_per_scan between two scans."""
+        with self.lock:
+            limit = speed_limit_for_scan_rate(msg.data, self.sup.p.max_travel_per_scan)
+            changed = limit != self.sup.speed_limit
+            self.scan_rate = msg.data
+            self.sup.set_speed_limit(limit)
+            setpoint = self.sup.p.speed
+        if changed:
+            rospy.loginfo("row_controller: scan rate %.2f Hz: speed limit %.2f m/s "
+                          "(%.2f m per scan)%s", msg.data, limit, self.sup.p.max_travel_per_scan,
+                          "; below the set-point %.2f m/s" % setpoint if limit < setpoint else "")
 
     def e_stop_cb(self, msg):
         """An e-stop heartbeat; true also runs a cycle at once (zero speed)."""
@@ -313,6 +331,9 @@ class RowControllerNode(object):
             stat.add("e_stop", str(sup.e_stop))
             stat.add("e_stop heartbeat", sup.heartbeat_state(now))
             stat.add("speed (m/s)", "%.3f" % sup.speed)
+            stat.add("scan rate (Hz)", "%.2f" % self.scan_rate)
+            stat.add("scan-rate speed limit (m/s)", "%.3f" % sup.speed_limit)
+            stat.add("speed set-point in force (m/s)", "%.3f" % sup.speed_setpoint)
             stat.add("modelled speed (m/s)", "%.3f" % sup.v_model)
             stat.add("odometry", "fresh" if sup.odometry_fresh(now) else "none")
             stat.add("odometer (m)", "%.2f" % sup.odometer)
@@ -339,6 +360,9 @@ def main() -> None:
         latches, silence for longer than ``~e_stop_timeout`` too.
         ``odom`` (nav_msgs/Odometry, optional): measured speed
         (twist.linear.x) for the odometer; required on a mission's path.
+        ``scan_rate`` (std_msgs/Float64, latched by the scanner driver):
+        scans/s; every speed is capped at ``~max_travel_per_scan`` times it
+        (no cap before it arrives).
         ``guidance`` (orchard_msgs/Guidance, with ``~guided`` only): the
         mission's mode (row / path / hold) every cycle.
     Published topics (at ~rate; a stale-estimate, heartbeat or e-stop stop

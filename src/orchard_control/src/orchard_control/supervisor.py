@@ -252,6 +252,8 @@ class ControllerParams(object):
          "s, obstacle and row-end distances are medians over this window"),
         ("confidence_full", 0.5, (0.0, 1.0, True), "confidence for full speed"),
         ("min_speed_ratio", 0.5, (0.0, 1.0, False), "speed fraction at confidence 0"),
+        ("max_travel_per_scan", 0.1, (0.0, INF, True),
+         "m, longest travel between two scans: the speed limit is this times the scan rate"),
         ("max_dt", 0.5, (0.0, INF, True),
          "s, longest cycle over which the speed is ramped (the odometer counts any cycle)"),
     )
@@ -444,6 +446,7 @@ class Supervisor(object):
         self._row_ends = DistanceWindow(self.p.distance_window)
         self._hold_steer = 0.0   # steering angle at the last valid estimate
         self._hold_speed = 0.0   # speed target at the last valid estimate
+        self.speed_limit = INF   # m/s, from the scanner's scan rate (set_speed_limit)
         self._row_end = None     # (distance incl. offset, odometer then)
         self.obstacle_clearance = float("inf")
         self.row_end_remaining = float("inf")
@@ -525,6 +528,23 @@ class Supervisor(object):
         params, steering = ControllerParams(**cp), SteeringParams(**sp)
         self.p, self.sp = params, steering
         self.law = PurePursuit(steering)
+
+    def set_speed_limit(self, limit: float) -> None:
+        """Cap every speed from the next cycle at limit (m/s; inf: no cap), e.g.
+        the one the scanner's scan rate allows (scan_rate.speed_limit_for_scan_rate);
+        reached within the acceleration limits like a lower set-point.
+
+        :raises ValueError: limit is negative or NaN.
+        """
+        limit = float(limit)
+        if math.isnan(limit) or limit < 0.0:
+            raise ValueError("speed limit must be >= 0 m/s, got %r" % (limit,))
+        self.speed_limit = limit
+
+    @property
+    def speed_setpoint(self) -> float:
+        """The set-point in force (m/s): the configured speed within the speed limit."""
+        return min(self.p.speed, self.speed_limit)
 
     def set_guidance(self, g: Guidance, now: float) -> None:
         """Store the mission's newest :class:`Guidance` received at ROS time now (s).
@@ -798,7 +818,8 @@ class Supervisor(object):
             elif est.valid:
                 self._searching = None
                 self.gap_travel = 0.0
-                v_set = speed_for_confidence(p.speed, est.confidence, p.confidence_full,
+                v_set = speed_for_confidence(self.speed_setpoint, est.confidence,
+                                             p.confidence_full,
                                              p.min_speed_ratio)
                 steer_target = self.law.steering_angle(est.lateral_error, est.heading_error,
                                                        v_set)
@@ -925,7 +946,7 @@ class Supervisor(object):
             state = State.STOPPING if brake > 0.0 else State.STOPPED
             return self._output(brake, reason, state, g.detail or g.reason, dt=dt)
         v_now = max(self.speed, self.v_model)
-        v_target = abs(g.speed)
+        v_target = min(abs(g.speed), self.speed_limit)
         d = g.obstacle_distance
         if math.isnan(d):
             self.obstacle_unknown = True

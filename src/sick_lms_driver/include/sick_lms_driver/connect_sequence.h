@@ -24,6 +24,47 @@ struct DeviceFacts
   double resolution = 0.0;       ///< resolution [deg]
   Units units = Units::kCm;      ///< range units
   bool permanent_baud = false;   ///< the B1h permanent-baud flag
+  int target_baud = 0;           ///< rate the driver switches the device to [Bd] (the desired one, or the fallback)
+  int baud_switch_failures = 0;  ///< failed switches to a rate so far (refused, or silent at the new rate)
+};
+
+/**
+ * Which line rate to run at when switches fail (ROS-free): the desired rate until
+ * `attempts` switches to it in a row have failed, then the next lower LMS rate
+ * (500000 -> 38400 -> 19200 -> 9600), again with `attempts` tries each. A serial adapter
+ * that cannot do 500000 Bd so ends at 38400 Bd, the highest rate that answers. A
+ * fallback holds for the driver's life (restart it to try the desired rate again).
+ */
+class BaudFallback
+{
+public:
+  /// @param desired rate wanted [Bd] (an LMS rate); @param attempts failed switches before falling back (>= 1)
+  BaudFallback(int desired, int attempts) : desired_(desired), target_(desired), attempts_(attempts) {}
+
+  /// The rate to switch to now [Bd].
+  int target() const { return target_; }
+  /// The desired rate [Bd].
+  int desired() const { return desired_; }
+  /// True once the target is below the desired rate.
+  bool fellBack() const { return target_ != desired_; }
+  /// Failed switches so far, all rates [count].
+  int failures() const { return total_failures_; }
+
+  /// A switch to target() worked: its count of failures in a row restarts.
+  void switchOk() { in_a_row_ = 0; }
+
+  /**
+   * A switch to target() failed (refused, or no answer at the new rate).
+   * @return true if this failure moved the target to the next lower rate
+   */
+  bool switchFailed();
+
+private:
+  int desired_;
+  int target_;
+  int attempts_;
+  int in_a_row_ = 0;
+  int total_failures_ = 0;
 };
 
 /// What the connect sequence reports while it runs (from the driver thread).
@@ -49,7 +90,8 @@ public:
  * The LMS 2xx connect sequence on an LmsLink (ROS-free).
  *
  * Baud detection (the desired rate first, then 9600, 19200, 38400, 500000; at each
- * 20h 25h, then a 31h probe) -> 20h 4xh switch (A0h at the old rate) -> 31h status
+ * 20h 25h, then a 31h probe) -> 20h 4xh switch (A0h at the old rate; after
+ * config.baud_attempts failed switches the next lower rate, see BaudFallback) -> 31h status
  * and 3Ah type at the final rate -> 3Bh variant only if it differs -> 74h
  * configuration read, and 77h (installation mode first, monitoring mode after) only
  * if the units differ -> 20h 24h, or 20h 2Ah for 180 deg at 0.25 deg. 66h is never sent.
@@ -72,12 +114,16 @@ public:
   /// The start request of the configured stream: 20h 2Ah if interlaced, else 20h 24h.
   Frame startFrame() const;
 
+  /// The rate the sequence switches the device to [Bd] (the desired rate or its fallback).
+  int targetBaud() const { return fallback_.target(); }
+
 private:
   Outcome detectBaud();
   Outcome probeAt(int baud);
   Outcome switchBaud(int baud);
   Outcome configure();
   Outcome fail(const std::string& what, Outcome o);
+  Outcome switchFailed(int baud, Outcome o);
   void takeStatus(int baud, const StatusReply& status);
 
   const LmsDriverConfig& config_;
@@ -85,6 +131,7 @@ private:
   StopSignal& stop_;
   ConnectObserver& observer_;
   DeviceFacts facts_;
+  BaudFallback fallback_;
   uint8_t measuring_mode_ = 0;
 };
 

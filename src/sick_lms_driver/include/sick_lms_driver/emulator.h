@@ -73,6 +73,10 @@ public:
   /// \param seconds  unplug duration [s]
   void unplug(double seconds);
 
+  /// \brief Set the status-byte fault bits (pollution 0x80, implausible 0x40, error
+  /// level 0x07) of every telegram from now on. Thread-safe.
+  void setStatusFlags(uint8_t flags) { device_.setStatusFlags(flags); }
+
   /// \return a snapshot of the counters
   EmulatorStats stats() const { return counters_.snapshot(); }
 

@@ -98,8 +98,15 @@ public:
   /// \return the permanent-baud flag (66h)
   bool permanentBaud() const { return permanent_baud_; }
 
-  /// \return the status byte sent with every telegram
+  /// \return the status byte of a healthy unit (0x10), the base of every telegram's
   static uint8_t statusByte();
+
+  /// \brief Set the fault bits ORed into every status byte from now on (thread-safe).
+  /// \param flags bits within kStatusFlagsMask (others are ignored)
+  void setStatusFlags(uint8_t flags) { status_flags_.store(flags & kStatusFlagsMask); }
+
+  /// \return the status byte sent now: statusByte() | the flags set
+  uint8_t currentStatus() const { return static_cast<uint8_t>(statusByte() | status_flags_.load()); }
 
 private:
   // WireListener
@@ -146,6 +153,7 @@ private:
   std::vector<uint8_t> garbage_;  // reused burst buffer
 
   std::atomic<double> unplug_request_{ -1.0 };
+  std::atomic<uint8_t> status_flags_{ 0 };
   bool auto_unplug_done_ = false;
 };
 

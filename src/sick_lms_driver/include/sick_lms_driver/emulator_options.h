@@ -66,7 +66,14 @@ struct EmulatorOptions
   double unplug_for = 1.0;     ///< duration of that unplug [s]
   uint32_t seed = 1;           ///< random seed (faults, noise)
   bool send_power_on = false;  ///< send 90h at start-up (a freshly powered unit)
+  uint8_t status_flags = 0;    ///< bits ORed into every status byte (kStatusFlagsMask: 0x80 pollution,
+                               ///< 0x40 implausible values, 0x07 error level); changeable at run time
+  uint32_t refuse_baud = 0;    ///< answer a switch to this rate [Bd] with A0h 02 "not possible" (0 off)
 };
+
+/// Status-byte bits the emulator lets a user set: pollution (7), implausible values (6),
+/// error level (0-2). Bits 3-5 (data source, RESTART input) describe the unit, not faults.
+constexpr uint8_t kStatusFlagsMask = 0xC7;
 
 /// \brief Emulator counters (thread-safe snapshot via Lms2xxEmulator::stats()).
 struct EmulatorStats

@@ -25,6 +25,7 @@ struct LmsDriverConfig
   double mode_timeout = 3.0;          ///< wait for A0h after an operating-mode change [s]
   double config_timeout = 15.0;       ///< wait for F7h after a 77h EEPROM write [s]
   int retries = 3;                    ///< tries per request (after NAK, missing ACK or timeout)
+  int baud_attempts = 3;              ///< failed switches to a rate before the next lower one (BaudFallback)
   double backoff_min = 0.1;           ///< first pause before reconnecting [s]
   double backoff_max = 0.5;           ///< longest pause before reconnecting [s]
   double stall_min = 0.5;             ///< a stream is stalled after max(stall_min, 5 periods) [s]
@@ -33,7 +34,7 @@ struct LmsDriverConfig
 /**
  * Checks a configuration.
  * @return the name of the first bad setting ("port", "baud", "angle", "resolution",
- *         "address", "timeouts", "retries"), with the reason after a colon; empty if all are valid
+ *         "address", "timeouts", "retries", "baud_attempts"), with the reason after a colon; empty if all are valid
  */
 std::string validateConfig(const LmsDriverConfig& config);
 

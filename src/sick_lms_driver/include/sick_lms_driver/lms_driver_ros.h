@@ -11,6 +11,7 @@
 #include <stdexcept>
 #include <string>
 
+#include <diagnostic_msgs/DiagnosticStatus.h>
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/publisher.h>
 #include <ros/ros.h>
@@ -32,6 +33,13 @@ namespace sick_lms_driver
  * 1.0 deg), ~units (string, cm), ~address (int, 0), ~diagnostic_tolerance (double,
  * 0.25: the accepted fraction below the expected rate). The names before REP 138,
  * ~port and ~baud, are still read, with a deprecation warning; the new name wins.
+ * ~baud_attempts (int, 3): failed switches to ~serial_baud before the next lower rate.
+ *
+ * Also publishes ~status (diagnostic_msgs/DiagnosticStatus, latched: the LMS status
+ * task's level, summary and key values, on change and at 1 Hz) and scan_rate
+ * (std_msgs/Float64, latched: the expected scan rate at the line rate run at [Hz]).
+ * While the status byte reports an error (implausible values, level >= 3) no scan is
+ * published (counted as withheld): a consumer's staleness check then stops on it.
  *
  * Stamping: header.stamp = ros::Time::now() - (rate * age + ~time_offset), where age
  * is the first byte's age on the steady clock at the callback and rate is the ROS
@@ -60,6 +68,11 @@ private:
   void scanCallback(const LmsScan& scan);
   void statusTask(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void diagnosticsTimer(const ros::TimerEvent&);
+  /// The status task's level and summary for a snapshot.
+  void summarize(const LmsDriverStatus& s, uint8_t* level, std::string* summary) const;
+  /// Follows the line rate actually run at: expected rate, frequency band, scan_rate, the fallback log line.
+  void followBaud(const LmsDriverStatus& s);
+  void publishStatus(const LmsDriverStatus& s);
 
   LmsDriverConfig config_;
   std::string frame_id_ = "laser";
@@ -91,6 +104,14 @@ private:
   std::string port_param_ = "serial_port";
   std::string baud_param_ = "serial_baud";
   std::string hardware_id_;
+  /// Scans not published because the status byte reported an error.
+  std::atomic<uint64_t> withheld_scans_{ 0 };
+  ros::Publisher status_pub_;
+  ros::Publisher rate_pub_;
+  int rate_baud_ = 0;            // line rate scan_rate and the frequency band were set for [Bd]
+  bool fallback_logged_ = false;
+  std::string status_sent_;      // level + summary of the last ~status
+  ros::WallTime status_sent_t_;
   std::unique_ptr<LmsDriver> driver_;
 };
 

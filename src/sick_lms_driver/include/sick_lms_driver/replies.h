@@ -46,6 +46,32 @@ struct StatusByte
   static bool restartInput(uint8_t s) { return (s & 0x20) != 0; }
 };
 
+/// How far a status byte lets the host trust the unit, in the order of a diagnostic level.
+enum class DeviceHealth : uint8_t
+{
+  kOk = 0,     ///< healthy (level 0/1, no flag)
+  kWarn = 1,   ///< usable with care: pollution (bit 7) or a device warning (level 2)
+  kError = 2,  ///< not to be used: implausible measured values (bit 6) or level >= 3 (error, fatal)
+};
+
+/**
+ * The health a status byte reports (protocol listing, status byte: bits 0-2 level,
+ * bit 6 implausible measured values, bit 7 pollution). Implausible values mean the
+ * ranges of the telegram cannot be trusted, so they weigh as an error; a polluted
+ * front window still gives ranges, degraded, so it weighs as a warning. Allocation free.
+ * \param status the status byte of a reply or B0h telegram
+ * \return kError, kWarn or kOk (the worst condition set)
+ */
+DeviceHealth statusHealth(uint8_t status);
+
+/**
+ * One-line reason for statusHealth(), the worst condition first, e.g.
+ * "implausible measured values", "front window polluted", "device reports error level 3";
+ * "ok" when healthy. Several conditions are joined with "; ".
+ * \param status the status byte
+ */
+std::string statusSummary(uint8_t status);
+
 // ---------------------------------------------------------------- A0h / 92h / 91h / 90h
 
 /// \brief A0h: result of a 20h operating-mode switch.

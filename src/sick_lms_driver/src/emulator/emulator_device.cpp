@@ -61,6 +61,7 @@ DeviceModel::DeviceModel(const EmulatorOptions& options, EmulatorCounters& count
   , config_(factoryConfig())
 {
   garbage_.reserve(64);
+  setStatusFlags(options.status_flags);
 }
 
 uint8_t DeviceModel::statusByte() { return kStatusOk; }
@@ -116,7 +117,7 @@ double DeviceModel::nextUnplugAt() const
 
 void DeviceModel::reply(const std::vector<uint8_t>& payload, double now, uint32_t baud_after, bool power_on_after)
 {
-  const Frame f = encodeReply(opt_.address, payload.data(), payload.size(), kStatusOk);
+  const Frame f = encodeReply(opt_.address, payload.data(), payload.size(), currentStatus());
   pacer_.enqueue(f.data(), f.size, false, now, baud_after, power_on_after);
 }
 
@@ -191,7 +192,7 @@ Frame DeviceModel::buildScan(bool partial, uint64_t rotation)
   uint8_t idx[2] = { static_cast<uint8_t>(rotation & 0xFF), telegram_index_ };
   const bool indices = config_.realTimeIndices();
   ++telegram_index_;
-  return encodeScan(opt_.address, words, n, units, partial, raster, indices ? idx : nullptr, kStatusOk);
+  return encodeScan(opt_.address, words, n, units, partial, raster, indices ? idx : nullptr, currentStatus());
 }
 
 void DeviceModel::enqueueScanTelegram(bool partial, uint64_t rotation, double now)
@@ -351,6 +352,9 @@ void DeviceModel::handleSwitchMode(const TelegramView& t, double now)
     return incorrect(now);
   if (const uint32_t baud = modeToBaud(sub))
   {
+    // --refuse-baud: "not possible", the unit stays at its rate.
+    if (baud == opt_.refuse_baud)
+      return reply({ kReplySwitchMode, 0x02 }, now);
     // The answer goes out at the old rate; the switch follows it.
     reply({ kReplySwitchMode, 0x00 }, now, baud);
     counters_.update([](EmulatorStats& s) { ++s.baud_switches; });

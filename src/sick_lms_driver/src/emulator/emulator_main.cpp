@@ -36,6 +36,9 @@ void usage()
                "  --unplug-for T       ... for T seconds (default 1), then re-create and re-link it\n"
                "  --seed N             random seed (default 1)\n"
                "  --power-on           send the 90h power-on telegram at start\n"
+               "  --status-flags N     OR N into every status byte: 0x80 pollution, 0x40 implausible values,\n"
+               "                       0x01-0x04 error level (default 0)\n"
+               "  --refuse-baud N      answer a switch to N Bd with A0h 02 (not possible), e.g. 500000\n"
                "  --ros                run as a ROS node (also implied by __name:= remappings)\n";
 }
 
@@ -85,6 +88,18 @@ bool parse(int argc, char** argv, sick_lms_driver::EmulatorOptions* o, bool* ros
         o->unplug_at = std::stod(v);
       else if (a == "--unplug-for" && (v = value("--unplug-for")))
         o->unplug_for = std::stod(v);
+      else if (a == "--status-flags" && (v = value("--status-flags")))
+      {
+        const unsigned long f = std::stoul(v, nullptr, 0);
+        if (f > 0xFF || (f & ~static_cast<unsigned long>(sick_lms_driver::kStatusFlagsMask)) != 0)
+        {
+          std::cerr << "lms2xx_emulator: --status-flags must use only bits 0xC7, got " << v << "\n";
+          return false;
+        }
+        o->status_flags = static_cast<uint8_t>(f);
+      }
+      else if (a == "--refuse-baud" && (v = value("--refuse-baud")))
+        o->refuse_baud = static_cast<uint32_t>(std::stoul(v));
       else if (a == "--seed" && (v = value("--seed")))
         o->seed = static_cast<uint32_t>(std::stoul(v));
       else

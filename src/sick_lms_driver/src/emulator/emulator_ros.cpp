@@ -8,6 +8,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Float64.h>
+#include <std_msgs/UInt8.h>
 
 #include <cmath>
 #include <limits>
@@ -78,6 +79,16 @@ int runRosEmulator(int argc, char** argv, EmulatorOptions options)
   pnh.param("corrupt_every", corrupt, corrupt);
   pnh.param("garbage_every", garbage, garbage);
   pnh.param("drop_bytes", options.drop_bytes, options.drop_bytes);
+  int flags = options.status_flags, refuse = static_cast<int>(options.refuse_baud);
+  pnh.param("status_flags", flags, flags);
+  pnh.param("refuse_baud", refuse, refuse);
+  if (flags < 0 || flags > 0xFF || (flags & ~kStatusFlagsMask) != 0)
+  {
+    ROS_FATAL("lms2xx_emulator: parameter ~status_flags: must use only bits 0xC7, got %d", flags);
+    return 2;
+  }
+  options.status_flags = static_cast<uint8_t>(flags);
+  options.refuse_baud = static_cast<uint32_t>(std::max(0, refuse));
   options.corrupt_every = static_cast<uint32_t>(std::max(0, corrupt));
   options.garbage_every = static_cast<uint32_t>(std::max(0, garbage));
   if (options.link.empty())
@@ -112,6 +123,15 @@ int runRosEmulator(int argc, char** argv, EmulatorOptions options)
       "sim/scan", 1, [source](const sensor_msgs::LaserScan::ConstPtr& m) { source->update(m); });
   ros::Subscriber unplug_sub = pnh.subscribe<std_msgs::Float64>(
       "unplug", 1, [&emulator](const std_msgs::Float64::ConstPtr& m) { emulator.unplug(m->data); });
+  ros::Subscriber flags_sub = pnh.subscribe<std_msgs::UInt8>(
+      "status_flags", 1,
+      [&emulator](const std_msgs::UInt8::ConstPtr& m)
+      {
+        if ((m->data & ~kStatusFlagsMask) != 0)
+          ROS_WARN("lms2xx_emulator: ~status_flags 0x%02X: bits outside 0xC7 ignored", m->data);
+        emulator.setStatusFlags(m->data);
+        ROS_INFO("lms2xx_emulator: status flags 0x%02X", m->data & kStatusFlagsMask);
+      });
   ROS_INFO("lms2xx_emulator: %s -> %s at %u Bd, on %s time (rotations from %.6f s)", options.link.c_str(),
            emulator.slaveName().c_str(), options.baud, sim_time ? "simulated" : "wall", emulator.timelineStart());
   ros::spin();

@@ -23,6 +23,30 @@ bool is(const TelegramView& t, uint8_t code, std::size_t data_size)
 
 }  // namespace
 
+DeviceHealth statusHealth(uint8_t s)
+{
+  if (StatusByte::implausible(s) || StatusByte::errorLevel(s) >= 3)
+    return DeviceHealth::kError;
+  if (StatusByte::pollution(s) || StatusByte::errorLevel(s) == 2)
+    return DeviceHealth::kWarn;
+  return DeviceHealth::kOk;
+}
+
+std::string statusSummary(uint8_t s)
+{
+  std::string out;
+  auto add = [&out](const std::string& part) { out += (out.empty() ? "" : "; ") + part; };
+  if (StatusByte::implausible(s))
+    add("implausible measured values");
+  if (StatusByte::errorLevel(s) >= 3)
+    add("device reports error level " + std::to_string(StatusByte::errorLevel(s)));
+  if (StatusByte::pollution(s))
+    add("front window polluted");
+  if (StatusByte::errorLevel(s) == 2)
+    add("device warning");
+  return out.empty() ? std::string("ok") : out;
+}
+
 bool decodeModeSwitch(const TelegramView& t, ModeSwitchReply* out)
 {
   if (!is(t, kReplySwitchMode, 1))

@@ -5,8 +5,10 @@
 #include "sick_lms_driver/lms_driver_ros.h"
 
 #include <boost/make_shared.hpp>
+#include <std_msgs/Float64.h>
 #include <cmath>
 #include <cstdio>
+#include <iomanip>
 #include <sstream>
 
 namespace sick_lms_driver
@@ -99,6 +101,9 @@ LmsDriverRos::LmsDriverRos(ros::NodeHandle nh, ros::NodeHandle pnh)
   scan_template_.range_min = config_.units == Units::kMm ? 0.001f : 0.01f;
   scan_template_.range_max = static_cast<float>(LmsDriver::rangeMax(config_.units));
 
+  status_pub_ = pnh_.advertise<diagnostic_msgs::DiagnosticStatus>("status", 1, true);
+  rate_pub_ = nh_.advertise<std_msgs::Float64>("scan_rate", 1, true);
+
   diag_timer_ = nh_.createTimer(ros::Duration(0.1), &LmsDriverRos::diagnosticsTimer, this);
 
   driver_.reset(new LmsDriver(config_, [this](const LmsScan& s) { scanCallback(s); }));
@@ -153,6 +158,7 @@ void LmsDriverRos::readParameters(ros::NodeHandle& pnh)
   readString(pnh, "units", &units);
   readInt(pnh, "address", &config_.address);
   readDouble(pnh, "diagnostic_tolerance", &tolerance_);
+  readInt(pnh, "baud_attempts", &config_.baud_attempts);
 
   if (frame_id_.empty())
     throw BadParameter("frame_id", "must not be empty");
@@ -212,6 +218,13 @@ void LmsDriverRos::scanCallback(const LmsScan& scan)
                         StampClock::kMinBaseline, static_cast<unsigned long>(unstamped_scans_.load()));
     return;
   }
+  // Implausible measured values (or a device error) must not steer anything: no scan,
+  // so that consumers see the scanner fall silent and their staleness checks apply.
+  if (statusHealth(scan.status) == DeviceHealth::kError)
+  {
+    ++withheld_scans_;
+    return;
+  }
   // A new message per scan: subscribers in the same nodelet manager receive this very object
   // without serialisation, so it cannot be reused for the next scan.
   auto msg = boost::make_shared<sensor_msgs::LaserScan>(scan_template_);
@@ -240,33 +253,101 @@ void LmsDriverRos::diagnosticsTimer(const ros::TimerEvent&)
       updater_.setHardwareID(hardware_id_);
     }
   }
+  followBaud(s);
   updater_.update();
+  publishStatus(s);
+}
+
+void LmsDriverRos::followBaud(const LmsDriverStatus& s)
+{
+  if (s.state != DriverState::kStreaming || s.baud == 0 || s.baud == rate_baud_)
+    return;
+  rate_baud_ = s.baud;
+  expected_rate_ = expectedRate(config_.angle, config_.resolution, s.baud);
+  min_freq_ = expected_rate_ * (1.0 - tolerance_);
+  max_freq_ = expected_rate_ * 1.1;
+  std_msgs::Float64 rate;
+  rate.data = expected_rate_;
+  rate_pub_.publish(rate);
+  if (s.baud != config_.baud && !fallback_logged_)
+  {
+    fallback_logged_ = true;
+    ROS_WARN("%s: %d Bd failed %d times; running at %d Bd (%.1f scans/s)", ros::this_node::getName().c_str(),
+             config_.baud, s.baud_switch_failures, s.baud, expected_rate_);
+  }
+}
+
+void LmsDriverRos::publishStatus(const LmsDriverStatus& s)
+{
+  uint8_t level = 0;
+  std::string summary;
+  summarize(s, &level, &summary);
+  const std::string key = std::to_string(level) + summary;
+  const ros::WallTime now = ros::WallTime::now();
+  if (key == status_sent_ && (now - status_sent_t_).toSec() < 1.0)
+    return;
+  diagnostic_msgs::DiagnosticStatus msg;
+  msg.level = level;
+  msg.name = ros::this_node::getName() + ": LMS 2xx status";
+  msg.message = summary;
+  msg.hardware_id = hardware_id_;
+  auto add = [&msg](const std::string& k, const std::string& v)
+  {
+    diagnostic_msgs::KeyValue kv;
+    kv.key = k;
+    kv.value = v;
+    msg.values.push_back(kv);
+  };
+  add("State", toString(s.state));
+  add("Serial Baud", std::to_string(s.baud));
+  add("Desired baud", std::to_string(config_.baud));
+  add("Device status byte", s.status_valid ? hex(s.device_status) : std::string("unknown"));
+  add("Pollution", s.status_valid && StatusByte::pollution(s.device_status) ? "True" : "False");
+  add("Implausible values", s.status_valid && StatusByte::implausible(s.device_status) ? "True" : "False");
+  add("Expected rate (Hz)", std::to_string(expected_rate_));
+  add("Scans withheld (device error)", std::to_string(withheld_scans_.load()));
+  status_pub_.publish(msg);
+  status_sent_ = key;
+  status_sent_t_ = now;
+}
+
+void LmsDriverRos::summarize(const LmsDriverStatus& s, uint8_t* level, std::string* summary) const
+{
+  using diagnostic_msgs::DiagnosticStatus;
+  if (s.state != DriverState::kStreaming)
+  {
+    *level = DiagnosticStatus::ERROR;
+    *summary = std::string(toString(s.state)) + ": " + (s.last_error.empty() ? "no device yet" : s.last_error);
+    return;
+  }
+  const DeviceHealth health = s.status_valid ? statusHealth(s.device_status) : DeviceHealth::kOk;
+  std::string text = health == DeviceHealth::kOk ? std::string() : statusSummary(s.device_status);
+  *level = health == DeviceHealth::kError  ? DiagnosticStatus::ERROR
+           : health == DeviceHealth::kWarn ? DiagnosticStatus::WARN
+                                           : DiagnosticStatus::OK;
+  if (health == DeviceHealth::kError)
+    text += ": scans withheld";
+  if (s.baud != 0 && s.baud != config_.baud)
+  {
+    // A fallback rate is a degraded scanner: fewer scans per metre travelled.
+    std::ostringstream f;
+    f << "running at " << s.baud << " Bd (" << std::fixed << std::setprecision(1)
+      << expectedRate(config_.angle, config_.resolution, s.baud) << " scans/s), not " << config_.baud << " Bd ("
+      << s.baud_switch_failures << " failed switches)";
+    text += (text.empty() ? "" : "; ") + f.str();
+    if (*level == DiagnosticStatus::OK)
+      *level = DiagnosticStatus::WARN;
+  }
+  *summary = text.empty() ? std::string("streaming") : text;
 }
 
 void LmsDriverRos::statusTask(diagnostic_updater::DiagnosticStatusWrapper& stat)
 {
   const LmsDriverStatus s = driver_->status();
-  using diagnostic_msgs::DiagnosticStatus;
-  if (s.state != DriverState::kStreaming)
-  {
-    stat.summaryf(DiagnosticStatus::ERROR, "%s: %s", toString(s.state),
-                  s.last_error.empty() ? "no device yet" : s.last_error.c_str());
-  }
-  else if (s.status_valid && (StatusByte::errorLevel(s.device_status) >= 3))
-  {
-    stat.summaryf(DiagnosticStatus::ERROR, "device reports error level %d", StatusByte::errorLevel(s.device_status));
-  }
-  else if (s.status_valid && (StatusByte::pollution(s.device_status) || StatusByte::implausible(s.device_status) ||
-                              StatusByte::errorLevel(s.device_status) == 2))
-  {
-    stat.summary(DiagnosticStatus::WARN, StatusByte::pollution(s.device_status)     ? "front window polluted"
-                                         : StatusByte::implausible(s.device_status) ? "implausible measured values"
-                                                                                    : "device warning");
-  }
-  else
-  {
-    stat.summary(DiagnosticStatus::OK, "streaming");
-  }
+  uint8_t level = 0;
+  std::string summary;
+  summarize(s, &level, &summary);
+  stat.summary(level, summary);
   stat.add("State", toString(s.state));
   // REP 138 keys first, then the driver's own.
   stat.add("Serial Port", config_.port);
@@ -290,6 +371,8 @@ void LmsDriverRos::statusTask(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("Implausible values", s.status_valid && StatusByte::implausible(s.device_status));
   stat.add("Error level", s.status_valid ? static_cast<int>(StatusByte::errorLevel(s.device_status)) : -1);
   stat.add("Scans", s.scans);
+  stat.add("Scans withheld (device error)", withheld_scans_.load());
+  stat.add("Baud switch failures", s.baud_switch_failures);
   stat.add("Scans dropped unstamped (no ROS clock)", unstamped_scans_.load());
   const double rate = clock_rate_.load();
   stat.add("Clock rate (ROS s per s)", std::isnan(rate) ? std::string("unknown") : std::to_string(rate));
