@@ -178,11 +178,6 @@ TEST(Backoff, DoublesToTheLongestAndRestartsAfterAStream)
 
 }  // namespace
 
-int main(int argc, char** argv)
-{
-  ::testing::InitGoogleTest(&argc, argv);
-  return RUN_ALL_TESTS();
-}
 
 TEST_F(ConnectTest, RefusedSwitchFallsBackToTheNextLowerRateAfterBaudAttempts)
 {
@@ -208,4 +203,10 @@ TEST_F(ConnectTest, RefusedSwitchFallsBackToTheNextLowerRateAfterBaudAttempts)
   EXPECT_EQ(rec_.facts.baud, 38400);
   EXPECT_EQ(emu_->deviceBaud(), 38400u);
   EXPECT_EQ(emu_->stats().baud_switches, 1u);
+}
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
 }

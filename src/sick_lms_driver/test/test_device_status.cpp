@@ -73,3 +73,9 @@ TEST(BaudFallback, StepsDownOneRateAtATimeAndStopsAt9600)
   EXPECT_FALSE(f.switchFailed());
   EXPECT_EQ(f.target(), 9600);
 }
+
+int main(int argc, char** argv)
+{
+  ::testing::InitGoogleTest(&argc, argv);
+  return RUN_ALL_TESTS();
+}
