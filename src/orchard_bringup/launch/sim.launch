@@ -18,6 +18,8 @@
   <arg name="rviz" default="false" doc="open rviz"/>
   <arg name="time_scale" default="1.0" doc="simulated seconds per wall second"/>
   <arg name="baud" default="500000" doc="emulated serial rate: 9600 | 19200 | 38400 | 500000"/>
+  <arg name="unit_baud" default="$(arg baud)"
+       doc="rate the emulated unit starts at (9600 as after power-on; the driver switches it)"/>
   <arg name="refuse_baud" default="0"
        doc="the emulated unit answers a switch to this rate with 'not possible' (0: none), as a
             serial adapter that cannot run it; e.g. 500000 makes the driver fall back to 38400"/>
@@ -54,7 +56,7 @@
   <node pkg="sick_lms_driver" type="lms2xx_emulator" name="lms2xx_emulator" output="screen"
         args="--ros">
     <param name="link" value="$(arg link)"/>
-    <param name="baud" value="$(arg baud)"/>
+    <param name="baud" value="$(arg unit_baud)"/>
     <param name="refuse_baud" value="$(arg refuse_baud)"/>
     <param name="status_flags" value="$(arg status_flags)"/>
   </node>
