@@ -178,7 +178,6 @@ TEST(Backoff, DoublesToTheLongestAndRestartsAfterAStream)
 
 }  // namespace
 
-
 TEST_F(ConnectTest, RefusedSwitchFallsBackToTheNextLowerRateAfterBaudAttempts)
 {
   EmulatorOptions opt;

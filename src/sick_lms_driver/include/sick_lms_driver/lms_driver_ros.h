@@ -108,9 +108,9 @@ private:
   std::atomic<uint64_t> withheld_scans_{ 0 };
   ros::Publisher status_pub_;
   ros::Publisher rate_pub_;
-  int rate_baud_ = 0;            // line rate scan_rate and the frequency band were set for [Bd]
+  int rate_baud_ = 0;  // line rate scan_rate and the frequency band were set for [Bd]
   bool fallback_logged_ = false;
-  std::string status_sent_;      // level + summary of the last ~status
+  std::string status_sent_;  // level + summary of the last ~status
   ros::WallTime status_sent_t_;
   std::unique_ptr<LmsDriver> driver_;
 };
