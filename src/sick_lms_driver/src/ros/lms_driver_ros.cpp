@@ -272,7 +272,8 @@ void LmsDriverRos::followBaud(const LmsDriverStatus& s)
   if (s.baud != config_.baud && !fallback_logged_)
   {
     fallback_logged_ = true;
-    ROS_WARN("%s: %d Bd failed %d times; running at %d Bd (%.1f scans/s)", ros::this_node::getName().c_str(),
+    // The private namespace names the driver (a nodelet's, not its manager's).
+    ROS_WARN("%s: %d Bd failed %d times; running at %d Bd (%.1f scans/s)", pnh_.getNamespace().c_str(),
              config_.baud, s.baud_switch_failures, s.baud, expected_rate_);
   }
 }
