@@ -342,6 +342,38 @@ TEST(WirePacer, ARequestPreemptsStreamDataNotYetStarted)
 
 }  // namespace
 
+TEST(DeviceModel, StatusFlagsSetAtStartAndAtRunTimeReachEveryReply)
+{
+  EmulatorOptions opt;
+  opt.status_flags = 0x80;
+  DeviceBench b(opt);
+  const Event* r = b.ask(makeStatusRequest(), kReplyStatus);
+  ASSERT_NE(r, nullptr);
+  EXPECT_EQ(r->view().status(), 0x90);
+  b.device().setStatusFlags(0x40 | 0x20);  // bit 5 is the unit's RESTART input, not a fault: ignored
+  r = b.ask(makeStatusRequest(), kReplyStatus);
+  ASSERT_NE(r, nullptr);
+  EXPECT_EQ(r->view().status(), 0x50);
+}
+
+TEST(DeviceModel, RefusedBaudIsAnsweredNotPossibleAndTheRateKept)
+{
+  EmulatorOptions opt;
+  opt.refuse_baud = 500000;
+  DeviceBench b(opt);
+  const Event* r = b.ask(makeBaudSwitch(500000), kReplySwitchMode);
+  ASSERT_NE(r, nullptr);
+  ModeSwitchReply m;
+  ASSERT_TRUE(decodeModeSwitch(r->view(), &m));
+  EXPECT_FALSE(m.ok());
+  b.runUntil(b.now() + 0.1);
+  EXPECT_EQ(b.device().baud(), 9600u);
+  // Other rates still switch.
+  ASSERT_NE(b.ask(makeBaudSwitch(38400), kReplySwitchMode), nullptr);
+  b.runUntil(b.now() + 0.1);
+  EXPECT_EQ(b.device().baud(), 38400u);
+}
+
 int main(int argc, char** argv)
 {
   ::testing::InitGoogleTest(&argc, argv);
