@@ -273,8 +273,8 @@ void LmsDriverRos::followBaud(const LmsDriverStatus& s)
   {
     fallback_logged_ = true;
     // The private namespace names the driver (a nodelet's, not its manager's).
-    ROS_WARN("%s: %d Bd failed %d times; running at %d Bd (%.1f scans/s)", pnh_.getNamespace().c_str(),
-             config_.baud, s.baud_switch_failures, s.baud, expected_rate_);
+    ROS_WARN("%s: %d Bd failed %d times; running at %d Bd (%.1f scans/s)", pnh_.getNamespace().c_str(), config_.baud,
+             s.baud_switch_failures, s.baud, expected_rate_);
   }
 }
 
