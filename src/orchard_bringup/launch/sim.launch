@@ -18,6 +18,14 @@
   <arg name="rviz" default="false" doc="open rviz"/>
   <arg name="time_scale" default="1.0" doc="simulated seconds per wall second"/>
   <arg name="baud" default="500000" doc="emulated serial rate: 9600 | 19200 | 38400 | 500000"/>
+  <arg name="unit_baud" default="$(arg baud)"
+       doc="rate the emulated unit starts at (9600 as after power-on; the driver switches it)"/>
+  <arg name="refuse_baud" default="0"
+       doc="the emulated unit answers a switch to this rate with 'not possible' (0: none), as a
+            serial adapter that cannot run it; e.g. 500000 makes the driver fall back to 38400"/>
+  <arg name="status_flags" default="0"
+       doc="emulated status-byte fault bits at start (0x80 pollution, 0x40 implausible values);
+            at run time publish std_msgs/UInt8 on lms2xx_emulator/status_flags"/>
   <arg name="use_sim_time" default="true" doc="run every node on the simulator's /clock"/>
   <arg name="ns" default=""
        doc="namespace of the whole stack (topics, nodes, services, parameters); empty: the root"/>

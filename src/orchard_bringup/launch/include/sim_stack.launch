@@ -18,12 +18,15 @@
   <arg name="path"/>
   <arg name="pose_topic"/>
   <arg name="record"/>
+  <arg name="refuse_baud"/>
   <arg name="rviz"/>
   <arg name="speed"/>
+  <arg name="status_flags"/>
   <arg name="time_offset"/>
   <arg name="time_scale"/>
   <arg name="tractor_config"/>
   <arg name="turn_speed"/>
+  <arg name="unit_baud"/>
   <arg name="world"/>
 
   <node pkg="orchard_sim" type="orchard_sim" name="orchard_sim" output="screen" required="true">
@@ -45,7 +48,9 @@
   <node pkg="sick_lms_driver" type="lms2xx_emulator" name="lms2xx_emulator" output="screen"
         args="--ros">
     <param name="link" value="$(arg link)"/>
-    <param name="baud" value="$(arg baud)"/>
+    <param name="baud" value="$(arg unit_baud)"/>
+    <param name="refuse_baud" value="$(arg refuse_baud)"/>
+    <param name="status_flags" value="$(arg status_flags)"/>
   </node>
 
   <include file="$(find orchard_bringup)/launch/include/stack.launch">
