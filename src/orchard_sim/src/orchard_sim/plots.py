@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from .analysis import RunRecord, along_at  # noqa: E402
-from .world import Lane, Scene  # noqa: E402
+from .world import Lane, Scene, WorldSpec  # noqa: E402
 
 
 def plot_errors(records: Sequence[RunRecord], path: str) -> None:
@@ -82,6 +82,68 @@ def plot_paths(scene: Scene, lane: Lane, records: Sequence[RunRecord], goal: flo
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     ax.autoscale_view()
     ax.set_title("driven paths of base_link")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
+def plot_block_paths(world: WorldSpec, scene: Scene, records: Sequence[RunRecord],
+                     path: str) -> None:
+    """Driven paths of base_link over a whole block (m): the trees, each
+    lane's centreline, the row-end lines and the headland's edge.
+
+    :param world: the block world.
+    :param scene: the world's circles.
+    :param records: the runs, one path each (truth_xy over the whole run).
+    :param path: PNG file to write.
+    """
+    b = world.block
+    ux, uy = b.direction
+    along = [ux * p[0] + uy * p[1] for r in world.rows for p in (r.start, r.end)]
+    across = [-uy * p[0] + ux * p[1] for r in world.rows for p in (r.start, r.end)]
+    a_lo, a_hi = min(along), max(along)
+    c_lo, c_hi = min(across), max(across)
+    h = b.headland_m
+
+    def to_map(a, c):
+        a, c = np.asarray(a, dtype=float), np.asarray(c, dtype=float)
+        return a * ux - c * uy, a * uy + c * ux
+
+    span_a, span_c = a_hi - a_lo + 2 * h, c_hi - c_lo + 2 * h
+    w = 12.0
+    fig, ax = plt.subplots(figsize=(w, max(3.5, min(12.0, w * span_c / span_a)) + 0.6))
+    for circles, colour, label in ((scene.canopies, "#b5d99c", "canopy"),
+                                   (scene.trunks, "#6b4f2a", "trunk"),
+                                   (scene.clutter, "#9bbf6a", "clutter"),
+                                   (scene.obstacles, "tab:red", "obstacle")):
+        for k, (x, y, r) in enumerate(circles):
+            ax.add_patch(plt.Circle((x, y), max(r, 0.03), color=colour,
+                                    label=label if k == 0 else None))
+    for k, i in enumerate(b.lanes):
+        ln = b.lane(i)
+        x, y = to_map([ln.start, ln.end], [ln.centre, ln.centre])
+        ax.plot(x, y, color="0.5", lw=0.8, ls=":", label="lane centrelines" if k == 0 else None)
+        ax.annotate("lane %d" % i, to_map(ln.start - 0.5 * h, ln.centre), fontsize=7,
+                    ha="center", va="center", color="0.4")
+    for k, a in enumerate((a_lo, a_hi)):
+        x, y = to_map([a, a], [c_lo, c_hi])
+        ax.plot(x, y, color="tab:green", lw=1.0, ls="--", label="row ends" if k == 0 else None)
+    x, y = to_map([a_lo - h, a_hi + h, a_hi + h, a_lo - h, a_lo - h],
+                  [c_lo - h, c_lo - h, c_hi + h, c_hi + h, c_lo - h])
+    ax.plot(x, y, color="tab:orange", lw=1.0, label="headland edge (%.0f m)" % h)
+    cmap = plt.get_cmap("viridis")
+    for i, rec in enumerate(records):
+        if len(rec.truth_xy):
+            ax.plot(rec.truth_xy[:, 0], rec.truth_xy[:, 1], lw=1.0,
+                    color=cmap(i / max(1, len(records) - 1)),
+                    label="%.2f m/s%s" % (rec.speed_mps, "" if rec.completed else " (failed)"))
+    ax.set_aspect("equal")
+    ax.set_xlabel("map x, m")
+    ax.set_ylabel("map y, m")
+    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
+    ax.autoscale_view()
+    ax.set_title("driven paths of base_link over the block (lanes %s)"
+                 % ", ".join(str(i) for i in b.lanes))
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)

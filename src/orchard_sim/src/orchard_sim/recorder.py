@@ -5,10 +5,12 @@
 Run as ``python3 -m orchard_sim.recorder --out FILE --timeout S`` with
 ROS_MASTER_URI pointing at the trial's master. It records sim/ground_truth,
 sim/status, row_estimate, row_estimate_filtered, the stamps of scan, the
-row controller's state changes and the AR filter's order from /diagnostics
-until the simulator reports the goal, a
-collision or leaving the lane, the tractor stalls, or the timeout (sim time)
-passes, then writes everything as JSON and exits.
+row controller's state and mode changes and the AR filter's order from
+/diagnostics until the simulator reports the goal, a collision, leaving the
+lane or the headland, the tractor stalls, or the timeout (sim time) passes,
+then writes everything as JSON and exits. With ``--drive-block`` (a block
+world, sim.launch mission:=true) it sends the DriveBlock goal of the
+world's lanes itself and the run ends with its result.
 """
 
 import argparse
@@ -22,6 +24,7 @@ from typing import Any, Dict, Optional, Sequence
 
 import rosgraph
 import rospy
+from actionlib_msgs.msg import GoalStatus
 from diagnostic_msgs.msg import DiagnosticArray
 from nav_msgs.msg import Odometry
 from orchard_msgs.msg import ControllerState, RowEstimate
@@ -43,6 +46,7 @@ class Recorder:
         self.status = {}
         self.ar_order = {}
         self.controller = []  # [t, state, reason] at each change of the controller's state
+        self.modes = []       # [t, mode] at each change of the controller's mode
         self.subs = [
             rospy.Subscriber("sim/ground_truth", Odometry, self._truth, queue_size=100),
             rospy.Subscriber("sim/status", String, self._status, queue_size=10),
@@ -78,6 +82,8 @@ class Recorder:
         with self.lock:
             if not self.controller or tuple(self.controller[-1][1:]) != state:
                 self.controller.append([m.header.stamp.to_sec(), m.state, m.reason])
+            if not self.modes or self.modes[-1][1] != m.mode:
+                self.modes.append([m.header.stamp.to_sec(), m.mode])
 
     def _scan(self, m):
         # std_msgs/Header starts the message: uint32 seq, uint32 secs, uint32 nsecs.
@@ -103,12 +109,60 @@ class Recorder:
             [[t s, valid, lateral m, heading rad]], scan: [t s], status: the
             last sim/status, ar_order: {variable: order}, controller:
             [[t s, state, reason]] at each change of the row controller's
-            state (from its diagnostics)}.
+            state (row_controller/state), modes: [[t s, mode]] at each
+            change of its mode (row / path / hold)}.
         """
         with self.lock:
             return {"truth": list(self.truth), "raw": list(self.raw), "ar": list(self.ar),
                     "scan": list(self.scan), "status": dict(self.status),
-                    "ar_order": dict(self.ar_order), "controller": list(self.controller)}
+                    "ar_order": dict(self.ar_order), "controller": list(self.controller),
+                    "modes": list(self.modes)}
+
+
+class BlockDriver:
+    """Sends the DriveBlock goal of the world's lanes (an empty goal) once
+    the action server is up, and keeps its result."""
+
+    def __init__(self, server: str = "drive_block") -> None:
+        import actionlib
+        from orchard_msgs.msg import DriveBlockAction
+        self.client = actionlib.SimpleActionClient(server, DriveBlockAction)
+        self.sent = False
+        self.result: Optional[Dict[str, Any]] = None
+
+    def poll(self) -> None:
+        """Send the goal as soon as the server answers (non-blocking)."""
+        from orchard_msgs.msg import DriveBlockGoal
+        if not self.sent and self.client.wait_for_server(rospy.Duration(0.01)):
+            self.client.send_goal(DriveBlockGoal(), done_cb=self._done)
+            self.sent = True
+
+    def _done(self, state, result):
+        from orchard_control.drive_block_cli import result_dict
+        text = {getattr(GoalStatus, k): k.lower() for k in dir(GoalStatus)
+                if k.isupper()}.get(state, str(state))
+        self.result = result_dict(text, result) if result is not None else {"status": text}
+
+    def finish(self, wait_s: float = 5.0) -> Optional[Dict[str, Any]]:
+        """Cancel a goal still running, wait up to wait_s (wall) for its
+        result. :returns: the result dict (drive_block_cli.result_dict) or None."""
+        if self.sent and self.result is None:
+            self.client.cancel_goal()
+            deadline = time.monotonic() + wait_s
+            while self.result is None and time.monotonic() < deadline:
+                time.sleep(0.05)
+        return self.result
+
+
+def footprint_of_sim() -> Optional[Dict[str, float]]:
+    """The footprint (m from base_link) of the tractor the simulator drives
+    (its ~tractor_config), None when it cannot be read."""
+    from orchard_tractor import load_tractor
+    try:
+        fp = load_tractor(rospy.get_param("/orchard_sim/tractor_config")).footprint
+    except Exception:   # the figure is then left out, the run still recorded
+        return None
+    return {"front": fp.front, "rear": fp.rear, "half_width": fp.half_width}
 
 
 def _nan_safe(v):
@@ -141,6 +195,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
                     help="sim seconds without moving at all that end the run")
     ap.add_argument("--stationary", action="store_true",
                     help="a parked run: only the timeout ends it")
+    ap.add_argument("--drive-block", action="store_true",
+                    help="send the DriveBlock goal (the world's lanes); its result ends the run")
     args = ap.parse_args(argv)
     wall0 = time.monotonic()
     while not rosgraph.is_master_online():
@@ -150,6 +206,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         time.sleep(0.2)
     rospy.init_node("trial_recorder", disable_signals=True)
     rec = Recorder()
+    driver = BlockDriver() if args.drive_block else None
     end_t = None
     reason = "timeout"
     moved_t = None
@@ -163,16 +220,20 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
             break
         if not st:
             continue
+        if driver is not None:
+            driver.poll()
         if st.get("speed_mps", 0.0) > 0.05:
             moved_t = t
         if end_t is None and args.stationary:
             if t > args.timeout:
                 reason, end_t = "timeout", t
         elif end_t is None:
-            for flag in ("collision", "left_lane", "goal_reached"):
+            for flag in ("collision", "left_lane", "left_headland", "goal_reached"):
                 if st.get(flag):
                     reason, end_t = flag, t
                     break
+            if end_t is None and driver is not None and driver.result is not None:
+                reason, end_t = "block " + str(driver.result.get("status")), t
             if end_t is None and t > args.timeout:
                 reason, end_t = "timeout", t
             if end_t is None and moved_t is not None and t - moved_t > args.stall:
@@ -184,6 +245,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         elif t >= end_t + TAIL_S:
             break
     data = rec.dump()
+    if driver is not None:
+        data["block"] = {"result": driver.finish(), "footprint": footprint_of_sim()}
     data["reason"] = reason
     data["wall_s"] = time.monotonic() - wall0
     with open(args.out, "w") as f:

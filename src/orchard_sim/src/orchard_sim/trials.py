@@ -5,7 +5,9 @@
 For each speed, run_trials starts the whole stack (``roslaunch orchard_bringup
 sim.launch world:= speed:= rviz:=false``) with its own ROS master on a free
 port, records the run with :mod:`orchard_sim.recorder`, stops the stack,
-and finally writes ``report.json``, ``report.md`` and the plots.
+and finally writes ``report.json``, ``report.md`` and the plots. A block
+world (its ``block`` key) is driven whole: sim.launch with mission:=true and
+the DriveBlock goal of the world's lanes (:mod:`orchard_sim.blocks`).
 """
 
 import argparse
@@ -27,7 +29,7 @@ import numpy as np
 
 import yaml
 
-from . import analysis, bag_eval, campaign, family, plots
+from . import analysis, bag_eval, blocks, campaign, family, plots
 from .world import Lane, WorldError, WorldSpec, build_scene, load_world
 
 DEFAULT_SPEEDS = "0.36,0.48,0.62,0.86,1.23,1.43"
@@ -297,6 +299,13 @@ def make_trial(args: argparse.Namespace, seed: Optional[int], speed: float) -> T
 
 
 def _timeout(args: argparse.Namespace, world: WorldSpec, speed: float) -> float:
+    if world.block is not None:
+        # every lane, the approach to the first, and per turn twice the
+        # headland plus a lane's width or two (a K-turn's reversing)
+        b = world.block
+        lanes = sum(b.lane(i).end - b.lane(i).start for i in b.lanes)
+        turns = (len(b.lanes) - 1) * (2.0 * b.headland_m + 10.0)
+        return args.timeout or 2.0 * (lanes + turns + 10.0) / speed + 60.0
     lane = Lane(world)
     start_along = lane.truth(world.start_pose[0], world.start_pose[1], 0.0)[2]
     return args.timeout or 2.0 * (world.goal_along_lane - start_along) / speed + 30.0
@@ -310,9 +319,14 @@ def run_trial(args: argparse.Namespace, trial: Trial,
     """
     world = load_world(trial.world_path)
     t0 = time.monotonic()
+    extra, rec_args = list(args.launch_args), []
+    if world.block is not None:
+        # the block_mission node drives the lanes; the recorder sends its goal
+        extra.append("mission:=true")
+        rec_args.append("--drive-block")
     data = run_one(trial.world_path, trial.speed, args.out, args.time_scale, args.baud,
-                   _timeout(args, world, trial.speed), launch, args.launch_args,
-                   trial.trial_id)
+                   _timeout(args, world, trial.speed), launch, extra,
+                   trial.trial_id, rec_args)
     data["trial"] = {"id": trial.trial_id, "world": trial.world_path, "seed": trial.seed,
                      "speed_mps": trial.speed, "info": trial.info}
     with open(os.path.join(args.out, "runs", "%s.json" % trial.trial_id), "w") as f:
@@ -342,9 +356,17 @@ def entry(data: Mapping[str, Any], world: WorldSpec, speed: float,
           approach_m: float) -> Tuple[Dict[str, Any], Dict[str, Any], analysis.RunRecord]:
     """The report.json entry, detail and RunRecord of one recording at a speed (m/s)."""
     trial = data.get("trial", {})
-    rec = record_from_json(data, speed, Lane(world))
-    run, det = analysis.run_metrics(rec, world.goal_along_lane, world.specified_segment,
-                                    approach_m)
+    summary = None
+    if world.block is not None:
+        summary = blocks.block_summary(data, world)
+        rec = blocks.block_record(data, world, speed, blocks.block_completed(summary))
+        goal = blocks.lane_length(world)
+    else:
+        rec = record_from_json(data, speed, Lane(world))
+        goal = world.goal_along_lane
+    run, det = analysis.run_metrics(rec, goal, world.specified_segment, approach_m)
+    if summary is not None:
+        run["block"] = summary
     reasons, final = stop_summary(data)
     info = trial.get("info", {})
     run.update({"trial_id": trial.get("id", trial_id(None, speed)),
@@ -393,13 +415,22 @@ def write_report(title: str, world: Optional[WorldSpec], runs: Sequence[Dict[str
         if report.get("stationary"):
             plots.plot_stationary(report["stationary"], runs, os.path.join(out_dir, "fig12.png"))
     if world is not None:
+        goal = blocks.lane_length(world) if world.block is not None else world.goal_along_lane
         plots.plot_errors(records, os.path.join(out_dir, "errors_over_distance.png"))
-        if paths:
+        if paths and world.block is not None:
+            plots.plot_block_paths(world, build_scene(world), records,
+                                   os.path.join(out_dir, "paths.png"))
+        elif paths:
             plots.plot_paths(build_scene(world), Lane(world), records, world.goal_along_lane,
                              os.path.join(out_dir, "paths.png"))
         plots.plot_fpe(runs, os.path.join(out_dir, "fpe.png"))
-        spec = world.specified_segment or (0.0, world.goal_along_lane)
+        spec = world.specified_segment or (0.0, goal)
         plots.plot_specified(records, spec, os.path.join(out_dir, "fig11.png"))
+        if world.block is not None:
+            notes += ["", "Block world: the lane figures (RMS, maxima, FPE) are over the "
+                      "row-following parts of all lanes together (controller mode row, "
+                      "each lane's along-lane 0 to %.1f m from its entry end); the turns are "
+                      "in the Block section." % goal]
         figs = ["`errors_over_distance.png` (raw vs AR error over distance, the paper's Fig. "
                 "10, with the ground truth)", "`paths.png` (driven paths over the orchard map)",
                 "`fpe.png` (FPE against the AR order, Fig. 9)",
@@ -409,6 +440,9 @@ def write_report(title: str, world: Optional[WorldSpec], runs: Sequence[Dict[str
             figs.append("`fig12.png` (stationary vs moving, Fig. 12)")
         notes += ["", "Plots: " + ", ".join(figs) + "."]
     text = analysis.report_markdown(report, details, notes)
+    block_lines = blocks.block_markdown(report["runs"])
+    if block_lines:
+        text += "\n".join(block_lines) + "\n"
     if campaign_stats is not None:
         text += "\n".join(campaign.campaign_markdown(campaign_stats)) + "\n"
     with open(os.path.join(out_dir, "report.md"), "w") as f:
