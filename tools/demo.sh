@@ -6,9 +6,12 @@
 # simulator ray-casts the default world, the LMS emulator turns the ranges
 # into telegrams on a pseudo-terminal at 500000 baud, the real driver decodes
 # them, the row detector, AR filter and controller steer the simulated
-# tractor. Prints the report table and where the plots are.
+# tractor. Then it drives the block world (worlds/block.yaml: four lanes,
+# headland turns between them) once at 0.8 m/s through one DriveBlock goal.
+# Prints the report tables, the block's summary and where the plots are.
 #   DEMO_OUT         output directory (default out/demo)
 #   DEMO_TIME_SCALE  sim seconds per wall second (default 3)
+#   DEMO_BLOCK       0: leave the block run out (default 1)
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
 cd "$ORCHARD_WS"
@@ -42,6 +45,7 @@ if (( ${#missing[@]} )); then
 fi
 
 world=$(rospack find orchard_sim)/worlds/default.yaml
+block_world=$(rospack find orchard_sim)/worlds/block.yaml
 rm -rf "$out"
 mkdir -p "$out"
 echo "demo: speed trials on $world at $speeds m/s, time scale $time_scale, 500000 baud"
@@ -51,6 +55,18 @@ rosrun orchard_sim run_trials --world "$world" --speeds "$speeds" --out "$out" \
   --time-scale "$time_scale" --baud 500000 --check-floors
 rc=$?
 set -e
+trials_wall=$(( $(date +%s) - start ))
+block_rc=0
+if [[ ${DEMO_BLOCK:-1} != 0 ]]; then
+  echo "demo: the block $block_world at 0.8 m/s, time scale $time_scale"
+  block_start=$(date +%s)
+  set +e
+  rosrun orchard_sim run_trials --world "$block_world" --speeds 0.8 --out "$out/block" \
+    --time-scale "$time_scale" --baud 500000
+  block_rc=$?
+  set -e
+  block_wall=$(( $(date +%s) - block_start ))
+fi
 wall=$(( $(date +%s) - start ))
 if [[ -f $out/report.md ]]; then
   echo
@@ -60,9 +76,25 @@ if [[ -f $out/report.md ]]; then
   echo "demo: plots   $out/errors_over_distance.png (raw vs AR error over distance, Fig. 10)"
   echo "              $out/paths.png (driven paths over the orchard map)"
 fi
-echo "demo: wall time ${wall} s"
+if [[ -f $out/block/report.md ]]; then
+  echo
+  # the block's lanes, turn kinds, durations and headland excursions
+  sed -n '/^## Block$/,$p' "$out/block/report.md"
+  echo
+  echo "demo: block   $out/block/report.json, $out/block/paths.png (the whole block)"
+fi
+if [[ ${DEMO_BLOCK:-1} != 0 ]]; then
+  echo "demo: wall time ${wall} s (speed trials ${trials_wall} s, block ${block_wall} s)"
+else
+  echo "demo: wall time ${wall} s"
+fi
 if (( rc != 0 )); then
   echo "demo: FAILED (run_trials exit $rc: a run did not complete or missed its accuracy floor;" \
        "logs in $out/logs)" >&2
+fi
+if (( block_rc != 0 )); then
+  echo "demo: FAILED (the block run did not drive every lane, or left the headland or" \
+       "collided; logs in $out/block/logs)" >&2
+  (( rc != 0 )) || rc=$block_rc
 fi
 exit $rc

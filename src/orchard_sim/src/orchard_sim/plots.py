@@ -123,8 +123,10 @@ def plot_block_paths(world: WorldSpec, scene: Scene, records: Sequence[RunRecord
         ln = b.lane(i)
         x, y = to_map([ln.start, ln.end], [ln.centre, ln.centre])
         ax.plot(x, y, color="0.5", lw=0.8, ls=":", label="lane centrelines" if k == 0 else None)
-        ax.annotate("lane %d" % i, to_map(ln.start - 0.5 * h, ln.centre), fontsize=7,
-                    ha="center", va="center", color="0.4")
+        # labelled outside the headland's near edge, clear of the paths
+        at = to_map(a_lo - h - 0.3, ln.centre)
+        ax.annotate("lane %d" % i, at, fontsize=7, ha="right", va="center", color="0.4")
+        ax.update_datalim([to_map(a_lo - h - 4.0, ln.centre)])
     for k, a in enumerate((a_lo, a_hi)):
         x, y = to_map([a, a], [c_lo, c_hi])
         ax.plot(x, y, color="tab:green", lw=1.0, ls="--", label="row ends" if k == 0 else None)
