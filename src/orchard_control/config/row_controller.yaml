@@ -17,5 +17,6 @@ lookahead_gain: 1.0     # s, look-ahead added per m/s
 acquire_timeout: 2.0    # s, armed at standstill without a lane this long: lane_not_found
 guidance_timeout: 0.5   # s, with guided: older mission guidance stops the tractor
 guided: false           # true: a mission (block_mission) guides the tractor
+max_travel_per_scan: 0.1  # m between scans at most: speed <= this x the driver's scan_rate
 # The wheelbase, the steering limits, max_decel and the front overhang come
 # from ~tractor_config (tractor.yaml, required) and nowhere else.

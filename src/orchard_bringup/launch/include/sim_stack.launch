@@ -79,6 +79,7 @@
   <include if="$(arg record)" file="$(find orchard_bringup)/launch/include/record.launch">
     <arg name="bag" value="$(arg bag)"/>
     <arg name="pose_topic" value="$(arg pose_topic)"/>
+    <arg name="ns" value="$(arg ns)"/>
   </include>
 
   <include if="$(arg rviz)" file="$(find orchard_bringup)/launch/rviz.launch"/>

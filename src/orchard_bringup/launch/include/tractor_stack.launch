@@ -5,6 +5,7 @@
   <!-- from tractor.launch (pass_all_args) -->
   <arg name="bag"/>
   <arg name="e_stop_source"/>
+  <arg name="ns"/>
   <arg name="pose_topic"/>
   <arg name="record"/>
   <arg name="rviz"/>
@@ -18,6 +19,7 @@
   <include if="$(arg record)" file="$(find orchard_bringup)/launch/include/record.launch">
     <arg name="bag" value="$(arg bag)"/>
     <arg name="pose_topic" value="$(arg pose_topic)"/>
+    <arg name="ns" value="$(arg ns)"/>
   </include>
 
   <include if="$(arg rviz)" file="$(find orchard_bringup)/launch/rviz.launch"/>
