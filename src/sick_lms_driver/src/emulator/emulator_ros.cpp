@@ -2,9 +2,11 @@
  * Copyright (c) 2026, orchard_nav maintainers
  * SPDX-License-Identifier: BSD-3-Clause
  */
-// ROS side of lms2xx_emulator: params, sim/scan as range source, ~unplug.
+// ROS side of lms2xx_emulator: params, sim/scan as range source, ~unplug,
+// the device's counters on /diagnostics.
 #include "emulator_ros.h"
 
+#include <diagnostic_updater/diagnostic_updater.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Float64.h>
@@ -59,6 +61,29 @@ private:
   OrchardScene scene_;
 };
 
+/// The emulator's counters as one diagnostic status: a soak or a test compares the
+/// scans the device sent with the scans the driver published.
+void emulatorStatus(const Lms2xxEmulator& emulator, diagnostic_updater::DiagnosticStatusWrapper& stat)
+{
+  const EmulatorStats s = emulator.stats();
+  const std::string slave = emulator.slaveName();
+  if (slave.empty())
+    stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "unplugged");
+  else
+    stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "linked");
+  stat.add("Device baud", emulator.deviceBaud());
+  stat.add("Requests", s.requests);
+  stat.add("Scans sent", s.scans_sent);
+  stat.add("Scans corrupted", s.scans_corrupted);
+  stat.add("NAKs", s.naks);
+  stat.add("Incorrect commands", s.incorrect);
+  stat.add("Bytes dropped", s.bytes_dropped);
+  stat.add("Garbage bursts", s.garbage_bursts);
+  stat.add("Unplugs", s.unplugs);
+  stat.add("Mismatched bytes", s.mismatched_bytes);
+  stat.add("Baud switches", s.baud_switches);
+}
+
 }  // namespace
 
 int runRosEmulator(int argc, char** argv, EmulatorOptions options)
@@ -95,6 +120,13 @@ int runRosEmulator(int argc, char** argv, EmulatorOptions options)
       "sim/scan", 1, [source](const sensor_msgs::LaserScan::ConstPtr& m) { source->update(m); });
   ros::Subscriber unplug_sub = pnh.subscribe<std_msgs::Float64>(
       "unplug", 1, [&emulator](const std_msgs::Float64::ConstPtr& m) { emulator.unplug(m->data); });
+  diagnostic_updater::Updater updater;
+  updater.setHardwareID("LMS 2xx emulator on " + options.link);
+  updater.add("LMS 2xx emulator",
+              [&emulator](diagnostic_updater::DiagnosticStatusWrapper& stat) { emulatorStatus(emulator, stat); });
+  // Updater::update() publishes once per ~diagnostic_period (1 s); polled more often so
+  // the counters are at most that old.
+  ros::Timer diag_timer = nh.createTimer(ros::Duration(0.1), [&updater](const ros::TimerEvent&) { updater.update(); });
   ROS_INFO("lms2xx_emulator: %s -> %s at %u Bd", options.link.c_str(), emulator.slaveName().c_str(), options.baud);
   ros::spin();
   emulator.stop();
