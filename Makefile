@@ -4,7 +4,10 @@
 SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 
-.PHONY: all deps build test lint demo bench fuzz clean
+.PHONY: all deps build test lint demo bench fuzz soak clean
+
+# make soak SOAK_S=1800: the soak's length in s (wall)
+SOAK_S ?= 3600
 
 all: build
 
@@ -25,6 +28,9 @@ demo: build
 
 bench: build
 	tools/bench.sh
+
+soak: build
+	source tools/env.sh && tests/soak/run_soak $(SOAK_S)
 
 fuzz: deps
 	src/sick_lms_driver/fuzz/run.sh 60

@@ -154,6 +154,24 @@ def rate_series(times, t0, step):
     return xs[1:], [(b - a) / step for a, b in zip(ys, ys[1:])]
 
 
+def run_to_json(run):
+    """The run dictionary with its ProcessSeries as plain lists (for json.dump)."""
+    out = dict(run)
+    out["processes"] = {n: {"pids": p.pids, "samples": p.samples} for n, p in run["processes"].items()}
+    return out
+
+
+def run_from_json(data):
+    """Inverse of run_to_json."""
+    run = dict(data)
+    run["processes"] = {}
+    for name, p in data["processes"].items():
+        s = run["processes"][name] = ProcessSeries(name)
+        s.pids = list(p["pids"])
+        s.samples = [tuple(x) for x in p["samples"]]
+    return run
+
+
 def summarize(run):
     """The results dictionary of one run.
 

@@ -137,7 +137,7 @@ def run_soak(seconds, warmup_s=10.0, sample_s=1.0, launch_args=(), log=None):
     :param sample_s: process sampling period (s)
     :param launch_args: extra `name:=value` arguments of sim.launch
     :param log: file for roslaunch's output (None: inherited)
-    :return: (run dict for soak_core.summarize / plot, results dict)
+    :return: the run dict for soak_core.summarize / plot
     """
     probe = Probe()
     time.sleep(1.0)     # the subscriptions registered before the first scan
@@ -215,7 +215,7 @@ def _soak(probe, launch, seconds, warmup_s, sample_s):
             "sent_series": [(e[1], e[2]) for e in probe.emulator],
             "processes": procs, "nodelets": nodelets,
         }
-    return run, soak_core.summarize(run)
+    return run
 
 
 def write(run, res, out_dir):
@@ -235,11 +235,22 @@ def main(argv=None):
     ap.add_argument("--rss-max", type=float, default=10.0,
                     help="bound on each node's RSS growth, MB/h (exit 1 above it)")
     ap.add_argument("--log", default=None, help="file for roslaunch's output")
+    ap.add_argument("--from-run", default=None,
+                    help="no run: the results and plot again from a run.json")
     ap.add_argument("launch_args", nargs="*", help="more sim.launch arguments (name:=value)")
     a = ap.parse_args(rospy.myargv(argv if argv is not None else sys.argv)[1:])
-    rospy.init_node("soak_probe", disable_signals=True)
-    log = open(a.log, "w") if a.log else None
-    run, res = run_soak(a.seconds, a.warmup, launch_args=a.launch_args, log=log)
+    if a.from_run:
+        with open(a.from_run) as f:
+            run = soak_core.run_from_json(json.load(f))
+    else:
+        rospy.init_node("soak_probe", disable_signals=True)
+        log = open(a.log, "w") if a.log else None
+        run = run_soak(a.seconds, a.warmup, launch_args=a.launch_args, log=log)
+        # the raw record first: a failure below leaves it for --from-run
+        os.makedirs(a.out, exist_ok=True)
+        with open(os.path.join(a.out, "run.json"), "w") as f:
+            json.dump(soak_core.run_to_json(run), f)
+    res = soak_core.summarize(run)
     write(run, res, a.out)
     fails = soak_core.check(res, a.rss_max, STACK_NODES)
     print(json.dumps({k: v for k, v in res.items() if not isinstance(v, dict)}, indent=1))
