@@ -131,7 +131,8 @@ def missing_stamps(upstream, downstream, t_from):
 
 
 def counts_over_time(times, t0, step):
-    """Cumulative count of events at t0, t0 + step, ... up to the last event.
+    """Cumulative count of events (those before t0 included) at t0, t0 + step,
+    ... up to the last event.
 
     :return: (list of t - t0 in s, list of counts)
     """
@@ -157,7 +158,8 @@ def rate_series(times, t0, step):
 def run_to_json(run):
     """The run dictionary with its ProcessSeries as plain lists (for json.dump)."""
     out = dict(run)
-    out["processes"] = {n: {"pids": p.pids, "samples": p.samples} for n, p in run["processes"].items()}
+    out["processes"] = {n: {"pids": p.pids, "samples": p.samples}
+                        for n, p in run["processes"].items()}
     return out
 
 
@@ -215,7 +217,8 @@ def summarize(run):
         "estimates_from_first_filtered": sum(1 for s in est if s >= first_filt),
         "estimates_without_filtered": est_lost_filter,
         "filtered_without_estimate": filt_stray,
-        "longest_scan_gap_s": longest_gap([s for s in scans if run["t_start"] <= s <= run["t_end"]]),
+        "longest_scan_gap_s": longest_gap(
+            [s for s in scans if run["t_start"] <= s <= run["t_end"]]),
         "longest_scan_receive_gap_s": longest_gap(
             [t for t in run["scan_recv"] if run["t_start"] <= t <= run["t_end"]]),
         "cmd_vel_count": len(run["cmd_recv"]),
@@ -273,7 +276,8 @@ def check(res, rss_growth_max_mb_per_h, nodes_required=()):
                      "%d estimates without a scan)"
                      % (res["estimates"], res["scans_from_first_estimate"],
                         res["scans_without_estimate"], res["estimates_without_scan"]))
-    if res["filtered"] == 0 or res["estimates_without_filtered"] or res["filtered_without_estimate"]:
+    if (res["filtered"] == 0 or res["estimates_without_filtered"]
+            or res["filtered_without_estimate"]):
         fails.append("%d filtered for %d estimates from the first filtered on (%d estimates "
                      "without one, %d filtered without an estimate)"
                      % (res["filtered"], res["estimates_from_first_filtered"],
@@ -285,7 +289,8 @@ def check(res, rss_growth_max_mb_per_h, nodes_required=()):
             fails.append("%s: no RSS samples" % name)
     for name, g in sorted(res["rss_growth_mb_per_h"].items()):
         if g is not None and g > rss_growth_max_mb_per_h:
-            fails.append("%s: RSS grows %.1f MB/h (bound %.1f)" % (name, g, rss_growth_max_mb_per_h))
+            fails.append("%s: RSS grows %.1f MB/h (bound %.1f)"
+                         % (name, g, rss_growth_max_mb_per_h))
     for name, n in sorted(res["respawns"].items()):
         if n:
             fails.append("%s: respawned %d times" % (name, n))
@@ -309,19 +314,25 @@ def plot(run, res, path):
     step = max(1.0, dur / 300.0)
     fig, ax = plt.subplots(4, 1, figsize=(10, 13), sharex=True)
     a = ax[0]
-    for label, times in (("scans published", run["scan_stamps"]),
-                         ("estimates", run["estimate_stamps"]),
-                         ("filtered", run["filtered_stamps"])):
-        xs, ys = counts_over_time([t for t in times if t >= t0], t0, step)
-        a.plot(xs, ys, label=label)
+    # counts since the stack started: the probe may have missed the driver's first scans
+    offset = res["scans_published"] - res["scans_received"]
+    for label, times, off in (("scans published", run["scan_stamps"], offset),
+                              ("estimates", run["estimate_stamps"], 0),
+                              ("filtered", run["filtered_stamps"], 0)):
+        xs, ys = counts_over_time(times, t0, step)
+        a.plot(xs, [y + off for y in ys], label=label)
     sent = [(t - t0, n) for t, n in run["sent_series"] if t >= t0]
-    if sent:
-        base = sent[0][1]
-        a.plot([s[0] for s in sent], [s[1] - base for s in sent], "k:", label="scans sent (emulator)")
+    a.plot([x for x, _ in sent], [n for _, n in sent], "k:", label="scans sent (emulator)")
     a.set_ylabel("count since start")
     a.set_title("sent %d, published %d, estimates %d, filtered %d" % (
         res["scans_sent"], res["scans_published"], res["estimates"], res["filtered"]))
     a.legend(loc="upper left")
+    # sent minus published at each emulator status (its stamp against the scans' stamps)
+    stamps = sorted(run["scan_stamps"])
+    b = a.twinx()
+    b.plot([x for x, _ in sent],
+           [n - offset - bisect.bisect_right(stamps, x + t0) for x, n in sent], "r.", ms=2)
+    b.set_ylabel("sent - published (red)")
     a = ax[1]
     for name, p in sorted(run["processes"].items()):
         a.plot([s[0] - t0 for s in p.samples], [s[2] for s in p.samples], label=name)

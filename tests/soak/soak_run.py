@@ -56,7 +56,8 @@ class Probe:
         self.driver = []        # (receive time s, header stamp s, Scans, Scans dropped unstamped)
         # large queues: the probe must not be the one that drops
         rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=2000, tcp_nodelay=True)
-        rospy.Subscriber("row_estimate", RowEstimate, self.on_est, queue_size=2000, tcp_nodelay=True)
+        rospy.Subscriber("row_estimate", RowEstimate, self.on_est, queue_size=2000,
+                         tcp_nodelay=True)
         rospy.Subscriber("row_estimate_filtered", RowEstimate, self.on_filt, queue_size=2000,
                          tcp_nodelay=True)
         rospy.Subscriber("cmd_vel", Twist, self.on_cmd, queue_size=2000, tcp_nodelay=True)
@@ -128,6 +129,13 @@ def wait_for(pred, timeout_s, what):
         time.sleep(0.1)
 
 
+def _interrupt_with_parent():
+    """In the roslaunch child: SIGINT when the probe dies (a test killed at
+    its time limit), so the stack does not outlive it."""
+    import ctypes
+    ctypes.CDLL("libc.so.6", use_errno=True).prctl(1, signal.SIGINT)     # PR_SET_PDEATHSIG
+
+
 def run_soak(seconds, warmup_s=10.0, sample_s=1.0, launch_args=(), log=None):
     """Start the stack, soak it for `seconds` of wall time after its first
     filtered estimate, stop the scan stream and collect the run.
@@ -144,7 +152,7 @@ def run_soak(seconds, warmup_s=10.0, sample_s=1.0, launch_args=(), log=None):
     cmd = ["roslaunch", "orchard_bringup", "sim.launch", "use_sim_time:=false", "time_scale:=1",
            "baud:=500000", "arm:=false"] + list(launch_args)
     launch = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT if log else None,
-                              start_new_session=True)
+                              start_new_session=True, preexec_fn=_interrupt_with_parent)
     try:
         return _soak(probe, launch, seconds, warmup_s, sample_s)
     finally:
@@ -185,8 +193,8 @@ def _soak(probe, launch, seconds, warmup_s, sample_s):
             pids.update(node_pids())
             next_pids = now + 10.0
         for name, pid in pids.items():
-            if name in in_manager or name == "/soak_probe":
-                continue        # a nodelet loader: the nodelet runs in the manager
+            if name in in_manager or pid == os.getpid():
+                continue        # a nodelet loader (the nodelet runs in the manager), the probe
             s = soak_core.read_proc(pid)
             if s is not None:
                 procs.setdefault(name, soak_core.ProcessSeries(name)).add(now, pid, s[0], s[1])
