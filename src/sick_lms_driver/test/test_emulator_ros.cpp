@@ -3,8 +3,10 @@
  * SPDX-License-Identifier: BSD-3-Clause
  *
  * lms2xx_emulator as a ROS node: the built-in scene before any sim/scan, then
- * the ranges of sim/scan, ~baud, and ~unplug closing and re-linking the pty.
+ * the ranges of sim/scan, ~baud, ~unplug closing and re-linking the pty, and the
+ * counters on /diagnostics.
  */
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <gtest/gtest.h>
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
@@ -16,6 +18,8 @@
 #include <unistd.h>
 
 #include <cmath>
+#include <map>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -80,17 +84,55 @@ TEST(EmulatorRos, SceneThenSimScanThenUnplug)
     msg.ranges.push_back(i == 90 ? std::numeric_limits<float>::infinity() : (i < 90 ? 6.0f : 4.0f));
   scan_pub.publish(msg);
   bool seen = false;
+  int requests = 0;
   const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
   while (!seen && ros::WallTime::now() < end)
   {
+    ++requests;
     counts = requestScan(host);
     seen = counts.size() == 361u && counts[0] == 600;
     ros::WallDuration(0.05).sleep();
   }
   ASSERT_TRUE(seen);
+  const int requests_made = 1 + requests;
   EXPECT_EQ(counts[10], 600);
   EXPECT_EQ(counts[180], 8183);  // straight ahead: no return
   EXPECT_EQ(counts[360], 400);
+
+  // /diagnostics: the counters (requested scans are no B0h stream: none sent).
+  std::mutex diag_mutex;
+  std::map<std::string, std::string> diag;
+  std::string diag_message;
+  ros::Subscriber diag_sub =
+      nh.subscribe<diagnostic_msgs::DiagnosticArray>("/diagnostics", 10,
+                                                     [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& m)
+                                                     {
+                                                       for (const auto& st : m->status)
+                                                       {
+                                                         if (st.name != "emulator: LMS 2xx emulator")
+                                                           continue;
+                                                         std::lock_guard<std::mutex> lock(diag_mutex);
+                                                         diag_message = st.message;
+                                                         for (const auto& kv : st.values)
+                                                           diag[kv.key] = kv.value;
+                                                       }
+                                                     });
+  const ros::WallTime diag_end = ros::WallTime::now() + ros::WallDuration(5.0);
+  auto requestsSeen = [&]
+  {
+    std::lock_guard<std::mutex> lock(diag_mutex);
+    return diag.count("Requests") && std::stoi(diag["Requests"]) >= requests_made;
+  };
+  while (!requestsSeen() && ros::WallTime::now() < diag_end)
+    ros::WallDuration(0.05).sleep();
+  {
+    std::lock_guard<std::mutex> lock(diag_mutex);
+    ASSERT_TRUE(diag.count("Requests")) << "no emulator status on /diagnostics";
+    EXPECT_GE(std::stoi(diag["Requests"]), requests_made);
+    EXPECT_EQ(diag["Scans sent"], "0");
+    EXPECT_EQ(diag["Device baud"], "38400");
+    EXPECT_EQ(diag_message, "linked");
+  }
 
   // ~unplug: the link goes away and comes back.
   host.close();
