@@ -5,7 +5,7 @@
   <description>
     The cross-package suites of orchard_nav: end-to-end rostests that drive
     the whole stack (simulator, LMS emulator, driver, detector, filter,
-    controller), their scenario worlds, the recorded-scan regression and the
+    controller), their scenario worlds, the recorded-scan regression, the soak and the
     pytest suites that join several packages. Not built by catkin: the
     workspace scripts put this folder on ROS_PACKAGE_PATH so that rostest
     finds the test nodes beside the .test files.
@@ -23,5 +23,8 @@
   <test_depend>sick_lms_driver</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosbag</test_depend>
+  <test_depend>nodelet</test_depend>
+  <test_depend>diagnostic_msgs</test_depend>
+  <test_depend>python3-matplotlib</test_depend>
   <test_depend>python3-pytest</test_depend>
 </package>
