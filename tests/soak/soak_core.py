@@ -323,6 +323,17 @@ def plot(run, res, path):
         a.plot(xs, [y + off for y in ys], label=label)
     sent = [(t - t0, n) for t, n in run["sent_series"] if t >= t0]
     a.plot([x for x, _ in sent], [n for _, n in sent], "k:", label="scans sent (emulator)")
+    # where scans went without an estimate, or estimates without a filtered one
+    est = set(run["estimate_stamps"])
+    filt = set(run["filtered_stamps"])
+    first_est = min(est) if est else math.inf
+    first_filt = min(filt) if filt else math.inf
+    lost = [t for t in run["scan_stamps"] if t >= first_est and t not in est]
+    lost += [t for t in run["estimate_stamps"] if t >= first_filt and t not in filt]
+    for t in lost:
+        a.axvline(t - t0, color="m", lw=0.8)
+    if lost:
+        a.plot([], [], color="m", label="scan without estimate or filtered (%d)" % len(lost))
     a.set_ylabel("count since start")
     a.set_title("sent %d, published %d, estimates %d, filtered %d" % (
         res["scans_sent"], res["scans_published"], res["estimates"], res["filtered"]))

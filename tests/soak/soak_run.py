@@ -8,7 +8,8 @@ Subscribes to scan, row_estimate, row_estimate_filtered, cmd_vel and
 (use_sim_time false, time_scale 1, 500000 baud, arm false: the tractor stands
 in the default world's lane while every node runs) against the master of
 ROS_MASTER_URI, so it sees the driver's first scan. Every ~1 s it samples
-VmRSS and utime + stime of each node's process (pid from the node's XML-RPC
+VmRSS and utime + stime of the process of each node registered when the
+measured period starts (pid from the node's XML-RPC
 getPid; nodelets live in their manager's process). After the run it unplugs
 the emulator, so the scan stream stops, waits for the counters to settle and
 reads the emulator's 'Scans sent' and the driver's 'Scans' from
@@ -177,6 +178,8 @@ def _soak(probe, launch, seconds, warmup_s, sample_s):
         pids.update(node_pids())
         return all(n in pids for n in STACK_NODES)
     wait_for(stack_registered, 30.0, "the stack's nodes")
+    # the stack is what runs now: a tool attached later (rostopic, rviz) is not sampled
+    stack = set(pids)
     nodelets = nodelet_map(["/lms_manager"])
     in_manager = set(n for v in nodelets.values() for n in v)
     procs = {}
@@ -190,7 +193,7 @@ def _soak(probe, launch, seconds, warmup_s, sample_s):
         if launch.poll() is not None:
             raise RuntimeError("soak: roslaunch exited with %s" % launch.returncode)
         if now >= next_pids:        # a respawned node registers a new pid
-            pids.update(node_pids())
+            pids.update({n: p for n, p in node_pids().items() if n in stack})
             next_pids = now + 10.0
         for name, pid in pids.items():
             if name in in_manager or pid == os.getpid():
