@@ -185,7 +185,7 @@ def summarize(run):
                              probe's subscription may miss the first scans: it
                              connects while the driver starts publishing)
         scan_stamps          stamps (s) of every scan received
-        scan_seqs            their header.seq (roscpp numbers the serialised messages)
+        scan_seqs            their header.seq (the publisher's count)
         scan_recv            receive times (s) of the scans
         estimate_stamps      stamps (s) of every row_estimate
         filtered_stamps      stamps (s) of every row_estimate_filtered
