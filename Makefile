@@ -32,8 +32,11 @@ bench: build
 soak: build
 	source tools/env.sh && tests/soak/run_soak $(SOAK_S)
 
+# Every fuzz target (decoder, emulator, assembler), one after the other,
+# FUZZ_S seconds each.
+FUZZ_S ?= 60
 fuzz: deps
-	src/sick_lms_driver/fuzz/run.sh 60
+	src/sick_lms_driver/fuzz/run.sh $(FUZZ_S) all
 
 clean:
 	rm -rf build devel install logs

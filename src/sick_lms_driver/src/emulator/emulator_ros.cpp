@@ -10,6 +10,7 @@
 #include <ros/ros.h>
 #include <sensor_msgs/LaserScan.h>
 #include <std_msgs/Float64.h>
+#include <std_msgs/UInt8.h>
 
 #include <cmath>
 #include <limits>
@@ -19,6 +20,9 @@ namespace sick_lms_driver
 {
 namespace
 {
+// Longest wait of the device loop on simulated time [wall s]: /clock steps every few
+// ms of wall time, and the loop must see each step.
+constexpr double kSimClockPoll = 0.001;
 
 /// Ranges from the newest sensor_msgs/LaserScan, sampled at the nearest ray;
 /// the built-in scene until the first message arrives (so the node also
@@ -100,6 +104,16 @@ int runRosEmulator(int argc, char** argv, EmulatorOptions options)
   pnh.param("corrupt_every", corrupt, corrupt);
   pnh.param("garbage_every", garbage, garbage);
   pnh.param("drop_bytes", options.drop_bytes, options.drop_bytes);
+  int flags = options.status_flags, refuse = static_cast<int>(options.refuse_baud);
+  pnh.param("status_flags", flags, flags);
+  pnh.param("refuse_baud", refuse, refuse);
+  if (flags < 0 || flags > 0xFF || (flags & ~kStatusFlagsMask) != 0)
+  {
+    ROS_FATAL("lms2xx_emulator: parameter ~status_flags: must use only bits 0xC7, got %d", flags);
+    return 2;
+  }
+  options.status_flags = static_cast<uint8_t>(flags);
+  options.refuse_baud = static_cast<uint32_t>(std::max(0, refuse));
   options.corrupt_every = static_cast<uint32_t>(std::max(0, corrupt));
   options.garbage_every = static_cast<uint32_t>(std::max(0, garbage));
   if (options.link.empty())
@@ -110,6 +124,20 @@ int runRosEmulator(int argc, char** argv, EmulatorOptions options)
   Lms2xxEmulator emulator(options);
   auto source = std::make_shared<LaserScanSource>();
   emulator.setRangeSource(source);
+  // ~wall_clock: stay on the steady clock on sim time (a real unit's line against a
+  // simulated ROS clock, as the driver's sim-clock test wants it).
+  bool wall_clock = false;
+  pnh.param("wall_clock", wall_clock, wall_clock);
+  const bool sim_time = ros::Time::isSimTime() && !wall_clock;
+  if (sim_time)
+  {
+    // On simulated time the device lives on it: its rotations (75 Hz), the byte time of
+    // its line and its reset are simulated seconds, so a faster or slower simulation
+    // sees the same scanner. Its timeline starts at the first /clock.
+    if (!ros::Time::waitForValid())
+      return 0;
+    emulator.setClock([] { return ros::Time::now().toSec(); }, kSimClockPoll);
+  }
   std::string error;
   if (!emulator.start(&error))
   {
@@ -120,6 +148,15 @@ int runRosEmulator(int argc, char** argv, EmulatorOptions options)
       "sim/scan", 1, [source](const sensor_msgs::LaserScan::ConstPtr& m) { source->update(m); });
   ros::Subscriber unplug_sub = pnh.subscribe<std_msgs::Float64>(
       "unplug", 1, [&emulator](const std_msgs::Float64::ConstPtr& m) { emulator.unplug(m->data); });
+  ros::Subscriber flags_sub = pnh.subscribe<std_msgs::UInt8>(
+      "status_flags", 1,
+      [&emulator](const std_msgs::UInt8::ConstPtr& m)
+      {
+        if ((m->data & ~kStatusFlagsMask) != 0)
+          ROS_WARN("lms2xx_emulator: ~status_flags 0x%02X: bits outside 0xC7 ignored", m->data);
+        emulator.setStatusFlags(m->data);
+        ROS_INFO("lms2xx_emulator: status flags 0x%02X", m->data & kStatusFlagsMask);
+      });
   diagnostic_updater::Updater updater;
   updater.setHardwareID("LMS 2xx emulator on " + options.link);
   updater.add("LMS 2xx emulator",
@@ -127,7 +164,8 @@ int runRosEmulator(int argc, char** argv, EmulatorOptions options)
   // Updater::update() publishes once per ~diagnostic_period (1 s); polled more often so
   // the counters are at most that old.
   ros::Timer diag_timer = nh.createTimer(ros::Duration(0.1), [&updater](const ros::TimerEvent&) { updater.update(); });
-  ROS_INFO("lms2xx_emulator: %s -> %s at %u Bd", options.link.c_str(), emulator.slaveName().c_str(), options.baud);
+  ROS_INFO("lms2xx_emulator: %s -> %s at %u Bd, on %s time (rotations from %.6f s)", options.link.c_str(),
+           emulator.slaveName().c_str(), options.baud, sim_time ? "simulated" : "wall", emulator.timelineStart());
   ros::spin();
   emulator.stop();
   return 0;
