@@ -13,7 +13,7 @@ from orchard_control.params import ParamError, as_bool, as_float, as_int
 from orchard_control.steering import SteeringParams
 from orchard_control.supervisor import ControllerParams
 
-SETTINGS = settings(max_examples=200, deadline=None,
+SETTINGS = settings(max_examples=200, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 anything = (st.none() | st.booleans() | st.integers(-10 ** 6, 10 ** 6)

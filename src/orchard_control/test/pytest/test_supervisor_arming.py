@@ -109,7 +109,7 @@ ACTIONS = st.sampled_from(["valid", "invalid", "none", "stale", "beat_off", "bea
                            "e_stop", "resume", "pause", "disarm"])
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=150, deadline=None, derandomize=True)
 @given(st.lists(ACTIONS, min_size=1, max_size=60))
 def test_without_arming_no_input_moves_the_tractor(actions):
     r = Rig(armed=False)

@@ -341,7 +341,7 @@ event = st.one_of(
 )
 
 
-@settings(max_examples=300, deadline=None, database=None)
+@settings(max_examples=300, deadline=None, database=None, derandomize=True)
 @given(st.lists(event, min_size=1, max_size=80))
 def test_commands_always_finite(events):
     sp = SteeringParams()

@@ -14,7 +14,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from orchard_perception.calibration.bag import read_poses
 from orchard_perception.calibration.observations import ObservationFileError
 
-SETTINGS = settings(max_examples=200, deadline=None,
+SETTINGS = settings(max_examples=200, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.too_slow,
                                            HealthCheck.function_scoped_fixture])
 

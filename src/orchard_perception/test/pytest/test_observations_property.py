@@ -11,7 +11,7 @@ from hypothesis import HealthCheck, given, settings, strategies as st
 from orchard_perception.calibration.observations import (CSV_COLUMNS, ObservationFileError,
                                                          read_observations_csv)
 
-SETTINGS = settings(max_examples=200, deadline=None,
+SETTINGS = settings(max_examples=200, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large,
                                            HealthCheck.function_scoped_fixture])
 

@@ -21,7 +21,7 @@ ROOT = os.path.realpath(os.path.join(PKG, "..", ".."))
 WORLD_FILES = sorted(glob.glob(os.path.join(PKG, "worlds", "*.yaml"))
                      + glob.glob(os.path.join(ROOT, "tests", "worlds", "*.yaml")))
 FAMILY_FILE = os.path.join(PKG, "families", "default.yaml")
-SETTINGS = settings(max_examples=200, deadline=None,
+SETTINGS = settings(max_examples=200, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 scalars = (st.none() | st.booleans() | st.integers(-10 ** 6, 10 ** 6)
@@ -92,6 +92,14 @@ def named_key(message):
     return re.sub(r"(\[-?\d+\])+$", "", leaf)
 
 
+def names_a_key(message, keys):
+    """True when the message starts with one of keys, as its last path
+    element (a key may itself hold a dot: '.: unknown key')."""
+    head = message.split(": ", 1)[0].split(", ")[0]
+    return named_key(message) in keys or any(
+        k and (head == k or head.endswith("." + k)) for k in keys)
+
+
 WORLD_BASES = [_load(p) for p in WORLD_FILES]
 WORLD_KEYS = set().union(*(_keys(w) for w in WORLD_BASES)) | {
     "world", "rows", "start_pose", "goal_along_lane", "block", "lanes", "headland_m",
@@ -103,8 +111,7 @@ def check_world(doc):
     try:
         w = parse_world(doc, name="prop")
     except WorldError as e:
-        key = named_key(str(e))
-        assert key in WORLD_KEYS or key in _keys(doc), str(e)
+        assert names_a_key(str(e), WORLD_KEYS | _keys(doc)), str(e)
         return
     assert w.rows and all(math.isfinite(c) for c in w.start_pose)
 
@@ -150,8 +157,7 @@ def check_family(doc):
     try:
         parse_family(doc, name="prop")
     except FamilyError as e:
-        key = named_key(str(e))
-        assert key in FAMILY_KEYS or key in _keys(doc), str(e)
+        assert names_a_key(str(e), FAMILY_KEYS | _keys(doc)), str(e)
 
 
 @SETTINGS

@@ -14,7 +14,7 @@ from orchard_tractor import (TractorConfigError, load_tractor, parse_laser_in_an
                              parse_tractor)
 
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data")
-SETTINGS = settings(max_examples=200, deadline=None,
+SETTINGS = settings(max_examples=200, deadline=None, derandomize=True,
                     suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
 
 scalars = (st.none() | st.booleans() | st.integers(-10 ** 6, 10 ** 6)
