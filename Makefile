@@ -4,7 +4,7 @@
 SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 
-.PHONY: all deps build test lint demo bench fuzz soak clean
+.PHONY: all deps build test test-long lint demo bench fuzz soak clean
 
 # make soak SOAK_S=1800: the soak's length in s (wall)
 SOAK_S ?= 3600
@@ -22,6 +22,11 @@ test: build
 
 lint: deps
 	tools/lint.sh
+
+# End-to-end runs too long or not yet steady enough for make test
+# (tests/long/*.test); the verdict as in make test.
+test-long: build
+	tools/run-long-tests.sh
 
 demo: build
 	tools/demo.sh

@@ -122,7 +122,8 @@ echo "client $?"
     assert seen_params == before[2] and after[2] == before[2]
 
 
-@pytest.mark.parametrize("tool", ["tools/run-tests.sh", "tools/demo.sh", "tools/bench.sh"])
+@pytest.mark.parametrize("tool", ["tools/run-tests.sh", "tools/run-long-tests.sh", "tools/demo.sh",
+                                  "tools/bench.sh"])
 def test_tools_use_a_private_master(tool):
     """Each tool that starts ROS processes moves ROS_MASTER_URI off the user's
     master right after sourcing env.sh (run_trials, rostest and the record
