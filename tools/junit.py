@@ -7,8 +7,12 @@
       one test case; a failing case carries MESSAGE.
   junit.py count OUT.xml
       prints the number of test cases in a JUnit file (0 if unreadable).
+  junit.py summary RESULTS.txt
+      from catkin_test_results' output, the closing line
+      'N passed, N failed[, N skipped]' ('0 passed, 1 failed' without one).
 """
 import os
+import re
 import sys
 import xml.etree.ElementTree as ET
 from xml.sax.saxutils import escape, quoteattr
@@ -37,6 +41,17 @@ def cases(path):
     return list(root.iter("testcase"))
 
 
+def summary(path):
+    """The plain closing line from catkin_test_results' 'Summary:' line."""
+    m = re.search(r"Summary: (\d+) tests, (\d+) errors, (\d+) failures, (\d+) skipped",
+                  open(path).read())
+    if not m:
+        return "0 passed, 1 failed"
+    tests, errors, failures, skipped = map(int, m.groups())
+    line = "%d passed, %d failed" % (tests - errors - failures - skipped, errors + failures)
+    return line + (", %d skipped" % skipped if skipped else "")
+
+
 def main(argv):
     if len(argv) >= 5 and argv[1] == "write":
         write(argv[2], argv[3], argv[4], argv[5] if len(argv) > 5 else "fail",
@@ -45,6 +60,9 @@ def main(argv):
     if len(argv) == 3 and argv[1] == "count":
         tcs = cases(argv[2])
         print(0 if tcs is None else len(tcs))
+        return 0
+    if len(argv) == 3 and argv[1] == "summary":
+        print(summary(argv[2]))
         return 0
     sys.stderr.write(__doc__)
     return 2

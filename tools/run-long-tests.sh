@@ -20,14 +20,5 @@ for t in tests/long/*.test; do
 done
 catkin_test_results "$results" | tee logs/test_results_long.txt
 verdict=${PIPESTATUS[0]}
-/usr/bin/python3 - logs/test_results_long.txt <<'PY'
-import re, sys
-m = re.search(r"Summary: (\d+) tests, (\d+) errors, (\d+) failures, (\d+) skipped",
-              open(sys.argv[1]).read())
-if not m:
-    print("0 passed, 1 failed")
-else:
-    tests, errors, failures, skipped = map(int, m.groups())
-    print("%d passed, %d failed" % (tests - errors - failures - skipped, errors + failures))
-PY
+/usr/bin/python3 tools/junit.py summary logs/test_results_long.txt
 exit $verdict

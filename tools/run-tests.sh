@@ -81,15 +81,5 @@ echo "== verdict"
 catkin_test_results "$results" | tee logs/test_results.txt
 verdict=${PIPESTATUS[0]}
 # One closing line in the plain form, from the same counts as the verdict.
-/usr/bin/python3 - logs/test_results.txt <<'PY'
-import re, sys
-m = re.search(r"Summary: (\d+) tests, (\d+) errors, (\d+) failures, (\d+) skipped",
-              open(sys.argv[1]).read())
-if not m:
-    print("0 passed, 1 failed")
-else:
-    tests, errors, failures, skipped = map(int, m.groups())
-    line = "%d passed, %d failed" % (tests - errors - failures - skipped, errors + failures)
-    print(line + (", %d skipped" % skipped if skipped else ""))
-PY
+/usr/bin/python3 tools/junit.py summary logs/test_results.txt
 exit $verdict
