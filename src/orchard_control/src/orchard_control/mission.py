@@ -439,8 +439,9 @@ class Mission(object):
         c, s = math.cos(th), math.sin(th)
         px = x + c * points[:, 0] - s * points[:, 1]
         py = y + s * points[:, 0] + c * points[:, 1]
-        for i, j in zip(np.floor(px / 0.1).astype(int), np.floor(py / 0.1).astype(int)):
-            self.grid[(int(i), int(j))] = 1
+        # one dict update per distinct 0.1 m cell, not per return
+        cells = np.unique(np.floor(np.stack((px, py), axis=1) / 0.1).astype(int), axis=0)
+        self.grid.update(dict.fromkeys(map(tuple, cells.tolist()), 1))
 
     # --- cycle --------------------------------------------------------------
     def _anchor(self) -> Optional[Pose]:

@@ -749,6 +749,25 @@ class Supervisor(object):
             return max(self.p.gap_distance, rem_at_gap_start + 0.05)
         return self.p.gap_distance
 
+    def _first_stop(self, stepped_back, heartbeat):
+        """The stops that come before any driving mode's own, in precedence order.
+
+        Returns (reason, detail, waiting); Reason.NONE when none applies.
+        """
+        if self.latched == Reason.E_STOP:
+            return Reason.E_STOP, self.latch_detail, False
+        if stepped_back:
+            # what was stamped before the step cannot be placed in time:
+            # stop, and go on with what is stamped after it
+            return Reason.STALE, "clock stepped back %.3f s" % stepped_back, False
+        if heartbeat == "never":
+            return Reason.E_STOP, "no e-stop heartbeat yet", True
+        if not self.armed:
+            return Reason.NOT_ARMED, self.disarm_detail or "waiting for the operator to arm", True
+        if self.latched in FAULTS:
+            return self.latched, self.latch_detail, False
+        return Reason.NONE, "", False
+
     # --- cycle -------------------------------------------------------------
     def step(self, now: float) -> Command:
         """Run one control cycle at ROS time now (s); returns a :class:`Command`."""
@@ -797,20 +816,9 @@ class Supervisor(object):
         if self.guided and self.mode != "row":
             return self._step_guided(now, dt, dt_ramp, stepped_back, heartbeat)
         self.direction = 1.0
-        if self.latched == Reason.E_STOP:
-            immediate, detail = Reason.E_STOP, self.latch_detail
-        elif stepped_back:
-            # what was stamped before the step cannot be placed in time:
-            # stop, and go on with estimates stamped after it
-            immediate = Reason.STALE
-            detail = "clock stepped back %.3f s" % stepped_back
-        elif heartbeat == "never":
-            immediate, detail, waiting = Reason.E_STOP, "no e-stop heartbeat yet", True
-        elif not self.armed:
-            immediate, waiting = Reason.NOT_ARMED, True
-            detail = self.disarm_detail or "waiting for the operator to arm"
-        elif self.latched in FAULTS:
-            immediate, detail = self.latched, self.latch_detail
+        immediate, detail, waiting = self._first_stop(stepped_back, heartbeat)
+        if immediate:
+            pass  # the common stop stands
         elif est is None:
             immediate, detail, waiting = self._search("no estimate received")
         else:
@@ -902,18 +910,9 @@ class Supervisor(object):
         """A cycle in the mission's path or hold mode."""
         p = self.p
         g = self.guidance
-        immediate, detail, waiting = Reason.NONE, "", False
-        if self.latched == Reason.E_STOP:
-            immediate, detail = Reason.E_STOP, self.latch_detail
-        elif stepped_back:
-            immediate, detail = Reason.STALE, "clock stepped back %.3f s" % stepped_back
-        elif heartbeat == "never":
-            immediate, detail, waiting = Reason.E_STOP, "no e-stop heartbeat yet", True
-        elif not self.armed:
-            immediate, waiting = Reason.NOT_ARMED, True
-            detail = self.disarm_detail or "waiting for the operator to arm"
-        elif self.latched in FAULTS:
-            immediate, detail = self.latched, self.latch_detail
+        immediate, detail, waiting = self._first_stop(stepped_back, heartbeat)
+        if immediate:
+            pass  # the common stop stands
         elif g is None:
             immediate, detail, waiting = Reason.HOLD, "no guidance from the mission yet", True
         else:
