@@ -18,6 +18,10 @@ std::string CorridorConfig::validate() const
       .atLeast("obstacle_min_points", obstacle_min_points, 1)
       .greater("obstacle_cluster_radius", obstacle_cluster_radius, 0.0)
       .atLeast({ { "obstacle_min_width", obstacle_min_width }, { "unknown_min_depth", unknown_min_depth } }, 0.0)
+      .atLeast("vehicle_half_width", vehicle_half_width, 0.0)
+      .require(std::isfinite(vehicle_front), "vehicle_front", "finite")
+      .require(vehicle_half_width == 0.0 || (std::isfinite(vehicle_turn_radius) && vehicle_turn_radius > 0.0),
+               "vehicle_turn_radius", "> 0 and finite when vehicle_half_width > 0")
       .error();
 }
 
@@ -90,6 +94,20 @@ double gridExit(const GridConfig& g, double ox, double oy, double ex, double ey)
 CorridorObstacleFinder::CorridorObstacleFinder(const CorridorConfig& config)
   : config_(validated(config, "CorridorConfig"))
 {
+}
+
+bool CorridorObstacleFinder::reachable(double x, double y) const
+{
+  const CorridorConfig& c = config_;
+  if (!(c.vehicle_half_width > 0.0))
+    return true;
+  const double ahead = x - c.vehicle_front;
+  const double r = c.vehicle_turn_radius;
+  if (ahead >= r)
+    return true;
+  // the widest sideways offset a circle of radius r reaches after `ahead` m
+  const double swing = ahead > 0.0 ? r - std::sqrt(r * r - ahead * ahead) : 0.0;
+  return std::fabs(y) < c.vehicle_half_width + c.corridor_margin + swing;
 }
 
 CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_width, const ScanView& scan,
@@ -182,7 +200,7 @@ CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_wid
       endRun();
       const double u = signedDistance(cl, p.x, p.y);
       const double t = alongLine(cl, p.x, p.y);
-      const bool inside = t > 0.0 && std::fabs(u) < half;
+      const bool inside = t > 0.0 && std::fabs(u) < half && reachable(p.x, p.y);
       const bool jump = prev != nullptr && std::fabs(p.range - prev->range) > config_.obstacle_cluster_radius;
       const bool bridged = inside && prev != nullptr && gap > 0 && gap_unreadable && !jump;
       if (bridged)

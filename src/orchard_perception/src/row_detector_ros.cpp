@@ -95,6 +95,26 @@ struct IntParam
   int hi;
 };
 
+// The vehicle's reach for the obstacle corridor, from the tractor model the
+// launch file loads under ~vehicle (tractor.yaml's layout); none without it.
+void readVehicle(const ParamReader& p, const ros::NodeHandle& pnh, CorridorConfig* c)
+{
+  if (!pnh.hasParam("vehicle"))
+    return;
+  const char* keys[] = { "vehicle/tractor/footprint/front", "vehicle/tractor/footprint/half_width",
+                         "vehicle/tractor/wheelbase", "vehicle/tractor/max_steering_angle_deg" };
+  for (const char* k : keys)
+    if (!pnh.hasParam(k))
+      throw BadParameter(k, "required when ~vehicle is given");
+  double wheelbase = 0.0;
+  double steer_deg = 0.0;
+  p.real(keys[0], &c->vehicle_front, closed(-50.0, 50.0));
+  p.real(keys[1], &c->vehicle_half_width, positiveUpTo(10.0));
+  p.real(keys[2], &wheelbase, positiveUpTo(20.0));
+  p.real(keys[3], &steer_deg, Range{ 0.0, 89.0, true });
+  c->vehicle_turn_radius = wheelbase / std::tan(steer_deg * M_PI / 180.0);
+}
+
 }  // namespace
 
 RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
@@ -158,6 +178,8 @@ RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
     p.real(r.name, r.value, r.range);
   for (const IntParam& i : ints)
     p.integer(i.name, i.value, i.lo, i.hi);
+
+  readVehicle(p, pnh, &c);
 
   // Rules between parameters.
   if (g.x_max <= g.x_min)

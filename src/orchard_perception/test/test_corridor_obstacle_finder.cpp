@@ -216,3 +216,69 @@ TEST(CorridorObstacleFinder, RejectsBadConfig)
   c.unknown_min_depth = std::numeric_limits<double>::quiet_NaN();
   EXPECT_EQ(c.validate(), "unknown_min_depth must be >= 0");
 }
+
+namespace
+{
+// A vehicle 1.2 m wide whose front is 0.3 m ahead of the test laser, turning
+// on 3 m at the tightest.
+CorridorConfig withVehicle()
+{
+  CorridorConfig c;
+  c.vehicle_front = syn::ScanParams().laser.x + 0.3;
+  c.vehicle_half_width = 0.6;
+  c.vehicle_turn_radius = 3.0;
+  return c;
+}
+}  // namespace
+
+TEST(CorridorObstacleFinder, ReachIsTheVehicleWidthThenTheTurningCircle)
+{
+  const CorridorConfig c = withVehicle();
+  const CorridorObstacleFinder f(c);
+  const double band = c.vehicle_half_width + c.corridor_margin;  // 0.9 m
+  // beside and behind the front: its own width and the margin
+  EXPECT_TRUE(f.reachable(c.vehicle_front - 1.0, band - 0.01));
+  EXPECT_FALSE(f.reachable(c.vehicle_front - 1.0, -(band + 0.01)));
+  // 1.5 m ahead of the front a 3 m circle swings 3 - sqrt(9 - 2.25) = 0.402 m out
+  EXPECT_TRUE(f.reachable(c.vehicle_front + 1.5, band + 0.39));
+  EXPECT_FALSE(f.reachable(c.vehicle_front + 1.5, band + 0.41));
+  // a turning radius ahead, anywhere
+  EXPECT_TRUE(f.reachable(c.vehicle_front + 3.01, 100.0));
+  // without a vehicle, everywhere
+  EXPECT_TRUE(CorridorObstacleFinder().reachable(0.0, 100.0));
+}
+
+TEST(CorridorObstacleFinder, PostBesideTheFrontIsOutOfReach)
+{
+  std::mt19937 rng(13);
+  const syn::LaneParams lp = testLane();
+  const double laser = syn::laserAlong(lp, syn::ScanParams());
+  // A post 1.05 m off the centreline (inside the 1.2 m lane corridor, as a
+  // row's trunk is under a centreline fitted 0.3 m off) 0.2 m ahead of the
+  // laser: beside the vehicle's front, which passes it 0.4 m clear.
+  syn::ObjectScene beside;
+  syn::objectScene(lp, { syn::laneCircle(lp, laser + 0.2, 1.05, 0.08) }, 0.5, &rng, &beside);
+  ASSERT_GE(beside.on.size(), 2u);
+  EXPECT_TRUE(std::isfinite(searchScene(CorridorObstacleFinder(), lp, beside).obstacle_distance));
+  const CorridorObstacleFinder f(withVehicle());
+  EXPECT_TRUE(isClear(searchScene(f, lp, beside)));
+  // The same post in the vehicle's path just ahead of its front stays an obstacle ...
+  syn::ObjectScene ahead;
+  syn::objectScene(lp, { syn::laneCircle(lp, laser + 0.6, 0.0, 0.08) }, 0.5, &rng, &ahead);
+  EXPECT_NEAR(searchScene(f, lp, ahead).obstacle_distance, laser + 0.6 - 0.08, 0.05);
+  // ... and so does one off its path a turning radius ahead, in the lane corridor.
+  syn::ObjectScene far;
+  syn::objectScene(lp, { syn::laneCircle(lp, laser + 4.0, 1.0, 0.12) }, 0.5, &rng, &far);
+  ASSERT_GE(far.on.size(), 2u);
+  EXPECT_TRUE(std::isfinite(searchScene(CorridorObstacleFinder(), lp, far).obstacle_distance));
+  EXPECT_TRUE(std::isfinite(searchScene(f, lp, far).obstacle_distance));
+}
+
+TEST(CorridorObstacleFinder, VehicleNeedsATurningRadius)
+{
+  CorridorConfig c = withVehicle();
+  c.vehicle_turn_radius = 0.0;
+  EXPECT_THROW(CorridorObstacleFinder{ c }, std::invalid_argument);
+  c.vehicle_half_width = 0.0;  // no vehicle: no radius needed
+  EXPECT_NO_THROW(CorridorObstacleFinder{ c });
+}

@@ -60,6 +60,7 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="config_dir" value="$(arg config_dir)"/>
     <arg name="frame_prefix" value="$(arg frame_prefix)"/>
+    <arg name="tractor_config" value="$(arg tractor_config)"/>
   </include>
 
   <node pkg="orchard_control" type="row_controller" name="row_controller" output="screen"

@@ -33,6 +33,13 @@ struct CorridorConfig
   /// a row make the corridor unknown. Sideways beams that only cross the
   /// corridor beside the scanner do not.
   double unknown_min_depth = 0.5;
+  /// The vehicle's reach, in the reference frame (x forward): a return is an
+  /// obstacle only where the vehicle could still go. Just ahead of its front
+  /// it sweeps little more than its own width, however the lane's lines were
+  /// fitted; vehicle_half_width 0 leaves only the lane corridor.
+  double vehicle_front = 0.0;        ///< m, reference-frame x of the vehicle's front
+  double vehicle_half_width = 0.0;   ///< m, half the vehicle's width; 0: no reach limit
+  double vehicle_turn_radius = 0.0;  ///< m, the vehicle's smallest turning radius
 
   /// @brief Empty string when usable, else the name of the first bad field and why.
   std::string validate() const;
@@ -65,6 +72,13 @@ struct CorridorResult
  * chord across the beams (first to last return) is at least
  * obstacle_min_width: its width, not its depth, which range noise inflates.
  *
+ * With vehicle_half_width > 0 a corridor return at (x, y) in the reference
+ * frame also has to lie within the vehicle's reach: |y| < vehicle_half_width +
+ * corridor_margin + R - sqrt(R^2 - a^2), a = x - vehicle_front ahead of the
+ * front (a <= 0: no extra), R = vehicle_turn_radius (a >= R: no limit). Beside
+ * and just ahead of the front the lane corridor of a poorly fitted centreline
+ * may reach over the row's trunks; the vehicle cannot.
+ *
  * Unreadable beams (NaN, -Inf, below range_min: REP 117 "no measurement" and
  * "too close") may hide anything along their rays. A beam whose ray from the
  * laser to range_max (the grid's edge without one) runs at least
@@ -94,6 +108,12 @@ public:
                         const ScanRasterizer& rasterizer) const;
 
   const CorridorConfig& config() const { return config_; }
+
+  /**
+   * @brief Whether the vehicle can reach the reference-frame point (x, y) (m)
+   * with the margin: always true with vehicle_half_width 0.
+   */
+  bool reachable(double x, double y) const;
 
 private:
   CorridorConfig config_;
