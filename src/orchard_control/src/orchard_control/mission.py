@@ -42,6 +42,8 @@ from typing import Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 
+from orchard_tractor import finite
+
 from orchard_control.block import Block, TurnSpec
 from orchard_control.supervisor import Guidance
 from orchard_control.turn_follower import FollowerParams, TurnFollower, wrap
@@ -114,14 +116,6 @@ class Phase(str, enum.Enum):
         return self.value
 
 
-def _finite(value) -> bool:
-    """math.isfinite() that is False for an integer beyond the float range."""
-    try:
-        return math.isfinite(value)
-    except OverflowError:
-        return False
-
-
 @dataclass(frozen=True)
 class MissionParams:
     """How a block is driven (m, s, rad, m/s)."""
@@ -151,13 +145,13 @@ class MissionParams:
                      "obstacle_cluster_radius"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (
-                    _finite(v) and v > 0.0):
+                    finite(v) and v > 0.0):
                 raise ValueError("%s must be a finite number > 0, got %r" % (name, v))
         for name in ("turn_start", "path_margin", "margin", "min_confidence",
                      "obstacle_min_width"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (
-                    _finite(v) and v >= 0.0):
+                    finite(v) and v >= 0.0):
                 raise ValueError("%s must be a finite number >= 0, got %r" % (name, v))
         for name in ("confirm_count", "anchor_count", "obstacle_min_cells"):
             v = getattr(self, name)

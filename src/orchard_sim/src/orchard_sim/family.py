@@ -17,6 +17,10 @@ from typing import Any, Dict, List, Mapping, Optional, Sequence, Tuple
 import numpy as np
 import yaml
 
+from orchard_tractor import finite
+
+from .world import read_yaml
+
 __all__ = ["FamilyError", "Family", "load_family", "parse_family", "draw_world", "dump_world",
            "OBSTACLE_KINDS"]
 
@@ -96,17 +100,9 @@ def _get(raw: Mapping[str, Any], path: str):
 
 
 def _num(value: Any, path: str) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or not _finite(value):
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not finite(value):
         _fail(path, "must be a finite number, got %r" % (value,))
     return float(value)
-
-
-def _finite(value: Any) -> bool:
-    """math.isfinite() that is False for an integer beyond the float range."""
-    try:
-        return math.isfinite(value)
-    except OverflowError:
-        return False
 
 
 def parse_family(raw: Any, name: str = "") -> Family:
@@ -170,15 +166,7 @@ def load_family(path: str) -> Family:
 
     :raises FamilyError: the file is unreadable, not YAML or not a valid family.
     """
-    try:
-        with open(path) as f:
-            raw = yaml.safe_load(f)
-    except OSError as e:
-        raise FamilyError("%s: cannot read: %s" % (path, e.strerror))
-    except UnicodeDecodeError as e:
-        raise FamilyError("%s: not UTF-8 text: %s" % (path, e.reason))
-    except yaml.YAMLError as e:
-        raise FamilyError("%s: not valid YAML: %s" % (path, str(e).splitlines()[0]))
+    raw = read_yaml(path, FamilyError, first_line=True)
     try:
         return parse_family(raw, name=path)
     except FamilyError as e:

@@ -39,15 +39,9 @@ from typing import Tuple
 
 import numpy as np
 
+from orchard_tractor import finite
+
 __all__ = ["OdometryErrors", "WheelOdometry"]
-
-
-def _finite(value) -> bool:
-    """math.isfinite() that is False for an integer beyond the float range."""
-    try:
-        return math.isfinite(value)
-    except OverflowError:
-        return False
 
 
 @dataclass(frozen=True)
@@ -70,7 +64,7 @@ class OdometryErrors:
                      "speed_noise_mps", "gyro_bias_std_dps", "gyro_noise_dps"):
             v = getattr(self, name)
             if isinstance(v, bool) or not isinstance(v, (int, float)) or not (
-                    _finite(v) and 0.0 <= v):
+                    finite(v) and 0.0 <= v):
                 raise ValueError("%s must be a finite number >= 0, got %r" % (name, v))
         if self.slip >= 0.5 or self.scale_error_std >= 0.2:
             raise ValueError("slip must be < 0.5 and scale_error_std < 0.2, got %r, %r"

@@ -11,7 +11,7 @@ guesses: an unknown key, a missing key or a value out of range raises
 
 import math
 from dataclasses import dataclass, field
-from typing import Any, Dict, List, Optional, Tuple
+from typing import Any, Dict, List, Optional, Tuple, Type
 
 import numpy as np
 import numpy.typing as npt
@@ -425,16 +425,28 @@ def load_world(path: str) -> WorldSpec:
     :returns: a WorldSpec.
     :raises WorldError: the file is unreadable, not YAML or not a valid world.
     """
+    return parse_world(read_yaml(path, WorldError), name=path)
+
+
+def read_yaml(path: str, error: Type[Exception], first_line: bool = False) -> Any:
+    """The document of a YAML file (the world and family loaders' reader).
+
+    :param path: file name.
+    :param error: the exception class raised, with a message that starts with path.
+    :param first_line: keep only the first line of the parser's message.
+    :returns: the parsed document (any YAML value).
+    :raises error: the file is unreadable, not UTF-8 text or not YAML.
+    """
     try:
         with open(path) as f:
-            raw = yaml.safe_load(f)
+            return yaml.safe_load(f)
     except OSError as e:
-        raise WorldError("%s: cannot read: %s" % (path, e.strerror))
+        raise error("%s: cannot read: %s" % (path, e.strerror))
     except UnicodeDecodeError as e:
-        raise WorldError("%s: not UTF-8 text: %s" % (path, e.reason))
+        raise error("%s: not UTF-8 text: %s" % (path, e.reason))
     except yaml.YAMLError as e:
-        raise WorldError("%s: not valid YAML: %s" % (path, e))
-    return parse_world(raw, name=path)
+        raise error("%s: not valid YAML: %s"
+                    % (path, str(e).splitlines()[0] if first_line else e))
 
 
 # ----------------------------------------------------------------------------

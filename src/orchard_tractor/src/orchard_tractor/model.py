@@ -26,7 +26,7 @@ from dataclasses import dataclass
 from typing import Any, Mapping, Optional, Sequence, Tuple
 
 __all__ = ["TractorConfigError", "PlanarPose", "Footprint", "Suspension", "TractorModel",
-           "load_yaml", "parse_tractor", "load_tractor", "parse_laser_in_antenna",
+           "finite", "load_yaml", "parse_tractor", "load_tractor", "parse_laser_in_antenna",
            "load_laser_in_antenna", "laser_on_base", "load_mount", "corners"]
 
 
@@ -153,13 +153,18 @@ def _number(data: Mapping[str, Any], path: str, source: Optional[str],
                 return default
             _fail(source, path, "required key is missing")
         cur = cur[part]
-    if isinstance(cur, bool) or not isinstance(cur, (int, float)) or not _finite(cur):
+    if isinstance(cur, bool) or not isinstance(cur, (int, float)) or not finite(cur):
         _fail(source, path, "must be a finite number, got %r" % (cur,))
     return float(cur)
 
 
-def _finite(value: Any) -> bool:
-    """math.isfinite() that is False for an integer beyond the float range."""
+def finite(value: Any) -> bool:
+    """math.isfinite() that is False for an integer beyond the float range
+    (a YAML or parameter integer too large for a float), instead of raising.
+
+    :param value: an int or a float (any unit).
+    :returns: True when value is a finite number.
+    """
     try:
         return math.isfinite(value)
     except OverflowError:
