@@ -45,17 +45,8 @@ def plot_errors(records: Sequence[RunRecord], path: str) -> None:
     plt.close(fig)
 
 
-def plot_paths(scene: Scene, lane: Lane, records: Sequence[RunRecord], goal: float,
-               path: str) -> None:
-    """Driven paths of base_link over the orchard map (m).
-
-    :param scene: the world's circles.
-    :param lane: the world's lane frame.
-    :param records: the runs, one path each.
-    :param goal: goal_along_lane (m).
-    :param path: PNG file to write.
-    """
-    fig, ax = plt.subplots(figsize=(14, 3.8))
+def _draw_scene(ax: Any, scene: Scene) -> None:
+    """The world's canopies, trunks, clutter and obstacles as circles (map m)."""
     for circles, colour, label in ((scene.canopies, "#b5d99c", "canopy"),
                                    (scene.trunks, "#6b4f2a", "trunk"),
                                    (scene.clutter, "#9bbf6a", "clutter"),
@@ -63,13 +54,11 @@ def plot_paths(scene: Scene, lane: Lane, records: Sequence[RunRecord], goal: flo
         for k, (x, y, r) in enumerate(circles):
             ax.add_patch(plt.Circle((x, y), max(r, 0.03), color=colour,
                                     label=label if k == 0 else None))
-    s = np.array([-5.0, goal + 5.0])
-    centre = lane.origin[None, :] + s[:, None] * lane.u[None, :]
-    ax.plot(centre[:, 0], centre[:, 1], color="0.5", lw=0.8, ls=":", label="lane centreline")
-    g = lane.origin + goal * lane.u
-    ax.plot([g[0] - 1.5 * lane.nrm[0], g[0] + 1.5 * lane.nrm[0]],
-            [g[1] - 1.5 * lane.nrm[1], g[1] + 1.5 * lane.nrm[1]], color="tab:green",
-            lw=1.5, label="goal")
+
+
+def _draw_paths(ax: Any, records: Sequence[RunRecord], title: str) -> None:
+    """Each run's driven path of base_link (map m), one colour per run, on a map
+    of equal axes with the legend outside on the right."""
     cmap = plt.get_cmap("viridis")
     for i, rec in enumerate(records):
         if len(rec.truth_xy):
@@ -81,7 +70,29 @@ def plot_paths(scene: Scene, lane: Lane, records: Sequence[RunRecord], goal: flo
     ax.set_ylabel("map y, m")
     ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
     ax.autoscale_view()
-    ax.set_title("driven paths of base_link")
+    ax.set_title(title)
+
+
+def plot_paths(scene: Scene, lane: Lane, records: Sequence[RunRecord], goal: float,
+               path: str) -> None:
+    """Driven paths of base_link over the orchard map (m).
+
+    :param scene: the world's circles.
+    :param lane: the world's lane frame.
+    :param records: the runs, one path each.
+    :param goal: goal_along_lane (m).
+    :param path: PNG file to write.
+    """
+    fig, ax = plt.subplots(figsize=(14, 3.8))
+    _draw_scene(ax, scene)
+    s = np.array([-5.0, goal + 5.0])
+    centre = lane.origin[None, :] + s[:, None] * lane.u[None, :]
+    ax.plot(centre[:, 0], centre[:, 1], color="0.5", lw=0.8, ls=":", label="lane centreline")
+    g = lane.origin + goal * lane.u
+    ax.plot([g[0] - 1.5 * lane.nrm[0], g[0] + 1.5 * lane.nrm[0]],
+            [g[1] - 1.5 * lane.nrm[1], g[1] + 1.5 * lane.nrm[1]], color="tab:green",
+            lw=1.5, label="goal")
+    _draw_paths(ax, records, "driven paths of base_link")
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)
@@ -112,13 +123,7 @@ def plot_block_paths(world: WorldSpec, scene: Scene, records: Sequence[RunRecord
     span_a, span_c = a_hi - a_lo + 2 * h, c_hi - c_lo + 2 * h
     w = 12.0
     fig, ax = plt.subplots(figsize=(w, max(3.5, min(12.0, w * span_c / span_a)) + 0.6))
-    for circles, colour, label in ((scene.canopies, "#b5d99c", "canopy"),
-                                   (scene.trunks, "#6b4f2a", "trunk"),
-                                   (scene.clutter, "#9bbf6a", "clutter"),
-                                   (scene.obstacles, "tab:red", "obstacle")):
-        for k, (x, y, r) in enumerate(circles):
-            ax.add_patch(plt.Circle((x, y), max(r, 0.03), color=colour,
-                                    label=label if k == 0 else None))
+    _draw_scene(ax, scene)
     for k, i in enumerate(b.lanes):
         ln = b.lane(i)
         x, y = to_map([ln.start, ln.end], [ln.centre, ln.centre])
@@ -133,19 +138,8 @@ def plot_block_paths(world: WorldSpec, scene: Scene, records: Sequence[RunRecord
     x, y = to_map([a_lo - h, a_hi + h, a_hi + h, a_lo - h, a_lo - h],
                   [c_lo - h, c_lo - h, c_hi + h, c_hi + h, c_lo - h])
     ax.plot(x, y, color="tab:orange", lw=1.0, label="headland edge (%.0f m)" % h)
-    cmap = plt.get_cmap("viridis")
-    for i, rec in enumerate(records):
-        if len(rec.truth_xy):
-            ax.plot(rec.truth_xy[:, 0], rec.truth_xy[:, 1], lw=1.0,
-                    color=cmap(i / max(1, len(records) - 1)),
-                    label="%.2f m/s%s" % (rec.speed_mps, "" if rec.completed else " (failed)"))
-    ax.set_aspect("equal")
-    ax.set_xlabel("map x, m")
-    ax.set_ylabel("map y, m")
-    ax.legend(fontsize=7, loc="upper left", bbox_to_anchor=(1.0, 1.0))
-    ax.autoscale_view()
-    ax.set_title("driven paths of base_link over the block (lanes %s)"
-                 % ", ".join(str(i) for i in b.lanes))
+    _draw_paths(ax, records, "driven paths of base_link over the block (lanes %s)"
+                % ", ".join(str(i) for i in b.lanes))
     fig.tight_layout()
     fig.savefig(path, dpi=90)
     plt.close(fig)
