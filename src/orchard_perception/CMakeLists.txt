@@ -6,7 +6,8 @@ project(orchard_perception)
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 
-find_package(catkin REQUIRED COMPONENTS
+# The catkin packages built against, which users of this package get too.
+set(ROS_DEPENDENCIES
   cv_bridge
   diagnostic_updater
   geometry_msgs
@@ -20,6 +21,7 @@ find_package(catkin REQUIRED COMPONENTS
   tf2_ros
   visualization_msgs
 )
+find_package(catkin REQUIRED COMPONENTS ${ROS_DEPENDENCIES})
 find_package(OpenCV REQUIRED COMPONENTS core imgproc)
 find_package(Eigen3 REQUIRED)
 
@@ -29,19 +31,7 @@ catkin_python_setup()
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES orchard_row_detector row_detector_nodelet
-  CATKIN_DEPENDS
-    cv_bridge
-    diagnostic_updater
-    geometry_msgs
-    nodelet
-    orchard_msgs
-    pluginlib
-    roscpp
-    sensor_msgs
-    std_msgs
-    tf2
-    tf2_ros
-    visualization_msgs
+  CATKIN_DEPENDS ${ROS_DEPENDENCIES}
   DEPENDS OpenCV
 )
 
