@@ -9,23 +9,9 @@
 
 #include <gtest/gtest.h>
 
-#include <atomic>
-#include <cstdlib>
-#include <new>
+#include "test_util.h"
 
 using sick_lms_driver::ArrivalClock;
-
-// Counts heap allocations so marking and look-ups can be checked to make none.
-static std::atomic<uint64_t> g_allocations{ 0 };
-void* operator new(std::size_t n)
-{
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n))
-    return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace
 {
@@ -92,19 +78,19 @@ TEST(ArrivalClock, OlderThanEveryMarkIsExtrapolatedFromTheOldest)
 TEST(ArrivalClock, MarkingAndLookUpsAllocateNothing)
 {
   ArrivalClock c(0.001);
-  const uint64_t before = g_allocations.load();
+  const uint64_t before = sick_lms_driver::test::allocationCount();
   double sum = 0.0;
   for (int i = 0; i < 5000; ++i)
   {
     c.addChunk(37, at(1.0 + 0.01 * i));
     sum += seconds(c.firstByteOf(c.received() - 1, 372));
   }
-  EXPECT_EQ(g_allocations.load() - before, 0u);
+  EXPECT_EQ(sick_lms_driver::test::allocationCount() - before, 0u);
   EXPECT_GT(sum, 0.0);
   // The counter does see allocations.
   static int* volatile sink = nullptr;
   sink = new int(1);
-  EXPECT_GE(g_allocations.load() - before, 1u);
+  EXPECT_GE(sick_lms_driver::test::allocationCount() - before, 1u);
   delete sink;
 }
 

@@ -6,11 +6,8 @@
 // verified vectors of the LMS 2xx telegram listing.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
-#include <new>
 #include <cstdio>
-#include <cstdlib>
 #include <random>
 #include <string>
 #include <vector>
@@ -20,20 +17,9 @@
 #include "sick_lms_driver/replies.h"
 #include "sick_lms_driver/scan_assembler.h"
 #include "sick_lms_driver/telegram.h"
+#include "test_util.h"
 
 using namespace sick_lms_driver;
-
-// Counts heap allocations so the hot path can be checked to make none.
-static std::atomic<uint64_t> g_allocations{ 0 };
-void* operator new(std::size_t n)
-{
-  ++g_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n))
-    return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace
 {
@@ -295,7 +281,7 @@ TEST(HotPath, StreamDecodeAllocatesNothing)
   ScanData scan;
   AssembledScan out;
   std::size_t scans = 0, decoded = 0;
-  const uint64_t before = g_allocations.load();
+  const uint64_t before = test::allocationCount();
   for (std::size_t off = 0; off < stream.size(); off += 97)
   {
     dec.feedAll(stream.data() + off, std::min<std::size_t>(97, stream.size() - off),
@@ -307,12 +293,12 @@ TEST(HotPath, StreamDecodeAllocatesNothing)
                   scans += assembler.add(scan, &out) ? 1 : 0;
                 });
   }
-  const uint64_t allocations = g_allocations.load() - before;
+  const uint64_t allocations = test::allocationCount() - before;
   EXPECT_EQ(allocations, 0u);
   // The counter does see allocations.
   static std::vector<int>* volatile sink = nullptr;
   sink = new std::vector<int>(10);
-  EXPECT_GE(g_allocations.load() - before, 2u);
+  EXPECT_GE(test::allocationCount() - before, 2u);
   delete sink;
   EXPECT_EQ(decoded, 40u);
   EXPECT_GE(scans, 20u);

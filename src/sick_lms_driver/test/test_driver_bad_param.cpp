@@ -15,7 +15,6 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdio>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -25,13 +24,9 @@
 
 namespace
 {
-struct NodeRun
-{
-  int exit_code = -1;
-  std::vector<std::string> lines;
-};
+using sick_lms_driver::test::CommandResult;
 
-std::string joined(const NodeRun& r)
+std::string joined(const CommandResult& r)
 {
   std::ostringstream s;
   for (const auto& l : r.lines)
@@ -41,34 +36,18 @@ std::string joined(const NodeRun& r)
 
 std::string g_last_name;
 
-NodeRun runNodeNamed(const std::string& args)
+CommandResult runNodeNamed(const std::string& args)
 {
   // ROS_MASTER_URI comes from rostest; a unique name keeps runs apart.
   static int n = 0;
   g_last_name = "bad_param_" + std::to_string(n++);
-  const std::string cmd = std::string(LMS_DRIVER_NODE) + " __name:=" + g_last_name + " " + args + " 2>&1";
-  NodeRun r;
-  FILE* p = popen(cmd.c_str(), "r");
-  if (p == nullptr)
-    return r;
-  char buf[1024];
-  while (fgets(buf, sizeof(buf), p) != nullptr)
-  {
-    std::string line(buf);
-    while (!line.empty() && (line.back() == '\n' || line.back() == '\r'))
-      line.pop_back();
-    if (!line.empty())
-      r.lines.push_back(line);
-  }
-  const int st = pclose(p);
-  r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-  return r;
+  return sick_lms_driver::test::runCommand(std::string(LMS_DRIVER_NODE) + " __name:=" + g_last_name + " " + args);
 }
 
 /// The node exits 2 with one FATAL line "<node>: parameter ~<param>: <problem>".
 void expectOneLineNaming(const std::string& args, const std::string& param)
 {
-  NodeRun r = runNodeNamed(args);
+  CommandResult r = runNodeNamed(args);
   EXPECT_EQ(r.exit_code, 2) << args << "\n" << joined(r);
   ASSERT_EQ(r.lines.size(), 1u) << args << "\n" << joined(r);
   EXPECT_NE(r.lines[0].find("[FATAL]"), std::string::npos) << r.lines[0];
@@ -78,7 +57,7 @@ void expectOneLineNaming(const std::string& args, const std::string& param)
 TEST(BadParameter, BaudNotAnLmsRate)
 {
   expectOneLineNaming("_serial_baud:=57600 _serial_port:=/dev/null", "serial_baud");
-  NodeRun r = runNodeNamed("_serial_baud:=1234");
+  CommandResult r = runNodeNamed("_serial_baud:=1234");
   ASSERT_EQ(r.lines.size(), 1u) << joined(r);
   EXPECT_NE(r.lines[0].find("parameter ~serial_baud: must be one of 9600|19200|38400|500000, got 1234"),
             std::string::npos)
@@ -105,7 +84,7 @@ TEST(BadParameter, TimeOffsetNotANumber)
 
 TEST(BadParameter, DeprecatedNameWithABadValueIsNamedAsGiven)
 {
-  NodeRun r = runNodeNamed("_baud:=57600");
+  CommandResult r = runNodeNamed("_baud:=57600");
   EXPECT_EQ(r.exit_code, 2) << joined(r);
   ASSERT_EQ(r.lines.size(), 2u) << joined(r);
   EXPECT_NE(r.lines[0].find("[ WARN]"), std::string::npos) << r.lines[0];

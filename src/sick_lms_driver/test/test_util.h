@@ -5,8 +5,9 @@
 /**
  * @file test_util.h
  * @brief Helpers shared by the sick_lms_driver tests (no ROS): waiting for a
- * condition with a deadline, unique link paths, a raw pty pair, and a host
- * client that talks to an LMS (or the emulator) through a tty path.
+ * condition with a deadline, unique link paths, a raw pty pair, a host client
+ * that talks to an LMS (or the emulator) through a tty path, running a command
+ * and capturing its output, counting heap allocations.
  */
 #ifndef SICK_LMS_DRIVER_TEST_UTIL_H
 #define SICK_LMS_DRIVER_TEST_UTIL_H
@@ -14,6 +15,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <pty.h>
+#include <sys/wait.h>
 #include <termios.h>
 #include <unistd.h>
 
@@ -21,6 +23,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <functional>
 #include <string>
 #include <thread>
@@ -294,6 +297,38 @@ private:
   int fd_ = -1;
   TelegramDecoder decoder_{ DecoderRole::kHost, 0 };
 };
+
+/// What a command printed (stdout and stderr, non-empty lines) and its exit status.
+struct CommandResult
+{
+  int exit_code = -1;  ///< the exit status, 128 + signal when killed, -1 when it could not run
+  std::vector<std::string> lines;
+};
+
+/// Runs @p cmd with /bin/sh, stderr joined to stdout, and waits for it to end.
+inline CommandResult runCommand(const std::string& cmd)
+{
+  CommandResult r;
+  FILE* p = popen((cmd + " 2>&1").c_str(), "r");
+  if (p == nullptr)
+    return r;
+  char buf[1024];
+  while (fgets(buf, sizeof(buf), p) != nullptr)
+  {
+    std::string line(buf);
+    while (!line.empty() && (line.back() == '\n' || line.back() == '\r'))
+      line.pop_back();
+    if (!line.empty())
+      r.lines.push_back(line);
+  }
+  const int st = pclose(p);
+  r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  return r;
+}
+
+/// Heap allocations (operator new calls) so far in this process; defined by
+/// alloc_counter.cpp, which a test binary links to count them.
+std::uint64_t allocationCount();
 
 }  // namespace test
 }  // namespace sick_lms_driver
