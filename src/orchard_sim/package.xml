@@ -35,5 +35,6 @@
   <exec_depend>python3-matplotlib</exec_depend>
 
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
   <test_depend>rostest</test_depend>
 </package>

@@ -16,4 +16,5 @@
   <buildtool_depend>python3-setuptools</buildtool_depend>
   <exec_depend>python3-yaml</exec_depend>
   <test_depend>python3-pytest</test_depend>
+  <test_depend>python3-hypothesis</test_depend>
 </package>

@@ -10,26 +10,18 @@ import os
 import re
 
 import yaml
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import given, strategies as st
 
 from orchard_sim.family import FamilyError, load_family, parse_family
 from orchard_sim.odometry import OdometryErrors
 from orchard_sim.world import WorldError, load_world, parse_world
+from orchard_tractor.strategies import SETTINGS, doc_keys, doc_paths, junk
 
 PKG = os.path.realpath(os.path.join(os.path.dirname(os.path.realpath(__file__)), "..", ".."))
 ROOT = os.path.realpath(os.path.join(PKG, "..", ".."))
 WORLD_FILES = sorted(glob.glob(os.path.join(PKG, "worlds", "*.yaml"))
                      + glob.glob(os.path.join(ROOT, "tests", "worlds", "*.yaml")))
 FAMILY_FILE = os.path.join(PKG, "families", "default.yaml")
-SETTINGS = settings(max_examples=200, deadline=None, derandomize=True,
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-
-scalars = (st.none() | st.booleans() | st.integers(-10 ** 6, 10 ** 6)
-           | st.integers(10 ** 300, 10 ** 400)
-           | st.floats(allow_nan=True, allow_infinity=True) | st.text(max_size=6))
-junk = st.recursive(
-    scalars, lambda c: st.lists(c, max_size=4)
-    | st.dictionaries(st.text(max_size=6) | st.integers(-3, 3), c, max_size=4), max_leaves=6)
 
 
 def _load(path):
@@ -37,35 +29,11 @@ def _load(path):
         return yaml.safe_load(f)
 
 
-def _paths(doc, prefix=()):
-    """Every (path, value) in a parsed YAML document, the root included."""
-    yield prefix
-    if isinstance(doc, dict):
-        for k, v in doc.items():
-            yield from _paths(v, prefix + (k,))
-    elif isinstance(doc, list):
-        for i, v in enumerate(doc):
-            yield from _paths(v, prefix + (i,))
-
-
-def _keys(doc):
-    """Every mapping key in a document, as text."""
-    out = set()
-    if isinstance(doc, dict):
-        for k, v in doc.items():
-            out.add(str(k))
-            out |= _keys(v)
-    elif isinstance(doc, list):
-        for v in doc:
-            out |= _keys(v)
-    return out
-
-
 def mutated(draw, base):
     """A copy of @p base with one value replaced by junk, one key dropped or one
     unknown key added."""
     doc = copy.deepcopy(base)
-    path = draw(st.sampled_from(list(_paths(doc))))
+    path = draw(st.sampled_from(list(doc_paths(doc))))
     action = draw(st.sampled_from(("replace", "drop", "add")))
     if not path:
         return draw(junk) if action == "replace" else doc
@@ -101,7 +69,7 @@ def names_a_key(message, keys):
 
 
 WORLD_BASES = [_load(p) for p in WORLD_FILES]
-WORLD_KEYS = set().union(*(_keys(w) for w in WORLD_BASES)) | {
+WORLD_KEYS = set().union(*(doc_keys(w) for w in WORLD_BASES)) | {
     "world", "rows", "start_pose", "goal_along_lane", "block", "lanes", "headland_m",
     "start", "end", "tree_spacing", "trunk_radius", "x", "y", "radius", "yaw_deg",
     "amplitude_m", "wavelength_m", "choices"}
@@ -111,7 +79,7 @@ def check_world(doc):
     try:
         w = parse_world(doc, name="prop")
     except WorldError as e:
-        assert names_a_key(str(e), WORLD_KEYS | _keys(doc)), str(e)
+        assert names_a_key(str(e), WORLD_KEYS | doc_keys(doc)), str(e)
         return
     assert w.rows and all(math.isfinite(c) for c in w.start_pose)
 
@@ -144,20 +112,20 @@ def test_load_world_of_any_file(tmp_path_factory, content):
 
 def _keys_or_empty(path):
     try:
-        return _keys(_load(path))
+        return doc_keys(_load(path))
     except Exception:
         return set()
 
 
 FAMILY_BASE = _load(FAMILY_FILE)
-FAMILY_KEYS = _keys(FAMILY_BASE) | {"family"}
+FAMILY_KEYS = doc_keys(FAMILY_BASE) | {"family"}
 
 
 def check_family(doc):
     try:
         parse_family(doc, name="prop")
     except FamilyError as e:
-        assert names_a_key(str(e), FAMILY_KEYS | _keys(doc)), str(e)
+        assert names_a_key(str(e), FAMILY_KEYS | doc_keys(doc)), str(e)
 
 
 @SETTINGS

@@ -8,21 +8,13 @@ import math
 import os
 
 import yaml
-from hypothesis import HealthCheck, given, settings, strategies as st
+from hypothesis import given, strategies as st
 
 from orchard_tractor import (TractorConfigError, load_tractor, parse_laser_in_antenna,
                              parse_tractor)
+from orchard_tractor.strategies import SETTINGS, doc_keys, doc_paths, junk
 
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data")
-SETTINGS = settings(max_examples=200, deadline=None, derandomize=True,
-                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.data_too_large])
-
-scalars = (st.none() | st.booleans() | st.integers(-10 ** 6, 10 ** 6)
-           | st.integers(10 ** 300, 10 ** 400)
-           | st.floats(allow_nan=True, allow_infinity=True) | st.text(max_size=6))
-junk = st.recursive(
-    scalars, lambda c: st.lists(c, max_size=4)
-    | st.dictionaries(st.text(max_size=6) | st.integers(-3, 3), c, max_size=4), max_leaves=6)
 
 with open(os.path.join(DATA, "tractor.yaml")) as _f:
     BASE = yaml.safe_load(_f)
@@ -32,29 +24,10 @@ with open(os.path.join(DATA, "calibration.yaml")) as _f:
     CALIBRATION = yaml.safe_load(_f)
 
 
-def _paths(doc, prefix=()):
-    yield prefix
-    if isinstance(doc, dict):
-        for k, v in doc.items():
-            yield from _paths(v, prefix + (k,))
-
-
-def _keys(doc):
-    out = set()
-    if isinstance(doc, dict):
-        for k, v in doc.items():
-            out.add(str(k))
-            out |= _keys(v)
-    elif isinstance(doc, list):
-        for v in doc:
-            out |= _keys(v)
-    return out
-
-
 def mutated(draw, base):
     """@p base with one value replaced by junk, one key dropped or one unknown key added."""
     doc = copy.deepcopy(base)
-    path = draw(st.sampled_from([p for p in _paths(doc) if p]))
+    path = draw(st.sampled_from([p for p in doc_paths(doc, into_lists=False) if p]))
     parent = doc
     for p in path[:-1]:
         parent = parent[p]
@@ -75,27 +48,27 @@ def check(parse, doc, known):
         msg = str(e)
         assert msg.startswith("prop.yaml: "), msg
         key = msg[len("prop.yaml: "):].split(": ", 1)[0].split(".")[-1]
-        assert key in known or key in _keys(doc), msg
+        assert key in known or key in doc_keys(doc), msg
 
 
 @SETTINGS
 @given(st.data())
 def test_tractor_mutations_load_or_name_the_key(data):
     doc = mutated(data.draw, BASE)
-    check(parse_tractor, doc, _keys(BASE))
+    check(parse_tractor, doc, doc_keys(BASE))
 
 
 @SETTINGS
 @given(st.dictionaries(st.sampled_from(("tractor", "gps_antenna")), junk, max_size=2))
 def test_tractor_from_junk_names_the_key(doc):
-    check(parse_tractor, doc, _keys(BASE))
+    check(parse_tractor, doc, doc_keys(BASE))
 
 
 @SETTINGS
 @given(st.data())
 def test_calibration_mutations_load_or_name_the_key(data):
     doc = mutated(data.draw, CALIBRATION)
-    check(parse_laser_in_antenna, doc, _keys(CALIBRATION))
+    check(parse_laser_in_antenna, doc, doc_keys(CALIBRATION))
 
 
 @SETTINGS
