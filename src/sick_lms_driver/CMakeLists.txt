@@ -154,7 +154,7 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_driver_sim_clock lms_driver_node ${PROJECT_NAME}_nodelet lms2xx_emulator)
 
   # LmsDriver (no ROS) against the emulator core.
-  catkin_add_gtest(test_driver_emulator test/test_driver_emulator.cpp TIMEOUT 120)
+  catkin_add_gtest(test_driver_emulator test/test_driver_emulator.cpp test/alloc_counter.cpp TIMEOUT 120)
   target_link_libraries(test_driver_emulator ${PROJECT_NAME}_core sick_lms_emulator)
   catkin_add_gtest(test_driver_sequence test/test_driver_sequence.cpp TIMEOUT 60)
   target_link_libraries(test_driver_sequence ${PROJECT_NAME}_core sick_lms_emulator util)

@@ -17,26 +17,11 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
-#include <cstdlib>
 #include <mutex>
-#include <new>
 #include <thread>
 #include <vector>
 
 #include "test_util.h"
-
-// Counts the heap allocations of each thread, so the driver thread's can be read
-// from its own scan callback.
-static thread_local uint64_t t_allocations = 0;
-void* operator new(std::size_t n)
-{
-  ++t_allocations;
-  if (void* p = std::malloc(n == 0 ? 1 : n))
-    return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 using namespace sick_lms_driver;
 using sick_lms_driver::test::waitFor;
@@ -385,7 +370,7 @@ TEST_F(DriverEmulatorTest, StreamingAllocatesNothingPerTelegram)
                                 const std::size_t i = seen.load();
                                 if (i < kScans)
                                 {
-                                  counts[i] = t_allocations;
+                                  counts[i] = sick_lms_driver::test::threadAllocationCount();
                                   seen.store(i + 1);
                                 }
                               }));

@@ -330,6 +330,9 @@ inline CommandResult runCommand(const std::string& cmd)
 /// alloc_counter.cpp, which a test binary links to count them.
 std::uint64_t allocationCount();
 
+/// Heap allocations (operator new calls) so far on the calling thread (alloc_counter.cpp).
+std::uint64_t threadAllocationCount();
+
 }  // namespace test
 }  // namespace sick_lms_driver
 
