@@ -148,6 +148,8 @@ def test_wall_survey_recovers_a_true_mount_the_stack_does_not_know(tmp_path):
     bag = str(tmp_path / "wall.bag")
     x, y, yaw_deg = TRUE_MOUNT[0], TRUE_MOUNT[1] + 0.05, TRUE_MOUNT[2] + 1.0
     p = subprocess.run(["rosrun", "orchard_sim", "wall_survey", "--world", WALL_WORLD,
+                        "--tractor-config", os.path.join(BRINGUP_CONFIG, "tractor.yaml"),
+                        "--calibration", os.path.join(BRINGUP_CONFIG, "calibration.yaml"),
                         "--true-mount", "%g,%g,%g" % (x, y, yaw_deg), "--out", bag],
                        capture_output=True, text=True, timeout=120)
     assert p.returncode == 0, p.stdout + p.stderr

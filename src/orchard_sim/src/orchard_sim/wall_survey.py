@@ -14,7 +14,6 @@ without ROS (:func:`plan_stops`); only writing the bag needs rosbag.
 
 import argparse
 import math
-import os
 import sys
 from dataclasses import dataclass
 from typing import List, Optional, Sequence, Tuple
@@ -136,26 +135,24 @@ def _mount(text: str) -> MountSpec:
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    """``rosrun orchard_sim wall_survey --world WALL.yaml --out wall.bag``.
+    """``rosrun orchard_sim wall_survey --world WALL.yaml --tractor-config TRACTOR.yaml
+    --calibration CALIBRATION.yaml --out wall.bag``.
 
-    Options: ``--tractor-config``, ``--calibration`` (the stack's files, by
-    default orchard_bringup's), ``--true-mount X,Y,YAW_DEG`` (the laser's real
-    place on the antenna, overriding the world's true_mount), ``--stops N``,
-    ``--seed S``. Prints the ``--wall E0,N0,E1,N1`` argument of
-    calibrate_lms. Exit status 0, 2 on bad arguments or files.
+    Required: ``--world``, ``--out``, ``--tractor-config`` and
+    ``--calibration`` (the stack's tractor model and laser calibration, given
+    by the caller: this package reads no other package's files). Options:
+    ``--true-mount X,Y,YAW_DEG`` (the laser's real place on the antenna,
+    overriding the world's true_mount), ``--stops N``, ``--seed S``. Prints
+    the ``--wall E0,N0,E1,N1`` argument of calibrate_lms. Exit status 0, 2 on
+    bad arguments or files (argparse names a missing option on its error line).
     """
-    here = os.path.dirname(os.path.abspath(__file__))
-    bringup = os.path.join(here, "..", "..", "..", "orchard_bringup", "config")
-    try:
-        import rospkg
-        bringup = os.path.join(rospkg.RosPack().get_path("orchard_bringup"), "config")
-    except Exception:   # no ROS package path: the source tree's layout
-        pass
     ap = argparse.ArgumentParser(prog="wall_survey", description=__doc__.splitlines()[0])
     ap.add_argument("--world", required=True, help="wall world (one row)")
     ap.add_argument("--out", required=True, help="bag to write")
-    ap.add_argument("--tractor-config", default=os.path.join(bringup, "tractor.yaml"))
-    ap.add_argument("--calibration", default=os.path.join(bringup, "calibration.yaml"))
+    ap.add_argument("--tractor-config", required=True, metavar="YAML",
+                    help="tractor model (e.g. orchard_bringup's config/tractor.yaml)")
+    ap.add_argument("--calibration", required=True, metavar="YAML",
+                    help="laser on the antenna (e.g. orchard_bringup's config/calibration.yaml)")
     ap.add_argument("--true-mount", type=_mount, metavar="X,Y,YAW_DEG")
     ap.add_argument("--stops", type=int, default=STOPS)
     ap.add_argument("--seed", type=int, default=17)
