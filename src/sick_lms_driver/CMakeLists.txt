@@ -74,6 +74,8 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_emulator sick_lms_emulator sick_lms_protocol)
   catkin_add_gtest(test_emulator_device test/test_emulator_device.cpp)
   target_link_libraries(test_emulator_device sick_lms_emulator sick_lms_protocol)
+  catkin_add_gtest(test_pty_link test/test_pty_link.cpp)
+  target_link_libraries(test_pty_link sick_lms_emulator sick_lms_protocol)
 
   catkin_add_gtest(test_emulator_cli test/test_emulator_cli.cpp TIMEOUT 60)
   target_link_libraries(test_emulator_cli sick_lms_protocol)

@@ -122,12 +122,7 @@ public:
     if (pid_ > 0)
     {
       kill(pid_, SIGINT);
-      int st = 0;
-      if (!sick_lms_driver::test::waitFor([&] { return waitpid(pid_, &st, WNOHANG) == pid_; }, 5.0, 0.02))
-      {
-        kill(pid_, SIGKILL);
-        waitpid(pid_, &st, 0);
-      }
+      sick_lms_driver::test::waitExit(pid_, 5.0, 0.02);
     }
     if (out_ >= 0)
       ::close(out_);

@@ -27,9 +27,12 @@
 #include <sensor_msgs/LaserScan.h>
 
 #include "sick_lms_driver/emulator.h"
+#include "test_util.h"
 
 namespace
 {
+using sick_lms_driver::test::waitForLocked;
+
 struct Observed
 {
   std::mutex m;
@@ -69,22 +72,6 @@ double numeric(const diagnostic_msgs::DiagnosticStatus& s, const std::string& ke
   return v.empty() ? -1.0 : std::stod(v);
 }
 
-bool spinUntil(const std::function<bool()>& cond, double timeout_s)
-{
-  ros::WallTime end = ros::WallTime::now() + ros::WallDuration(timeout_s);
-  while (ros::ok() && ros::WallTime::now() < end)
-  {
-    {
-      std::lock_guard<std::mutex> l(g_obs.m);
-      if (cond())
-        return true;
-    }
-    ros::WallDuration(0.01).sleep();
-  }
-  std::lock_guard<std::mutex> l(g_obs.m);
-  return cond();
-}
-
 double rateOver(double seconds)
 {
   std::size_t n0;
@@ -106,13 +93,16 @@ double g_time_offset = 0.0;
 
 TEST(DriverAgainstEmulator, Check)
 {
-  ASSERT_TRUE(spinUntil([] { return g_obs.scans.size() >= 3; }, 15.0)) << "no scans on 'scan'";
+  ASSERT_TRUE(waitForLocked(
+      g_obs.m, [] { return g_obs.scans.size() >= 3; }, 15.0))
+      << "no scans on 'scan'";
 
   if (g_check == "scene")
   {
     // Scans encoded before the emulator got the scene are all +Inf: wait for the scene.
     std::size_t first_scene = 0;
-    ASSERT_TRUE(spinUntil(
+    ASSERT_TRUE(waitForLocked(
+        g_obs.m,
         [&first_scene]
         {
           for (std::size_t k = 0; k < g_obs.scans.size(); ++k)
@@ -126,7 +116,8 @@ TEST(DriverAgainstEmulator, Check)
         },
         10.0))
         << "the scene never reached the driver's output";
-    ASSERT_TRUE(spinUntil([first_scene] { return g_obs.scans.size() >= first_scene + 6; }, 5.0));
+    ASSERT_TRUE(waitForLocked(
+        g_obs.m, [first_scene] { return g_obs.scans.size() >= first_scene + 6; }, 5.0));
     const double mpc = g_units == "mm" ? 0.001 : 0.01;
     std::lock_guard<std::mutex> l(g_obs.m);
     for (std::size_t k = g_obs.scans.size() - 5; k < g_obs.scans.size(); ++k)
@@ -171,7 +162,9 @@ TEST(DriverAgainstEmulator, Check)
 
   if (g_check == "crc")
   {
-    ASSERT_TRUE(spinUntil([] { return !g_obs.status.empty(); }, 5.0)) << "no LMS status on /diagnostics";
+    ASSERT_TRUE(waitForLocked(
+        g_obs.m, [] { return !g_obs.status.empty(); }, 5.0))
+        << "no LMS status on /diagnostics";
     const double rate = rateOver(2.5);
     std::lock_guard<std::mutex> l(g_obs.m);
     const double first = numeric(g_obs.status.front().second, "CRC errors");
@@ -207,7 +200,7 @@ TEST(DriverAgainstEmulator, Check)
         }
       return false;
     };
-    ASSERT_TRUE(spinUntil(findGap, 12.0)) << "the stream never stopped: unplug not seen";
+    ASSERT_TRUE(waitForLocked(g_obs.m, findGap, 12.0)) << "the stream never stopped: unplug not seen";
     double unplug_for = 1.0;
     ros::param::get("~unplug_for", unplug_for);
     std::lock_guard<std::mutex> l(g_obs.m);
@@ -230,7 +223,8 @@ TEST(DriverAgainstEmulator, Check)
   {
     const double rate = rateOver(3.0);
     EXPECT_GT(rate, g_expected_rate * 0.5);
-    ASSERT_TRUE(spinUntil([] { return !g_obs.status.empty(); }, 5.0));
+    ASSERT_TRUE(waitForLocked(
+        g_obs.m, [] { return !g_obs.status.empty(); }, 5.0));
     std::lock_guard<std::mutex> l(g_obs.m);
     const auto& st = g_obs.status.back().second;
     EXPECT_GT(numeric(st, "Bytes discarded"), 0.0);
@@ -246,8 +240,8 @@ TEST(DriverAgainstEmulator, ReconnectCounterAfterUnplug)
 {
   if (g_check != "unplug")
     return;
-  ASSERT_TRUE(
-      spinUntil([] { return !g_obs.status.empty() && numeric(g_obs.status.back().second, "Reconnects") >= 1.0; }, 6.0))
+  ASSERT_TRUE(waitForLocked(
+      g_obs.m, [] { return !g_obs.status.empty() && numeric(g_obs.status.back().second, "Reconnects") >= 1.0; }, 6.0))
       << "Reconnects did not rise on /diagnostics";
   std::lock_guard<std::mutex> l(g_obs.m);
   EXPECT_EQ(value(g_obs.status.back().second, "State"), "streaming");

@@ -22,6 +22,8 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/LaserScan.h>
 
+#include "test_util.h"
+
 namespace
 {
 using Steady = std::chrono::steady_clock;
@@ -57,16 +59,8 @@ void scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
 
 TEST(DriverOnSimTime, StampAgeIsWireTimeInSimSeconds)
 {
-  const Steady::time_point end = Steady::now() + std::chrono::seconds(30);
-  while (Steady::now() < end && ros::ok())
-  {
-    {
-      std::lock_guard<std::mutex> l(g_m);
-      if (static_cast<int>(g_received.size()) >= g_scans)
-        break;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  sick_lms_driver::test::waitForLocked(
+      g_m, [] { return static_cast<int>(g_received.size()) >= g_scans; }, 30.0, 0.01);
   std::lock_guard<std::mutex> l(g_m);
   ASSERT_GE(static_cast<int>(g_received.size()), g_scans) << "too few scans on 'scan'";
   // The first byte came at least the wire time (less one write slice of the emulator and

@@ -432,11 +432,7 @@ TEST_F(EmulatorTest, UnplugClosesAndRelinks)
   client_.close();
   EXPECT_TRUE(test::waitForPath(link_, false, 0.3));  // gone while unplugged
   // Back after the unplug time.
-  const double deadline = now() + 2.0;
-  bool reopened = false;
-  while (now() < deadline && !(reopened = client_.open(link_, 9600)))
-    std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  ASSERT_TRUE(reopened);
+  ASSERT_TRUE(test::waitFor([this] { return client_.open(link_, 9600); }, 2.0, 0.02));
   ev = client_.transact(makeStatusRequest(), kReplyStatus);
   EXPECT_NE(findTelegram(ev, kReplyStatus), nullptr);
   EXPECT_EQ(emu_->stats().unplugs, 1u);

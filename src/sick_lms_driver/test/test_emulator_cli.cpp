@@ -15,10 +15,8 @@
 #include <termios.h>
 #include <unistd.h>
 
-#include <chrono>
 #include <cmath>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "sick_lms_driver/commands.h"
@@ -32,8 +30,6 @@ namespace
 {
 
 using test::HostClient;
-
-double now() { return test::steadySeconds(); }
 
 pid_t spawn(const std::vector<std::string>& args)
 {
@@ -55,21 +51,6 @@ pid_t spawn(const std::vector<std::string>& args)
   return pid;
 }
 
-int waitExit(pid_t pid, double timeout)
-{
-  const double end = now() + timeout;
-  int status = 0;
-  while (now() < end)
-  {
-    if (waitpid(pid, &status, WNOHANG) == pid)
-      return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  kill(pid, SIGKILL);
-  waitpid(pid, &status, 0);
-  return -1;
-}
-
 std::string link(const char* name) { return test::uniquePath(std::string("cli_") + name); }
 
 }  // namespace
@@ -81,15 +62,14 @@ TEST(EmulatorCli, RunsWithoutMasterAndRemovesLinkOnSignal)
   ASSERT_EQ(symlink("/nonexistent/pts", path.c_str()), 0);
   const pid_t pid = spawn({ "--link", path, "--baud", "38400", "--type", "LMS291;S05;V09.99 " });
   ASSERT_GT(pid, 0);
-  const double end = now() + 5.0;
   char target[256] = {};
-  while (now() < end)
-  {
-    const ssize_t n = readlink(path.c_str(), target, sizeof(target) - 1);
-    if (n > 0 && std::string(target, n).rfind("/dev/pts/", 0) == 0)
-      break;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
+  test::waitFor(
+      [&]
+      {
+        const ssize_t n = readlink(path.c_str(), target, sizeof(target) - 1);
+        return n > 0 && std::string(target, n).rfind("/dev/pts/", 0) == 0;
+      },
+      5.0, 0.01);
   ASSERT_EQ(std::string(target).rfind("/dev/pts/", 0), 0u) << target;
   HostClient host;
   ASSERT_TRUE(host.open(path, 38400));
@@ -104,7 +84,7 @@ TEST(EmulatorCli, RunsWithoutMasterAndRemovesLinkOnSignal)
   EXPECT_EQ(st.baud, 38400u);
   host.close();
   kill(pid, SIGTERM);
-  EXPECT_EQ(waitExit(pid, 3.0), 0);
+  EXPECT_EQ(test::waitExit(pid, 3.0), 0);
   EXPECT_NE(access(path.c_str(), F_OK), 0);
   struct stat sb;
   EXPECT_NE(lstat(path.c_str(), &sb), 0) << "link left behind";
@@ -112,11 +92,11 @@ TEST(EmulatorCli, RunsWithoutMasterAndRemovesLinkOnSignal)
 
 TEST(EmulatorCli, BadArgumentsExitWithUsage)
 {
-  EXPECT_EQ(waitExit(spawn({ "--bogus" }), 3.0), 2);
-  EXPECT_EQ(waitExit(spawn({}), 3.0), 2);  // no --link
-  EXPECT_EQ(waitExit(spawn({ "--link", link("x"), "--drop-bytes", "2" }), 3.0), 2);
-  EXPECT_EQ(waitExit(spawn({ "--link", link("y"), "--baud", "12345" }), 3.0), 1);
-  EXPECT_EQ(waitExit(spawn({ "--link", link("z"), "--seed" }), 3.0), 2);
+  EXPECT_EQ(test::waitExit(spawn({ "--bogus" }), 3.0), 2);
+  EXPECT_EQ(test::waitExit(spawn({}), 3.0), 2);  // no --link
+  EXPECT_EQ(test::waitExit(spawn({ "--link", link("x"), "--drop-bytes", "2" }), 3.0), 2);
+  EXPECT_EQ(test::waitExit(spawn({ "--link", link("y"), "--baud", "12345" }), 3.0), 1);
+  EXPECT_EQ(test::waitExit(spawn({ "--link", link("z"), "--seed" }), 3.0), 2);
 }
 
 TEST(EmulatorCli, UnplugAtReLinksAndCorruptEveryCounts)
@@ -149,7 +129,7 @@ TEST(EmulatorCli, UnplugAtReLinksAndCorruptEveryCounts)
   ASSERT_FALSE(again.ask(makeStopContinuous(), kReplySwitchMode).empty());
   again.close();
   kill(pid, SIGINT);
-  EXPECT_EQ(waitExit(pid, 3.0), 0);
+  EXPECT_EQ(test::waitExit(pid, 3.0), 0);
 }
 
 int main(int argc, char** argv)

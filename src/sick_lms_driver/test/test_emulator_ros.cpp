@@ -83,17 +83,15 @@ TEST(EmulatorRos, SceneThenSimScanThenUnplug)
   for (int i = 0; i <= 180; ++i)
     msg.ranges.push_back(i == 90 ? std::numeric_limits<float>::infinity() : (i < 90 ? 6.0f : 4.0f));
   scan_pub.publish(msg);
-  bool seen = false;
   int requests = 0;
-  const ros::WallTime end = ros::WallTime::now() + ros::WallDuration(10.0);
-  while (!seen && ros::WallTime::now() < end)
-  {
-    ++requests;
-    counts = requestScan(host);
-    seen = counts.size() == 361u && counts[0] == 600;
-    ros::WallDuration(0.05).sleep();
-  }
-  ASSERT_TRUE(seen);
+  ASSERT_TRUE(test::waitFor(
+      [&]
+      {
+        ++requests;
+        counts = requestScan(host);
+        return counts.size() == 361u && counts[0] == 600;
+      },
+      10.0, 0.05));
   const int requests_made = 1 + requests;
   EXPECT_EQ(counts[10], 600);
   EXPECT_EQ(counts[180], 8183);  // straight ahead: no return
@@ -117,14 +115,8 @@ TEST(EmulatorRos, SceneThenSimScanThenUnplug)
                                                            diag[kv.key] = kv.value;
                                                        }
                                                      });
-  const ros::WallTime diag_end = ros::WallTime::now() + ros::WallDuration(5.0);
-  auto requestsSeen = [&]
-  {
-    std::lock_guard<std::mutex> lock(diag_mutex);
-    return diag.count("Requests") && std::stoi(diag["Requests"]) >= requests_made;
-  };
-  while (!requestsSeen() && ros::WallTime::now() < diag_end)
-    ros::WallDuration(0.05).sleep();
+  test::waitForLocked(
+      diag_mutex, [&] { return diag.count("Requests") && std::stoi(diag["Requests"]) >= requests_made; }, 5.0, 0.05);
   {
     std::lock_guard<std::mutex> lock(diag_mutex);
     ASSERT_TRUE(diag.count("Requests")) << "no emulator status on /diagnostics";
@@ -138,9 +130,7 @@ TEST(EmulatorRos, SceneThenSimScanThenUnplug)
   host.close();
   std_msgs::Float64 u;
   u.data = 1.0;
-  const ros::WallTime sub_end = ros::WallTime::now() + ros::WallDuration(10.0);
-  while (unplug_pub.getNumSubscribers() == 0 && ros::WallTime::now() < sub_end)
-    ros::WallDuration(0.02).sleep();
+  test::waitFor([&] { return unplug_pub.getNumSubscribers() > 0; }, 10.0, 0.02);
   unplug_pub.publish(u);
   EXPECT_TRUE(waitForLink(false, 3.0));
   EXPECT_TRUE(waitForLink(true, 3.0));

@@ -9,16 +9,17 @@
 #include <gtest/gtest.h>
 
 #include <fcntl.h>
-#include <poll.h>
-#include <pty.h>
 #include <sys/ioctl.h>
 #include <termios.h>
 #include <unistd.h>
 
 #include <cerrno>
 #include <chrono>
+#include <string>
 #include <thread>
 #include <vector>
+
+#include "test_util.h"
 
 using sick_lms_driver::IoStatus;
 using sick_lms_driver::SerialError;
@@ -26,55 +27,15 @@ using sick_lms_driver::SerialPort;
 
 namespace
 {
-double secondsSince(std::chrono::steady_clock::time_point t0)
-{
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-}
+using sick_lms_driver::test::secondsSince;
 
+/// A pty pair per test: the port under test opens the slave by path, the test plays the device on the master.
 class PtyTest : public ::testing::Test
 {
 protected:
-  void SetUp() override
-  {
-    char name[128];
-    ASSERT_EQ(openpty(&master_, &slave_, name, nullptr, nullptr), 0);
-    slave_path_ = name;
-    termios tio{};
-    ASSERT_EQ(tcgetattr(master_, &tio), 0);
-    cfmakeraw(&tio);
-    ASSERT_EQ(tcsetattr(master_, TCSANOW, &tio), 0);
-    // The port opens the slave by path; the opener's fd is not needed and would keep the tty alive.
-    ::close(slave_);
-    slave_ = -1;
-  }
-  void TearDown() override { closeMaster(); }
-  void closeMaster()
-  {
-    if (master_ >= 0)
-      ::close(master_);
-    master_ = -1;
-  }
-  std::vector<uint8_t> readMaster(std::size_t want, int timeout_ms)
-  {
-    std::vector<uint8_t> out;
-    auto t0 = std::chrono::steady_clock::now();
-    while (out.size() < want && secondsSince(t0) * 1000.0 < timeout_ms)
-    {
-      pollfd p{ master_, POLLIN, 0 };
-      if (poll(&p, 1, 20) > 0)
-      {
-        uint8_t b[256];
-        ssize_t r = ::read(master_, b, sizeof(b));
-        if (r > 0)
-          out.insert(out.end(), b, b + r);
-      }
-    }
-    return out;
-  }
+  void SetUp() override { ASSERT_TRUE(pty_.open()); }
 
-  int master_ = -1;
-  int slave_ = -1;
-  std::string slave_path_;
+  sick_lms_driver::test::PtyPair pty_;
 };
 
 TEST_F(PtyTest, SetsAndReadsBackEveryRate)
@@ -82,15 +43,15 @@ TEST_F(PtyTest, SetsAndReadsBackEveryRate)
   SerialPort port;
   for (int baud : { 9600, 19200, 38400, 500000 })
   {
-    port.open(slave_path_, baud);
+    port.open(pty_.slavePath(), baud);
     EXPECT_EQ(port.baud(), baud);
     // The master sees the slave's termios: this is what an emulator observes.
     termios tio{};
-    ASSERT_EQ(tcgetattr(master_, &tio), 0);
+    ASSERT_EQ(tcgetattr(pty_.master(), &tio), 0);
     EXPECT_EQ(cfgetospeed(&tio), baud == 500000 ? B500000 : baud == 38400 ? B38400 : baud == 19200 ? B19200 : B9600);
     port.close();
   }
-  port.open(slave_path_, 9600);
+  port.open(pty_.slavePath(), 9600);
   for (int baud : { 19200, 500000, 38400, 9600 })
   {
     port.setBaud(baud);
@@ -101,7 +62,7 @@ TEST_F(PtyTest, SetsAndReadsBackEveryRate)
 TEST_F(PtyTest, RefusesUnsupportedRateAndMissingDevice)
 {
   SerialPort port;
-  EXPECT_THROW(port.open(slave_path_, 57600), SerialError);
+  EXPECT_THROW(port.open(pty_.slavePath(), 57600), SerialError);
   EXPECT_FALSE(port.isOpen());
   try
   {
@@ -112,7 +73,7 @@ TEST_F(PtyTest, RefusesUnsupportedRateAndMissingDevice)
   {
     EXPECT_EQ(e.errnoValue(), ENOENT);
   }
-  port.open(slave_path_, 38400);
+  port.open(pty_.slavePath(), 38400);
   EXPECT_THROW(port.setBaud(115200), SerialError);
   EXPECT_EQ(port.baud(), 38400);
 }
@@ -120,7 +81,7 @@ TEST_F(PtyTest, RefusesUnsupportedRateAndMissingDevice)
 TEST_F(PtyTest, ClaimsPortExclusively)
 {
   SerialPort port;
-  port.open(slave_path_, 38400);
+  port.open(pty_.slavePath(), 38400);
   int excl = 0;
   ASSERT_EQ(ioctl(port.fd(), TIOCGEXCL, &excl), 0);
   EXPECT_NE(excl, 0);
@@ -131,15 +92,15 @@ TEST_F(PtyTest, ClaimsPortExclusively)
 TEST_F(PtyTest, RawModePassesEveryByteValue)
 {
   SerialPort port;
-  port.open(slave_path_, 38400);
+  port.open(pty_.slavePath(), 38400);
   std::vector<uint8_t> all(256);
   for (int i = 0; i < 256; ++i)
     all[i] = static_cast<uint8_t>(i);
   // host -> device
   ASSERT_EQ(port.write(all.data(), all.size(), 1.0), IoStatus::kOk);
-  EXPECT_EQ(readMaster(all.size(), 1000), all);
+  EXPECT_EQ(pty_.read(all.size(), 1.0), all);
   // device -> host
-  ASSERT_EQ(::write(master_, all.data(), all.size()), 256);
+  ASSERT_EQ(::write(pty_.master(), all.data(), all.size()), 256);
   std::vector<uint8_t> got(256);
   std::size_t n = 0;
   ASSERT_EQ(port.readExact(got.data(), got.size(), 1.0, &n), IoStatus::kOk);
@@ -150,7 +111,7 @@ TEST_F(PtyTest, RawModePassesEveryByteValue)
 TEST_F(PtyTest, ReadHonoursDeadline)
 {
   SerialPort port;
-  port.open(slave_path_, 9600);
+  port.open(pty_.slavePath(), 9600);
   uint8_t b[16];
   std::size_t n = 99;
   for (double timeout : { 0.0, 0.05, 0.2 })
@@ -165,7 +126,7 @@ TEST_F(PtyTest, ReadHonoursDeadline)
   }
   // readExact keeps what arrived and still stops at the deadline.
   uint8_t three[3] = { 1, 2, 3 };
-  ASSERT_EQ(::write(master_, three, 3), 3);
+  ASSERT_EQ(::write(pty_.master(), three, 3), 3);
   uint8_t buf[10];
   auto t0 = std::chrono::steady_clock::now();
   EXPECT_EQ(port.readExact(buf, sizeof(buf), 0.15, &n), IoStatus::kTimeout);
@@ -178,13 +139,13 @@ TEST_F(PtyTest, ReadHonoursDeadline)
 TEST_F(PtyTest, ReadReturnsAsSoonAsDataArrives)
 {
   SerialPort port;
-  port.open(slave_path_, 38400);
+  port.open(pty_.slavePath(), 38400);
   std::thread writer(
       [this]
       {
         std::this_thread::sleep_for(std::chrono::milliseconds(50));
         uint8_t b = 0x06;
-        (void)!::write(master_, &b, 1);
+        (void)!::write(pty_.master(), &b, 1);
       });
   uint8_t b[8];
   std::size_t n = 0;
@@ -201,12 +162,12 @@ TEST_F(PtyTest, ReadReturnsAsSoonAsDataArrives)
 TEST_F(PtyTest, HangUpWhileWaitingIsReportedPromptly)
 {
   SerialPort port;
-  port.open(slave_path_, 38400);
+  port.open(pty_.slavePath(), 38400);
   std::thread unplug(
       [this]
       {
         std::this_thread::sleep_for(std::chrono::milliseconds(80));
-        closeMaster();
+        pty_.closeMaster();
       });
   uint8_t b[8];
   std::size_t n = 0;
@@ -227,12 +188,12 @@ TEST_F(PtyTest, HangUpWhileWaitingIsReportedPromptly)
 TEST_F(PtyTest, DataBeforeHangUpIsDeliveredThenLoss)
 {
   SerialPort port;
-  port.open(slave_path_, 38400);
+  port.open(pty_.slavePath(), 38400);
   uint8_t data[4] = { 0x02, 0x80, 0x03, 0x00 };
-  ASSERT_EQ(::write(master_, data, 4), 4);
+  ASSERT_EQ(::write(pty_.master(), data, 4), 4);
   // Let the bytes cross the pty before hanging up.
   std::this_thread::sleep_for(std::chrono::milliseconds(20));
-  closeMaster();
+  pty_.closeMaster();
   uint8_t b[16];
   std::size_t n = 0;
   std::size_t total = 0;
@@ -250,7 +211,7 @@ TEST_F(PtyTest, DataBeforeHangUpIsDeliveredThenLoss)
 TEST_F(PtyTest, WriteHonoursDeadlineWhenLineStalls)
 {
   SerialPort port;
-  port.open(slave_path_, 500000);
+  port.open(pty_.slavePath(), 500000);
   // Nobody drains the master: the pty buffer fills and the write must give up on time.
   std::vector<uint8_t> big(1 << 20, 0x55);
   auto t0 = std::chrono::steady_clock::now();
@@ -265,14 +226,14 @@ TEST_F(PtyTest, WriteHonoursDeadlineWhenLineStalls)
 TEST_F(PtyTest, ReopenAfterHangUpFailsUntilDeviceReturns)
 {
   SerialPort port;
-  port.open(slave_path_, 9600);
-  closeMaster();
+  port.open(pty_.slavePath(), 9600);
+  pty_.closeMaster();
   uint8_t b[4];
   std::size_t n = 0;
   EXPECT_EQ(port.read(b, sizeof(b), 0.5, &n), IoStatus::kDeviceLost);
   port.close();
   // The pts node is gone with its master.
-  EXPECT_THROW(port.open(slave_path_, 9600), SerialError);
+  EXPECT_THROW(port.open(pty_.slavePath(), 9600), SerialError);
 }
 
 TEST(SerialPortClosed, CallsOnClosedPortReportLossNotHang)

@@ -5,9 +5,10 @@
 /**
  * @file test_util.h
  * @brief Helpers shared by the sick_lms_driver tests (no ROS): waiting for a
- * condition with a deadline, unique link paths, a raw pty pair, a host client
- * that talks to an LMS (or the emulator) through a tty path, running a command
- * and capturing its output, counting heap allocations.
+ * condition with a deadline (also under a lock, for state a ROS spinner fills
+ * in), unique link paths, a raw pty pair, a host client that talks to an LMS
+ * (or the emulator) through a tty path, running a command and capturing its
+ * output, waiting for a child process, counting heap allocations.
  */
 #ifndef SICK_LMS_DRIVER_TEST_UTIL_H
 #define SICK_LMS_DRIVER_TEST_UTIL_H
@@ -15,6 +16,7 @@
 #include <fcntl.h>
 #include <poll.h>
 #include <pty.h>
+#include <signal.h>
 #include <sys/wait.h>
 #include <termios.h>
 #include <unistd.h>
@@ -25,6 +27,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <functional>
+#include <mutex>
 #include <string>
 #include <thread>
 #include <vector>
@@ -60,6 +63,24 @@ inline bool waitFor(const std::function<bool()>& cond, double timeout_s, double 
   return cond();
 }
 
+/**
+ * waitFor() with @p m held while @p cond is evaluated: for a condition on state
+ * that callbacks on another thread (e.g. a ROS AsyncSpinner) fill in under @p m.
+ * Polls every @p poll_s [s] up to @p timeout_s [s].
+ * @return the last value of @p cond
+ */
+template <class Mutex>
+bool waitForLocked(Mutex& m, const std::function<bool()>& cond, double timeout_s, double poll_s = 0.005)
+{
+  return waitFor(
+      [&]
+      {
+        std::lock_guard<Mutex> lock(m);
+        return cond();
+      },
+      timeout_s, poll_s);
+}
+
 /// A path under /tmp unique to this process and @p tag.
 inline std::string uniquePath(const std::string& tag)
 {
@@ -82,6 +103,28 @@ inline bool setRaw(int fd, int baud)
   cfsetispeed(&t, speedCodeOfBaud(baud));
   cfsetospeed(&t, speedCodeOfBaud(baud));
   return tcsetattr(fd, TCSANOW, &t) == 0;
+}
+
+/**
+ * Reads @p fd until at least @p want bytes arrived or @p timeout_s [s] passed
+ * (read errors, e.g. EIO while a pty has no other end, count as nothing read).
+ * @return the bytes read, fewer than @p want on a timeout
+ */
+inline std::vector<uint8_t> readFd(int fd, std::size_t want, double timeout_s)
+{
+  std::vector<uint8_t> out;
+  const Steady::time_point t0 = Steady::now();
+  while (out.size() < want && secondsSince(t0) < timeout_s)
+  {
+    pollfd p{ fd, POLLIN, 0 };
+    if (::poll(&p, 1, 10) <= 0)
+      continue;
+    uint8_t b[1024];
+    const ssize_t r = ::read(fd, b, sizeof(b));
+    if (r > 0)
+      out.insert(out.end(), b, b + r);
+  }
+  return out;
 }
 
 /**
@@ -136,22 +179,7 @@ public:
   }
 
   /// Reads from the master until @p want bytes arrived or @p timeout_s [s] passed.
-  std::vector<uint8_t> read(std::size_t want, double timeout_s)
-  {
-    std::vector<uint8_t> out;
-    const Steady::time_point t0 = Steady::now();
-    while (out.size() < want && secondsSince(t0) < timeout_s)
-    {
-      pollfd p{ master_, POLLIN, 0 };
-      if (::poll(&p, 1, 10) <= 0)
-        continue;
-      uint8_t b[1024];
-      const ssize_t r = ::read(master_, b, sizeof(b));
-      if (r > 0)
-        out.insert(out.end(), b, b + r);
-    }
-    return out;
-  }
+  std::vector<uint8_t> read(std::size_t want, double timeout_s) { return readFd(master_, want, timeout_s); }
 
 private:
   int master_ = -1;
@@ -305,6 +333,37 @@ struct CommandResult
   std::vector<std::string> lines;
 };
 
+/// A wait() status as an exit code: the exit status, or 128 + signal when a signal ended it.
+inline int exitCode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status); }
+
+/**
+ * Waits up to @p timeout_s [s] (polling every @p poll_s [s]) for the child @p pid
+ * to end; one that overruns is killed (SIGKILL) and reaped.
+ * @return its exitCode(), -1 when it overran or @p pid is no child of this process
+ */
+inline int waitExit(pid_t pid, double timeout_s, double poll_s = 0.01)
+{
+  if (pid <= 0)
+    return -1;
+  int status = 0;
+  pid_t r = 0;  // 0 while it runs, pid once reaped, -1 if it is no child
+  waitFor(
+      [&]
+      {
+        r = waitpid(pid, &status, WNOHANG);
+        return r != 0;
+      },
+      timeout_s, poll_s);
+  if (r == pid)
+    return exitCode(status);
+  if (r == 0)
+  {
+    kill(pid, SIGKILL);
+    waitpid(pid, &status, 0);
+  }
+  return -1;
+}
+
 /// Runs @p cmd with /bin/sh, stderr joined to stdout, and waits for it to end.
 inline CommandResult runCommand(const std::string& cmd)
 {
@@ -321,8 +380,7 @@ inline CommandResult runCommand(const std::string& cmd)
     if (!line.empty())
       r.lines.push_back(line);
   }
-  const int st = pclose(p);
-  r.exit_code = WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
+  r.exit_code = exitCode(pclose(p));
   return r;
 }
 
