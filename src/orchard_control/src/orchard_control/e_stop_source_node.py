@@ -10,6 +10,8 @@ from std_srvs.srv import SetBool, SetBoolResponse
 from orchard_control.node_util import run_node
 from orchard_control.params import as_bool, as_float
 
+#: The node's defaults (the README's table is checked against them).
+DEFAULTS = {"rate": 10.0, "engaged": False}
 
 class EStopSourceNode(object):
     """Publishes the e-stop state at ``~rate`` (Hz); ``~engage`` changes it.
@@ -18,8 +20,8 @@ class EStopSourceNode(object):
     """
 
     def __init__(self) -> None:
-        self.rate = as_float("rate", rospy.get_param("~rate", 10.0), 10.0, 1000.0)
-        self.engaged = as_bool("engaged", rospy.get_param("~engaged", False))
+        self.rate = as_float("rate", rospy.get_param("~rate", DEFAULTS["rate"]), 10.0, 1000.0)
+        self.engaged = as_bool("engaged", rospy.get_param("~engaged", DEFAULTS["engaged"]))
         self.pub = rospy.Publisher("e_stop", Bool, queue_size=1)
         self.srv = rospy.Service("~engage", SetBool, self.engage_cb)
         self.timer = rospy.Timer(rospy.Duration(1.0 / self.rate), self.beat, reset=True)

@@ -10,6 +10,8 @@ from nav_msgs.msg import Odometry, Path
 
 from orchard_control.params import ParamError, as_float, as_int
 
+#: The node's defaults (the README's table is checked against them).
+DEFAULTS = {"min_spacing": 0.1, "max_poses": 5000}
 
 class PathRecorder:
     """Appends ground-truth poses to a nav_msgs/Path (one per ~min_spacing m,
@@ -17,8 +19,11 @@ class PathRecorder:
 
     def __init__(self) -> None:
         try:
-            self.min_spacing = as_float("min_spacing", rospy.get_param("~min_spacing", 0.1), 0.0)
-            self.max_poses = as_int("max_poses", rospy.get_param("~max_poses", 5000), 2)
+            def param(name):
+                return rospy.get_param("~" + name, DEFAULTS[name])
+
+            self.min_spacing = as_float("min_spacing", param("min_spacing"), 0.0)
+            self.max_poses = as_int("max_poses", param("max_poses"), 2)
         except ParamError as e:
             rospy.logfatal("path_recorder: %s", e)
             raise SystemExit(2)

@@ -30,6 +30,24 @@ from .world import WorldError, load_world
 CLOCK_START_S = 100.0
 #: Rotation period of an LMS 2xx mirror (s).
 LMS_ROTATION_S = 1.0 / 75.0
+#: The odometry's numeric error parameters (``~odom_NAME``, OdometryErrors.NAME).
+_ODOM_NUMBERS = ("scale_error_std", "slip", "steering_bias_std_deg", "steering_noise_deg",
+                 "speed_noise_mps", "gyro_bias_std_dps", "gyro_noise_dps")
+_IMU, _ODOM = ImuNoise(), OdometryErrors()
+#: The node's defaults (the README's table is checked against them): the
+#: IMU's noise and the odometry's errors are their models' own defaults.
+DEFAULTS = {
+    "time_scale": 1.0, "scan_rate": 75.0, "step": 0.005, "truth_rate": 50.0,
+    "max_clock_rate": 200.0, "max_wall_scan_rate": 150.0,
+    "frame_id": "laser", "map_frame": "map", "odom_frame": "odom", "base_frame": "base_link",
+    "survey_topic": "",
+    "imu_rate": 100.0, "imu_frame_id": "base_link",
+    "imu_orientation_noise_deg": math.degrees(_IMU.orientation_std),
+    "imu_yaw_noise_deg": math.degrees(_IMU.yaw_std),
+    "imu_gyro_noise": _IMU.gyro_std, "imu_accel_noise": _IMU.accel_std,
+    "odom_yaw_from": _ODOM.yaw_from,
+}
+DEFAULTS.update(("odom_" + name, getattr(_ODOM, name)) for name in _ODOM_NUMBERS)
 
 
 def _required_path(name):
@@ -55,28 +73,25 @@ class SimNode:
         tractor_path = _required_path("tractor_config")
         calib_path = _required_path("calibration")
 
-        def number(name, default, lo, hi=None, lo_open=True):
+        def number(name, lo, hi=None, lo_open=True):
             try:
-                return as_float(name, rospy.get_param("~" + name, default), lo, hi, lo_open)
+                return as_float(name, rospy.get_param("~" + name, DEFAULTS[name]), lo, hi, lo_open)
             except ParamError as e:
                 raise ValueError(str(e).split("parameter ", 1)[1])
 
-        self.time_scale = number("time_scale", 1.0, 0.0)
-        self.scan_rate = number("scan_rate", 75.0, 0.0)
-        self.dt = number("step", 0.005, 0.0, 0.05)
-        self.truth_rate = number("truth_rate", 50.0, 0.0)
-        self.max_clock_rate = number("max_clock_rate", 200.0, 0.0)
-        self.max_wall_scan_rate = number("max_wall_scan_rate", 150.0, 0.0)
+        self.time_scale = number("time_scale", 0.0)
+        self.scan_rate = number("scan_rate", 0.0)
+        self.dt = number("step", 0.0, 0.05)
+        self.truth_rate = number("truth_rate", 0.0)
+        self.max_clock_rate = number("max_clock_rate", 0.0)
+        self.max_wall_scan_rate = number("max_wall_scan_rate", 0.0)
         # the frames are parameters so that two tractors can share one tf tree
         # (each stack's frames carry its prefix)
-        for attr, name, default in (("frame_id", "frame_id", "laser"),
-                                    ("map_frame", "map_frame", "map"),
-                                    ("odom_frame", "odom_frame", "odom"),
-                                    ("base_frame", "base_frame", "base_link")):
-            value = rospy.get_param("~" + name, default)
+        for name in ("frame_id", "map_frame", "odom_frame", "base_frame"):
+            value = rospy.get_param("~" + name, DEFAULTS[name])
             if not isinstance(value, str) or not value:
                 raise ValueError("~%s: must be a non-empty frame name, got %r" % (name, value))
-            setattr(self, attr, value)
+            setattr(self, name, value)
         self.publish_clock = bool(rospy.get_param("~publish_clock",
                                                   rospy.get_param("/use_sim_time", False)))
         try:
@@ -91,14 +106,10 @@ class SimNode:
             mount = laser_on_base(cfg, load_laser_in_antenna(calib_path))
         except TractorConfigError as e:
             raise ValueError("~calibration: %s" % e)
-        defaults = OdometryErrors()
         try:
             odometry = OdometryErrors(
-                yaw_from=str(rospy.get_param("~odom_yaw_from", defaults.yaw_from)),
-                **{name: number("odom_" + name, getattr(defaults, name), 0.0, lo_open=False)
-                   for name in ("scale_error_std", "slip", "steering_bias_std_deg",
-                                "steering_noise_deg", "speed_noise_mps", "gyro_bias_std_dps",
-                                "gyro_noise_dps")})
+                yaw_from=str(rospy.get_param("~odom_yaw_from", DEFAULTS["odom_yaw_from"])),
+                **{name: number("odom_" + name, 0.0, lo_open=False) for name in _ODOM_NUMBERS})
         except ValueError as e:
             msg = str(e)
             raise ValueError("~odom_%s" % msg if not msg.startswith("~") else msg)
@@ -114,7 +125,7 @@ class SimNode:
         self.truth_pub = rospy.Publisher("sim/ground_truth", Odometry, queue_size=20)
         self.odom_pub = rospy.Publisher("odom", Odometry, queue_size=20)
         # standing in for an RTK-GPS: the truth as a surveyed pose, for recordings
-        survey = rospy.get_param("~survey_topic", "")
+        survey = rospy.get_param("~survey_topic", DEFAULTS["survey_topic"])
         if not isinstance(survey, str):
             raise ValueError("~survey_topic: must be a topic name, got %r" % (survey,))
         self.survey_pub = rospy.Publisher(survey, Odometry, queue_size=20) if survey else None
@@ -133,23 +144,19 @@ class SimNode:
 
     def _init_imu(self, number):
         """imu/data: its rate, frame and noise model from the parameters."""
-        self.imu_rate = number("imu_rate", 100.0, 0.0)
+        self.imu_rate = number("imu_rate", 0.0)
         if self.imu_rate * self.dt > 1.0 + 1e-9:     # one reading per step at most
             raise ValueError("~imu_rate: must be <= 1 / ~step (%g Hz), got %g"
                              % (1.0 / self.dt, self.imu_rate))
-        self.imu_frame_id = rospy.get_param("~imu_frame_id", "base_link")
+        self.imu_frame_id = rospy.get_param("~imu_frame_id", DEFAULTS["imu_frame_id"])
         if not isinstance(self.imu_frame_id, str) or not self.imu_frame_id:
             raise ValueError("~imu_frame_id: must be a non-empty frame name, got %r"
                              % (self.imu_frame_id,))
-        d = ImuNoise()
         self.imu_noise = ImuNoise(
-            orientation_std=math.radians(number("imu_orientation_noise_deg",
-                                                math.degrees(d.orientation_std), 0.0, 10.0,
-                                                False)),
-            yaw_std=math.radians(number("imu_yaw_noise_deg", math.degrees(d.yaw_std), 0.0,
-                                        30.0, False)),
-            gyro_std=number("imu_gyro_noise", d.gyro_std, 0.0, 1.0, False),
-            accel_std=number("imu_accel_noise", d.accel_std, 0.0, 10.0, False))
+            orientation_std=math.radians(number("imu_orientation_noise_deg", 0.0, 10.0, False)),
+            yaw_std=math.radians(number("imu_yaw_noise_deg", 0.0, 30.0, False)),
+            gyro_std=number("imu_gyro_noise", 0.0, 1.0, False),
+            accel_std=number("imu_accel_noise", 0.0, 10.0, False))
         self.imu_pub = rospy.Publisher("imu/data", Imu, queue_size=20)
         self.imu_msg = Imu()
         self.imu_msg.header.frame_id = self.imu_frame_id
