@@ -58,7 +58,8 @@ target_include_directories(sick_lms_emulator PUBLIC include)
 target_compile_options(sick_lms_emulator PRIVATE -Wall -Wextra)
 target_link_libraries(sick_lms_emulator sick_lms_protocol Threads::Threads)
 
-add_executable(lms2xx_emulator src/emulator/emulator_main.cpp src/emulator/emulator_ros.cpp)
+add_executable(lms2xx_emulator src/emulator/emulator_main.cpp src/emulator/emulator_ros.cpp
+  src/emulator/emulator_params.cpp)
 target_include_directories(lms2xx_emulator SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(lms2xx_emulator sick_lms_emulator ${catkin_LIBRARIES})
 add_dependencies(lms2xx_emulator ${catkin_EXPORTED_TARGETS})
@@ -122,7 +123,7 @@ install(TARGETS lms_driver_node ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
 )
 install(FILES nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-install(DIRECTORY launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_serial_port test/test_serial_port.cpp)
@@ -180,5 +181,11 @@ if(CATKIN_ENABLE_TESTING)
   target_include_directories(test_emulator_ros SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
   target_link_libraries(test_emulator_ros sick_lms_emulator ${catkin_LIBRARIES})
   add_dependencies(test_emulator_ros lms2xx_emulator)
+
+  # config/lms_driver.yaml and config/lms2xx_emulator.yaml state the nodes' defaults.
+  add_rostest_gtest(test_defaults test/defaults.test test/test_defaults.cpp src/emulator/emulator_params.cpp)
+  target_include_directories(test_defaults PRIVATE src/emulator)
+  target_include_directories(test_defaults SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+  target_link_libraries(test_defaults ${PROJECT_NAME}_nodelet sick_lms_emulator ${catkin_LIBRARIES})
 endif()
 # ---- end of device emulator rostest section ----

@@ -9,6 +9,7 @@
   <arg name="time_offset" default="0.0"/>
 
   <node pkg="sick_lms_driver" type="lms_driver_node" name="lms_driver" output="screen" required="true">
+    <rosparam command="load" file="$(find sick_lms_driver)/config/lms_driver.yaml"/>
     <param name="serial_port" value="$(arg port)"/>
     <param name="serial_baud" value="$(arg baud)"/>
     <param name="frame_id" value="$(arg frame_id)"/>

@@ -47,6 +47,7 @@
 
   <node pkg="sick_lms_driver" type="lms2xx_emulator" name="lms2xx_emulator" output="screen"
         args="--ros">
+    <rosparam command="load" file="$(find sick_lms_driver)/config/lms2xx_emulator.yaml"/>
     <param name="link" value="$(arg link)"/>
     <param name="baud" value="$(arg unit_baud)"/>
     <param name="refuse_baud" value="$(arg refuse_baud)"/>

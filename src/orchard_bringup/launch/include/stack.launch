@@ -45,6 +45,7 @@
         respawn="true" respawn_delay="1"/>
 
   <group ns="lms_driver">
+    <rosparam command="load" file="$(find sick_lms_driver)/config/lms_driver.yaml"/>
     <rosparam command="load" file="$(arg config_dir)/driver.yaml"/>
     <param name="serial_port" value="$(arg port)"/>
     <param name="serial_baud" value="$(arg baud)"/>

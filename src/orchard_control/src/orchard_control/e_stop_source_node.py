@@ -13,6 +13,7 @@ from orchard_control.params import as_bool, as_float
 #: The node's defaults (the README's table is checked against them).
 DEFAULTS = {"rate": 10.0, "engaged": False}
 
+
 class EStopSourceNode(object):
     """Publishes the e-stop state at ``~rate`` (Hz); ``~engage`` changes it.
 

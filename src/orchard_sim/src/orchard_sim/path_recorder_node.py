@@ -13,6 +13,7 @@ from orchard_control.params import ParamError, as_float, as_int
 #: The node's defaults (the README's table is checked against them).
 DEFAULTS = {"min_spacing": 0.1, "max_poses": 5000}
 
+
 class PathRecorder:
     """Appends ground-truth poses to a nav_msgs/Path (one per ~min_spacing m,
     at most ~max_poses); exits 2 on a bad parameter."""

@@ -10,6 +10,7 @@
 #include <memory>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <diagnostic_msgs/DiagnosticStatus.h>
 #include <diagnostic_updater/diagnostic_updater.h>
@@ -23,6 +24,34 @@
 
 namespace sick_lms_driver
 {
+/**
+ * The driver node's parameters (private, ~name) with their defaults, the one place
+ * these are stated: config/lms_driver.yaml holds the same values (test_driver_bad_param
+ * checks it) and the README's table is checked against that file.
+ */
+struct LmsDriverParams
+{
+  /// ~serial_port, ~serial_baud, ~angle, ~resolution, ~units, ~address, ~baud_attempts
+  LmsDriverConfig config;
+  std::string frame_id = "laser";      ///< ~frame_id: header.frame_id of `scan`
+  double time_offset = 0.0;            ///< ~time_offset [s of ROS time], within (-1, 1)
+  std::string line_clock = "wall";     ///< ~line_clock: "wall" or "ros" (the line is paced on ROS time)
+  double diagnostic_tolerance = 0.25;  ///< ~diagnostic_tolerance: fraction below the expected rate still OK
+  std::string port_param = "serial_port";  ///< the name ~serial_port was read from (or the deprecated ~port)
+  std::string baud_param = "serial_baud";  ///< the name ~serial_baud was read from (or the deprecated ~baud)
+};
+
+/**
+ * Reads and checks the driver's parameters; an unset one keeps its LmsDriverParams default.
+ * The deprecated ~port and ~baud are read when ~serial_port / ~serial_baud are unset (one
+ * WARN line each).
+ * @param pnh         node handle of the parameters (the node's private one)
+ * @param names_read  if not null: receives every parameter name read (the names in force)
+ * @return the parameters
+ * @throws BadParameter naming the first bad parameter
+ */
+LmsDriverParams readLmsDriverParams(ros::NodeHandle& pnh, std::vector<std::string>* names_read = nullptr);
+
 /**
  * ROS wrapper of LmsDriver: reads the ~parameters, publishes `scan`
  * (sensor_msgs/LaserScan) and /diagnostics. Holds no protocol logic.
@@ -63,8 +92,6 @@ public:
   ~LmsDriverRos();
 
 private:
-  void readParameters(ros::NodeHandle& pnh);
-  std::string chooseName(ros::NodeHandle& pnh, const std::string& name, const std::string& old_name);
   void scanCallback(const LmsScan& scan);
   void statusTask(diagnostic_updater::DiagnosticStatusWrapper& stat);
   void diagnosticsTimer(const ros::TimerEvent&);
@@ -74,11 +101,10 @@ private:
   void followBaud(const LmsDriverStatus& s);
   void publishStatus(const LmsDriverStatus& s);
 
-  LmsDriverConfig config_;
-  std::string frame_id_ = "laser";
-  double time_offset_ = 0.0;
-  bool line_on_ros_time_ = false;  // ~line_clock "ros": the line is paced on ROS time
-  double tolerance_ = 0.25;
+  /// The parameters read at start-up.
+  const LmsDriverParams params_;
+  const LmsDriverConfig config_;  // params_.config
+  const bool line_on_ros_time_;  // ~line_clock "ros": the line is paced on ROS time
   double expected_rate_ = 0.0;
   double min_freq_ = 0.0;
   double max_freq_ = 0.0;
@@ -100,9 +126,6 @@ private:
   std::atomic<uint64_t> clock_jumps_{ 0 };
   /// Steady-clock age of the newest published scan's first byte at its callback [s]; NaN before one.
   std::atomic<double> computed_latency_{ std::numeric_limits<double>::quiet_NaN() };
-  /// The parameter names the serial port and rate were read from (new or deprecated).
-  std::string port_param_ = "serial_port";
-  std::string baud_param_ = "serial_baud";
   std::string hardware_id_;
   /// Scans not published because the status byte reported an error.
   std::atomic<uint64_t> withheld_scans_{ 0 };

@@ -95,39 +95,18 @@ int runRosEmulator(int argc, char** argv, EmulatorOptions options)
   ros::init(argc, argv, "lms2xx_emulator");
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
-  pnh.param("link", options.link, options.link);
-  int baud = static_cast<int>(options.baud);
-  pnh.param("baud", baud, baud);
-  options.baud = static_cast<uint32_t>(baud);
-  pnh.param("type", options.type, options.type);
-  int corrupt = static_cast<int>(options.corrupt_every), garbage = static_cast<int>(options.garbage_every);
-  pnh.param("corrupt_every", corrupt, corrupt);
-  pnh.param("garbage_every", garbage, garbage);
-  pnh.param("drop_bytes", options.drop_bytes, options.drop_bytes);
-  int flags = options.status_flags, refuse = static_cast<int>(options.refuse_baud);
-  pnh.param("status_flags", flags, flags);
-  pnh.param("refuse_baud", refuse, refuse);
-  if (flags < 0 || flags > 0xFF || (flags & ~kStatusFlagsMask) != 0)
+  // ~wall_clock: stay on the steady clock on sim time (a real unit's line against a
+  // simulated ROS clock, as the driver's sim-clock test wants it).
+  bool wall_clock = false;
+  const std::string problem = readEmulatorParams(pnh, &options, &wall_clock);
+  if (!problem.empty())
   {
-    ROS_FATAL("lms2xx_emulator: parameter ~status_flags: must use only bits 0xC7, got %d", flags);
-    return 2;
-  }
-  options.status_flags = static_cast<uint8_t>(flags);
-  options.refuse_baud = static_cast<uint32_t>(std::max(0, refuse));
-  options.corrupt_every = static_cast<uint32_t>(std::max(0, corrupt));
-  options.garbage_every = static_cast<uint32_t>(std::max(0, garbage));
-  if (options.link.empty())
-  {
-    ROS_FATAL("lms2xx_emulator: parameter ~link (path of the pty symlink) is required");
+    ROS_FATAL("lms2xx_emulator: %s", problem.c_str());
     return 2;
   }
   Lms2xxEmulator emulator(options);
   auto source = std::make_shared<LaserScanSource>();
   emulator.setRangeSource(source);
-  // ~wall_clock: stay on the steady clock on sim time (a real unit's line against a
-  // simulated ROS clock, as the driver's sim-clock test wants it).
-  bool wall_clock = false;
-  pnh.param("wall_clock", wall_clock, wall_clock);
   const bool sim_time = ros::Time::isSimTime() && !wall_clock;
   if (sim_time)
   {

@@ -27,35 +27,51 @@ std::string typeName(XmlRpc::XmlRpcValue::Type t)
   }
 }
 
-// Typed parameter reads that refuse a wrong type instead of silently using the default.
-// Returns false if the parameter is not set.
-bool fetch(ros::NodeHandle& pnh, const std::string& name, XmlRpc::XmlRpcValue::Type want, XmlRpc::XmlRpcValue* v)
+/// Typed parameter reads that refuse a wrong type instead of silently using the default;
+/// an unset parameter leaves the value as it is. Every name read goes to `names`.
+struct ParamReader
 {
-  if (!pnh.getParam(name, *v))
-    return false;
-  if (v->getType() != want)
-    throw BadParameter(name, "must be " + typeName(want) + ", got " + typeName(v->getType()));
-  return true;
-}
+  ros::NodeHandle& pnh;
+  std::vector<std::string>* names;
 
-void readString(ros::NodeHandle& pnh, const std::string& name, std::string* value)
+  // false if the parameter is not set
+  bool fetch(const std::string& name, XmlRpc::XmlRpcValue::Type want, XmlRpc::XmlRpcValue* v)
+  {
+    if (!get(name, v))
+      return false;
+    if (v->getType() != want)
+      throw BadParameter(name, "must be " + typeName(want) + ", got " + typeName(v->getType()));
+    return true;
+  }
+
+  bool get(const std::string& name, XmlRpc::XmlRpcValue* v)
+  {
+    if (names)
+      names->push_back(name);
+    return pnh.getParam(name, *v);
+  }
+
+  void readString(const std::string& name, std::string* value)
+  {
+    XmlRpc::XmlRpcValue v;
+    if (fetch(name, XmlRpc::XmlRpcValue::TypeString, &v))
+      *value = static_cast<std::string>(v);
+  }
+
+  void readInt(const std::string& name, int* value)
+  {
+    XmlRpc::XmlRpcValue v;
+    if (fetch(name, XmlRpc::XmlRpcValue::TypeInt, &v))
+      *value = static_cast<int>(v);
+  }
+
+  void readDouble(const std::string& name, double* value);
+};
+
+void ParamReader::readDouble(const std::string& name, double* value)
 {
   XmlRpc::XmlRpcValue v;
-  if (fetch(pnh, name, XmlRpc::XmlRpcValue::TypeString, &v))
-    *value = static_cast<std::string>(v);
-}
-
-void readInt(ros::NodeHandle& pnh, const std::string& name, int* value)
-{
-  XmlRpc::XmlRpcValue v;
-  if (fetch(pnh, name, XmlRpc::XmlRpcValue::TypeInt, &v))
-    *value = static_cast<int>(v);
-}
-
-void readDouble(ros::NodeHandle& pnh, const std::string& name, double* value)
-{
-  XmlRpc::XmlRpcValue v;
-  if (!pnh.getParam(name, v))
+  if (!get(name, &v))
     return;
   if (v.getType() == XmlRpc::XmlRpcValue::TypeInt)
     *value = static_cast<int>(v);
@@ -69,6 +85,22 @@ void readDouble(ros::NodeHandle& pnh, const std::string& name, double* value)
 
 std::string unitsName(Units u) { return u == Units::kMm ? "mm" : "cm"; }
 
+/// The name to read: `name`, or the deprecated `old_name` when only that is set (with a WARN line).
+std::string chooseName(ros::NodeHandle& pnh, const std::string& name, const std::string& old_name)
+{
+  if (!pnh.hasParam(old_name))
+    return name;
+  if (pnh.hasParam(name))
+  {
+    ROS_WARN("%s: parameter ~%s is deprecated and ignored: ~%s is set and wins", ros::this_node::getName().c_str(),
+             old_name.c_str(), name.c_str());
+    return name;
+  }
+  ROS_WARN("%s: parameter ~%s is deprecated, use ~%s", ros::this_node::getName().c_str(), old_name.c_str(),
+           name.c_str());
+  return old_name;
+}
+
 std::string hex(uint8_t b)
 {
   char s[8];
@@ -77,15 +109,76 @@ std::string hex(uint8_t b)
 }
 }  // namespace
 
-LmsDriverRos::LmsDriverRos(ros::NodeHandle nh, ros::NodeHandle pnh)
-  : nh_(nh), pnh_(pnh), updater_(nh, pnh), stamp_clock_(ros::Time::isSimTime())
+LmsDriverParams readLmsDriverParams(ros::NodeHandle& pnh, std::vector<std::string>* names_read)
 {
-  readParameters(pnh_);
+  LmsDriverParams p;
+  LmsDriverConfig& config = p.config;
+  ParamReader r{ pnh, names_read };
+  p.port_param = chooseName(pnh, "serial_port", "port");
+  p.baud_param = chooseName(pnh, "serial_baud", "baud");
+  r.readString(p.port_param, &config.port);
+  r.readInt(p.baud_param, &config.baud);
+  r.readString("frame_id", &p.frame_id);
+  r.readDouble("time_offset", &p.time_offset);
+  r.readString("line_clock", &p.line_clock);
+  if (p.line_clock != "wall" && p.line_clock != "ros")
+    throw BadParameter("line_clock", "must be wall or ros, got '" + p.line_clock + "'");
+  // A device latency is milliseconds; a second or more is a unit or sign mistake
+  // that would stamp every scan far from its acquisition time.
+  if (std::fabs(p.time_offset) >= 1.0)
+    throw BadParameter("time_offset", "must be within (-1, 1) s, got " + std::to_string(p.time_offset));
+  r.readInt("angle", &config.angle);
+  r.readDouble("resolution", &config.resolution);
+  std::string units = unitsName(config.units);
+  r.readString("units", &units);
+  r.readInt("address", &config.address);
+  r.readDouble("diagnostic_tolerance", &p.diagnostic_tolerance);
+  r.readInt("baud_attempts", &config.baud_attempts);
 
+  if (p.frame_id.empty())
+    throw BadParameter("frame_id", "must not be empty");
+  if (units == "cm")
+    config.units = Units::kCm;
+  else if (units == "mm")
+    config.units = Units::kMm;
+  else
+    throw BadParameter("units", "must be cm or mm, got '" + units + "'");
+  const double tolerance = p.diagnostic_tolerance;
+  if (!(tolerance >= 0.0 && tolerance < 1.0))
+    throw BadParameter("diagnostic_tolerance", "must be in [0, 1), got " + std::to_string(tolerance));
+  const std::string problem = LmsDriver::validate(config);
+  if (!problem.empty())
+  {
+    // validate() names the setting; the parameter may carry another name.
+    const std::size_t colon = problem.find(':');
+    std::string field = problem.substr(0, colon);
+    const std::string what = colon == std::string::npos ? problem : problem.substr(colon + 2);
+    if (field == "port")
+      field = p.port_param;
+    else if (field == "baud")
+      field = p.baud_param;
+    throw BadParameter(field, what);
+  }
+  if (config.angle == 180 && rotationsPerScan(config.resolution) == 4 && config.baud != 500000)
+    ROS_WARN_STREAM(
+        "180 deg at 0.25 deg needs four consecutive rotations; below 500000 Bd the LMS drops "
+        "rotations and few scans complete");
+  return p;
+}
+
+LmsDriverRos::LmsDriverRos(ros::NodeHandle nh, ros::NodeHandle pnh)
+  : params_(readLmsDriverParams(pnh))
+  , config_(params_.config)
+  , line_on_ros_time_(params_.line_clock == "ros")
+  , nh_(nh)
+  , pnh_(pnh)
+  , updater_(nh, pnh)
+  , stamp_clock_(ros::Time::isSimTime())
+{
   expected_rate_ = expectedRate(config_.angle, config_.resolution, config_.baud);
   // The LMS sends whole scans only, so a slow link skips a whole number of rotations and
   // lands below the byte-rate bound; the band allows that but catches a halved rate.
-  min_freq_ = expected_rate_ * (1.0 - tolerance_);
+  min_freq_ = expected_rate_ * (1.0 - params_.diagnostic_tolerance);
   max_freq_ = expected_rate_ * 1.1;
 
   hardware_id_ = "SICK LMS 2xx on " + config_.port;
@@ -97,7 +190,7 @@ LmsDriverRos::LmsDriverRos(ros::NodeHandle nh, ros::NodeHandle pnh)
       // A scan is stamped at its first byte; a 0.25 deg scan at 9600 Bd completes ~2 s later.
       diagnostic_updater::TimeStampStatusParam(-1.0, 2.5)));
 
-  scan_template_.header.frame_id = frame_id_;
+  scan_template_.header.frame_id = params_.frame_id;
   scan_template_.range_min = config_.units == Units::kMm ? 0.001f : 0.01f;
   scan_template_.range_max = static_cast<float>(LmsDriver::rangeMax(config_.units));
 
@@ -120,75 +213,6 @@ LmsDriverRos::~LmsDriverRos()
     driver_->stop();
 }
 
-std::string LmsDriverRos::chooseName(ros::NodeHandle& pnh, const std::string& name, const std::string& old_name)
-{
-  if (!pnh.hasParam(old_name))
-    return name;
-  if (pnh.hasParam(name))
-  {
-    ROS_WARN("%s: parameter ~%s is deprecated and ignored: ~%s is set and wins", ros::this_node::getName().c_str(),
-             old_name.c_str(), name.c_str());
-    return name;
-  }
-  ROS_WARN("%s: parameter ~%s is deprecated, use ~%s", ros::this_node::getName().c_str(), old_name.c_str(),
-           name.c_str());
-  return old_name;
-}
-
-void LmsDriverRos::readParameters(ros::NodeHandle& pnh)
-{
-  port_param_ = chooseName(pnh, "serial_port", "port");
-  baud_param_ = chooseName(pnh, "serial_baud", "baud");
-  readString(pnh, port_param_, &config_.port);
-  readInt(pnh, baud_param_, &config_.baud);
-  readString(pnh, "frame_id", &frame_id_);
-  readDouble(pnh, "time_offset", &time_offset_);
-  std::string line_clock = "wall";
-  readString(pnh, "line_clock", &line_clock);
-  if (line_clock != "wall" && line_clock != "ros")
-    throw BadParameter("line_clock", "must be wall or ros, got '" + line_clock + "'");
-  line_on_ros_time_ = line_clock == "ros";
-  // A device latency is milliseconds; a second or more is a unit or sign mistake
-  // that would stamp every scan far from its acquisition time.
-  if (std::fabs(time_offset_) >= 1.0)
-    throw BadParameter("time_offset", "must be within (-1, 1) s, got " + std::to_string(time_offset_));
-  readInt(pnh, "angle", &config_.angle);
-  readDouble(pnh, "resolution", &config_.resolution);
-  std::string units = "cm";
-  readString(pnh, "units", &units);
-  readInt(pnh, "address", &config_.address);
-  readDouble(pnh, "diagnostic_tolerance", &tolerance_);
-  readInt(pnh, "baud_attempts", &config_.baud_attempts);
-
-  if (frame_id_.empty())
-    throw BadParameter("frame_id", "must not be empty");
-  if (units == "cm")
-    config_.units = Units::kCm;
-  else if (units == "mm")
-    config_.units = Units::kMm;
-  else
-    throw BadParameter("units", "must be cm or mm, got '" + units + "'");
-  if (!(tolerance_ >= 0.0 && tolerance_ < 1.0))
-    throw BadParameter("diagnostic_tolerance", "must be in [0, 1), got " + std::to_string(tolerance_));
-  const std::string problem = LmsDriver::validate(config_);
-  if (!problem.empty())
-  {
-    // validate() names the setting; the parameter may carry another name.
-    const std::size_t colon = problem.find(':');
-    std::string field = problem.substr(0, colon);
-    const std::string what = colon == std::string::npos ? problem : problem.substr(colon + 2);
-    if (field == "port")
-      field = port_param_;
-    else if (field == "baud")
-      field = baud_param_;
-    throw BadParameter(field, what);
-  }
-  if (config_.angle == 180 && rotationsPerScan(config_.resolution) == 4 && config_.baud != 500000)
-    ROS_WARN_STREAM(
-        "180 deg at 0.25 deg needs four consecutive rotations; below 500000 Bd the LMS drops "
-        "rotations and few scans complete");
-}
-
 void LmsDriverRos::scanCallback(const LmsScan& scan)
 {
   // One clock per comparison: the first byte's age on the steady clock is converted to
@@ -199,7 +223,7 @@ void LmsDriverRos::scanCallback(const LmsScan& scan)
   computed_latency_ = steady_age;
   const double steady_s = std::chrono::duration<double>(steady_now.time_since_epoch()).count();
   double back = 0.0;
-  const StampClock::Result result = stamp_clock_.stamp(steady_s, now.toSec(), steady_age, time_offset_, &back);
+  const StampClock::Result result = stamp_clock_.stamp(steady_s, now.toSec(), steady_age, params_.time_offset, &back);
   double rate = 0.0;
   clock_rate_ = stamp_clock_.rate(&rate) ? rate : std::numeric_limits<double>::quiet_NaN();
   // An emulated line paced on ROS time carries its bytes rate times faster in steady
@@ -264,7 +288,7 @@ void LmsDriverRos::followBaud(const LmsDriverStatus& s)
     return;
   rate_baud_ = s.baud;
   expected_rate_ = expectedRate(config_.angle, config_.resolution, s.baud);
-  min_freq_ = expected_rate_ * (1.0 - tolerance_);
+  min_freq_ = expected_rate_ * (1.0 - params_.diagnostic_tolerance);
   max_freq_ = expected_rate_ * 1.1;
   std_msgs::Float64 rate;
   rate.data = expected_rate_;
@@ -357,7 +381,7 @@ void LmsDriverRos::statusTask(diagnostic_updater::DiagnosticStatusWrapper& stat)
   // The type string reads "LMS291;S05;V02.10 ": product, then options and firmware.
   stat.add("Product Name", s.type.empty() ? std::string("unknown") : s.type.substr(0, s.type.find(';')));
   stat.add("Firmware Version", s.software_version);
-  stat.add("User Time Offset", time_offset_);
+  stat.add("User Time Offset", params_.time_offset);
   const double latency = computed_latency_.load();
   stat.add("Computed Latency", std::isnan(latency) ? std::string("unknown") : std::to_string(latency));
   stat.add("Type", s.type);
