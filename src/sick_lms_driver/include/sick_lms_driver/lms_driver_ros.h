@@ -33,10 +33,10 @@ struct LmsDriverParams
 {
   /// ~serial_port, ~serial_baud, ~angle, ~resolution, ~units, ~address, ~baud_attempts
   LmsDriverConfig config;
-  std::string frame_id = "laser";      ///< ~frame_id: header.frame_id of `scan`
-  double time_offset = 0.0;            ///< ~time_offset [s of ROS time], within (-1, 1)
-  std::string line_clock = "wall";     ///< ~line_clock: "wall" or "ros" (the line is paced on ROS time)
-  double diagnostic_tolerance = 0.25;  ///< ~diagnostic_tolerance: fraction below the expected rate still OK
+  std::string frame_id = "laser";          ///< ~frame_id: header.frame_id of `scan`
+  double time_offset = 0.0;                ///< ~time_offset [s of ROS time], within (-1, 1)
+  std::string line_clock = "wall";         ///< ~line_clock: "wall" or "ros" (the line is paced on ROS time)
+  double diagnostic_tolerance = 0.25;      ///< ~diagnostic_tolerance: fraction below the expected rate still OK
   std::string port_param = "serial_port";  ///< the name ~serial_port was read from (or the deprecated ~port)
   std::string baud_param = "serial_baud";  ///< the name ~serial_baud was read from (or the deprecated ~baud)
 };
@@ -56,13 +56,8 @@ LmsDriverParams readLmsDriverParams(ros::NodeHandle& pnh, std::vector<std::strin
  * ROS wrapper of LmsDriver: reads the ~parameters, publishes `scan`
  * (sensor_msgs/LaserScan) and /diagnostics. Holds no protocol logic.
  *
- * Parameters (private): ~serial_port (string, /dev/ttyUSB0), ~serial_baud (int, 38400 Bd),
- * ~frame_id (string, laser), ~time_offset (double, 0.0 s of ROS time, subtracted
- * from the first-byte arrival time), ~angle (int, 180 deg), ~resolution (double,
- * 1.0 deg), ~units (string, cm), ~address (int, 0), ~diagnostic_tolerance (double,
- * 0.25: the accepted fraction below the expected rate). The names before REP 138,
- * ~port and ~baud, are still read, with a deprecation warning; the new name wins.
- * ~baud_attempts (int, 3): failed switches to ~serial_baud before the next lower rate.
+ * Parameters (private): see LmsDriverParams (the names and defaults) and
+ * readLmsDriverParams (the deprecated ~port and ~baud).
  *
  * Also publishes ~status (diagnostic_msgs/DiagnosticStatus, latched: the LMS status
  * task's level, summary and key values, on change and at 1 Hz) and scan_rate
@@ -104,7 +99,7 @@ private:
   /// The parameters read at start-up.
   const LmsDriverParams params_;
   const LmsDriverConfig config_;  // params_.config
-  const bool line_on_ros_time_;  // ~line_clock "ros": the line is paced on ROS time
+  const bool line_on_ros_time_;   // ~line_clock "ros": the line is paced on ROS time
   double expected_rate_ = 0.0;
   double min_freq_ = 0.0;
   double max_freq_ = 0.0;
