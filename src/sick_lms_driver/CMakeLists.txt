@@ -58,8 +58,8 @@ target_include_directories(sick_lms_emulator PUBLIC include)
 target_compile_options(sick_lms_emulator PRIVATE -Wall -Wextra)
 target_link_libraries(sick_lms_emulator sick_lms_protocol Threads::Threads)
 
-add_executable(lms2xx_emulator src/emulator/emulator_main.cpp src/emulator/emulator_ros.cpp
-  src/emulator/emulator_params.cpp)
+add_executable(lms2xx_emulator src/emulator/emulator_main.cpp src/emulator/emulator_params.cpp
+  src/emulator/emulator_ros.cpp)
 target_include_directories(lms2xx_emulator SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(lms2xx_emulator sick_lms_emulator ${catkin_LIBRARIES})
 add_dependencies(lms2xx_emulator ${catkin_EXPORTED_TARGETS})
