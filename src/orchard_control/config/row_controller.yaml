@@ -8,7 +8,7 @@ max_accel: 0.5          # m/s^2
 slowdown_decel: 0.5     # m/s^2, approach profile to an obstacle or the row end
 stop_margin: 1.0        # m, clearance kept between the front bumper and an obstacle
 row_end_offset: 0.5     # m, base_link stops this far past end_of_row_distance
-row_end_blind_extra: 2.5  # m, a row end up to gap_distance + this ahead is reached blind
+row_end_blind_extra: 7.0  # m, a row end up to gap_distance + this ahead is reached blind
 distance_window: 0.3    # s, obstacle/row-end distances: median over this window
 confidence_full: 0.5    # confidence giving full speed
 min_speed_ratio: 0.5    # speed fraction at confidence 0

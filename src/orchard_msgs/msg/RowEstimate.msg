@@ -51,7 +51,10 @@ float64 end_of_row_distance
 # the lane corridor (between the rows, in front of the vehicle). +Inf when
 # the lane is clear; NaN when invalid (no corridor known: not "clear"), or,
 # with valid true, when the corridor cannot be seen (unreadable beams; see
-# unknown_distance). Never treat NaN as clear.
+# unknown_distance). Never treat NaN as clear. Invalid, it is finite when the
+# detector knows the vehicle (~vehicle) and an obstacle stands on the
+# vehicle's own way straight ahead (as wide as the vehicle): the rows are out
+# of sight, the obstacle is not. Never +Inf then.
 float64 obstacle_distance
 # m, >= 0. Distance ahead of the reference point along the lane centreline to
 # where the part of the corridor that unreadable beams (NaN, -Inf, below

@@ -13,6 +13,7 @@ grid_half_width: 5.0          # m, the grid spans y in [-half_width, +half_width
 max_heading_error: 0.35       # rad, lines searched within +-this of the travel direction
 theta_resolution: 0.008727    # rad (0.5 deg)
 hough_threshold: 4            # votes
+rho_resolution: 0.0           # m, Hough distance step; 0: one cell
 nms_offset: 0.4               # m, weaker peaks this close in offset ...
 nms_angle: 0.15               # rad, ... and angle to a stronger one are suppressed
 max_lines: 16                 # lines kept after suppression
@@ -34,6 +35,9 @@ relearn_after: 20             # scans of rejected pairs before the width is lear
 max_parallel_error: 0.1       # rad
 min_row_distance: 0.3         # m
 single_row_min_votes: 8
+single_row_min_support: 4     # support_bin stretches along a row holding a return (alone or in a pair) ...
+support_bin: 0.5              # m
+row_min_extent: 2.5           # m, ... or 3 of them spread at least this far
 confidence_votes: 25.0        # votes of a fully supported row
 
 # End of row and obstacles

@@ -111,7 +111,8 @@ bool CorridorObstacleFinder::reachable(double x, double y) const
 }
 
 CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_width, const ScanView& scan,
-                                              const Pose2D& laser_in_ref, const ScanRasterizer& rasterizer) const
+                                              const Pose2D& laser_in_ref, const ScanRasterizer& rasterizer,
+                                              const Line* left, const Line* right) const
 {
   CorridorResult out;
   const double half = 0.5 * row_width - config_.corridor_margin;
@@ -200,7 +201,10 @@ CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_wid
       endRun();
       const double u = signedDistance(cl, p.x, p.y);
       const double t = alongLine(cl, p.x, p.y);
-      const bool inside = t > 0.0 && std::fabs(u) < half && reachable(p.x, p.y);
+      const double m = config_.corridor_margin;
+      const bool between = left == nullptr || right == nullptr ||
+                           (signedDistance(*left, p.x, p.y) <= -m && signedDistance(*right, p.x, p.y) >= m);
+      const bool inside = t > 0.0 && std::fabs(u) < half && between && reachable(p.x, p.y);
       const bool jump = prev != nullptr && std::fabs(p.range - prev->range) > config_.obstacle_cluster_radius;
       const bool bridged = inside && prev != nullptr && gap > 0 && gap_unreadable && !jump;
       if (bridged)

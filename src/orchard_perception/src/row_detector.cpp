@@ -25,6 +25,7 @@ std::string RowDetectorConfig::validate() const
       .atLeast("min_row_distance", min_row_distance, 0.0)
       .atLeast("support_bin", support_bin, 0.05)
       .atLeast("single_row_min_support", single_row_min_support, 1)
+      .atLeast("row_min_extent", row_min_extent, 0.0)
       .atLeast("single_row_min_votes", single_row_min_votes, 2)
       .greater("confidence_votes", confidence_votes, 0.0)
       .atLeast("end_of_row_margin", end_of_row_margin, 0.0)
@@ -73,6 +74,32 @@ const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D&
 const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D& laser_in_ref, double stamp)
 {
   clearResult();
+  detectLane(scan, laser_in_ref, stamp);
+  if (!result_.valid && rasterized_)
+    searchOwnWay(scan, laser_in_ref);
+  return result_;
+}
+
+void RowDetector::searchOwnWay(const ScanView& scan, const Pose2D& laser_in_ref)
+{
+  const CorridorConfig& k = corridor_.config();
+  if (!(k.vehicle_half_width > 0.0))
+    return;
+  // The reference frame's x axis, as wide as the vehicle's body (search()
+  // takes corridor_margin off a row width): driven straight, the body meets
+  // what stands there; a margin more would take in the canopies of a lane
+  // hardly wider than the vehicle.
+  Line axis;
+  axis.angle = 0.0;
+  axis.offset = 0.0;
+  const double width = 2.0 * (k.vehicle_half_width + k.corridor_margin);
+  const CorridorResult c = corridor_.search(axis, width, scan, laser_in_ref, finder_.rasterizer());
+  if (std::isfinite(c.obstacle_distance))
+    result_.obstacle_distance = c.obstacle_distance;
+}
+
+const RowEstimateResult& RowDetector::detectLane(const ScanView& scan, const Pose2D& laser_in_ref, double stamp)
+{
   // Rasterise and Hough.
   if (!findCandidates(scan, laser_in_ref))
     return result_;
@@ -119,6 +146,7 @@ void RowDetector::clearResult()
   r.left_line = r.right_line = r.centre_line = Line();
   r.failure.clear();
   candidates_ = &kNoLines;
+  rasterized_ = false;
 }
 
 bool RowDetector::findCandidates(const ScanView& scan, const Pose2D& laser_in_ref)
@@ -140,6 +168,7 @@ bool RowDetector::findCandidates(const ScanView& scan, const Pose2D& laser_in_re
     return false;
   }
   candidates_ = &finder_.findLines(scan, laser_in_ref);
+  rasterized_ = true;
   const ScanRasterizer& ras = finder_.rasterizer();
   if (ras.points().empty())
     r.failure.assign("no valid returns");
@@ -160,9 +189,12 @@ void RowDetector::computeSupport()
   const double gate = 0.5 * config_.refine.initial_gate;
   const double inv_bin = 1.0 / config_.support_bin;
   support_.assign(c.size(), 0);
+  extent_.assign(c.size(), 0.0);
   for (std::size_t i = 0; i < c.size(); ++i)
   {
     std::uint64_t bits[4] = { 0, 0, 0, 0 };
+    double t_min = RowEstimateResult::kInf;
+    double t_max = -RowEstimateResult::kInf;
     const float ca = static_cast<float>(std::cos(c[i].angle));
     const float sa = static_cast<float>(std::sin(c[i].angle));
     const float off = static_cast<float>(c[i].offset);
@@ -176,12 +208,22 @@ void RowDetector::computeSupport()
       if (b < 0 || b >= 256)
         continue;
       bits[b >> 6] |= std::uint64_t(1) << (b & 63);
+      t_min = std::min(t_min, t);
+      t_max = std::max(t_max, t);
     }
     int n = 0;
     for (std::uint64_t w : bits)
       n += __builtin_popcountll(w);
     support_[i] = n;
+    extent_[i] = n > 0 ? t_max - t_min : 0.0;
   }
+}
+
+bool RowDetector::rowLike(std::size_t i) const
+{
+  // Three bins are the fewest that say more than any line through two points.
+  return support_[i] >= config_.single_row_min_support ||
+         (support_[i] >= 3 && extent_[i] >= config_.row_min_extent);
 }
 
 RowDetector::Choice RowDetector::choose()
@@ -220,11 +262,11 @@ bool RowDetector::choosePair(int* left, int* right, bool gated)
   for (std::size_t i = 0; i < c.size(); ++i)
   {
     // Each row of a pair must be a row on its own: spread along the lane.
-    if (c[i].offset < config_.min_row_distance || support_[i] < config_.single_row_min_support)
+    if (c[i].offset < config_.min_row_distance || !rowLike(i))
       continue;
     for (std::size_t j = 0; j < c.size(); ++j)
     {
-      if (c[j].offset > -config_.min_row_distance || support_[j] < config_.single_row_min_support)
+      if (c[j].offset > -config_.min_row_distance || !rowLike(j))
         continue;
       if (std::fabs(wrapLineAngle(c[i].angle - c[j].angle)) > config_.max_parallel_error)
         continue;
@@ -284,7 +326,7 @@ int RowDetector::chooseSingle(bool gated) const
   for (std::size_t i = 0; i < c.size(); ++i)
   {
     if (std::fabs(c[i].offset) >= config_.min_row_distance && c[i].votes >= config_.single_row_min_votes &&
-        support_[i] >= config_.single_row_min_support &&
+        rowLike(i) &&
         (best < 0 || support_[i] > support_[static_cast<std::size_t>(best)]))
     {
       if (gated && !(width_.known() && gate_.consistent(width_.centreOffset(c[i].offset), c[i].angle)))
@@ -360,7 +402,9 @@ void RowDetector::finish(const ScanView& scan, const Pose2D& laser_in_ref, doubl
   RowEstimateResult& r = result_;
   laneErrors();
   endOfRow(scan, laser_in_ref);
-  const CorridorResult c = corridor_.search(r.centre_line, r.row_width, scan, laser_in_ref, finder_.rasterizer());
+  const bool pair = r.left_valid && r.right_valid;
+  const CorridorResult c = corridor_.search(r.centre_line, r.row_width, scan, laser_in_ref, finder_.rasterizer(),
+                                            pair ? &r.left_line : nullptr, pair ? &r.right_line : nullptr);
   r.obstacle_distance = c.obstacle_distance;
   r.unknown_distance = c.unknown_distance;
   r.unknown_beams = c.unknown_beams;

@@ -153,6 +153,9 @@ RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
     { "max_parallel_error", &c.max_parallel_error, positiveUpTo(M_PI_2) },
     { "min_row_distance", &c.min_row_distance, closed(0.0, 10.0) },
     { "confidence_votes", &c.confidence_votes, positiveUpTo(100000.0) },
+    { "rho_resolution", &f.rho_resolution, closed(0.0, 2.0) },
+    { "support_bin", &c.support_bin, closed(0.05, 10.0) },
+    { "row_min_extent", &c.row_min_extent, closed(0.0, 50.0) },
     { "end_of_row_margin", &c.end_of_row_margin, closed(0.0, 50.0) },
     { "corridor_margin", &c.corridor_margin, closed(0.0, 10.0) },
     { "obstacle_cluster_radius", &c.obstacle_cluster_radius, positiveUpTo(10.0) },
@@ -171,6 +174,7 @@ RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
     { "refine_iterations", &rf.iterations, 1, 50 },
     { "relearn_after", &c.relearn_after, 1, 1000000 },
     { "single_row_min_votes", &c.single_row_min_votes, 2, 100000 },
+    { "single_row_min_support", &c.single_row_min_support, 1, 1000 },
     { "obstacle_min_points", &c.obstacle_min_points, 1, 1000 },
     { "consistency_reject_limit", &c.consistency_reject_limit, 0, 1000 },
   };

@@ -282,3 +282,37 @@ TEST(CorridorObstacleFinder, VehicleNeedsATurningRadius)
   c.vehicle_half_width = 0.0;  // no vehicle: no radius needed
   EXPECT_NO_THROW(CorridorObstacleFinder{ c });
 }
+
+TEST(CorridorObstacleFinder, ReturnsWithinTheMarginOfARowLineWhereItIsAreNotObstacles)
+{
+  // The left row line fitted 3 deg askew: 5 m ahead it runs 0.26 m inside
+  // the corridor a width measured at the foot gives. A post just inside that
+  // line there is the row's own (a canopy bulging over the line); the same
+  // post in the middle of the lane stays an obstacle.
+  std::mt19937 rng(17);
+  const syn::LaneParams lp = testLane();
+  const double laser = syn::laserAlong(lp, syn::ScanParams());
+  const double along = laser + 3.0;
+  Line left = centreOf(lp);
+  left.offset += 1.5;
+  left.angle -= 3.0 * M_PI / 180.0;
+  Line right = centreOf(lp);
+  right.offset -= 1.5;
+  // where the askew left line crosses the post's along-lane place, 0.2 m inside it
+  const double across = 1.5 - along * std::tan(3.0 * M_PI / 180.0) - 0.2 - 0.08;
+  syn::ObjectScene o;
+  syn::objectScene(lp, { syn::laneCircle(lp, along, across, 0.1) }, 0.25, &rng, &o);
+  ASSERT_GE(o.on.size(), 2u);
+  CorridorObstacleFinder f;
+  ScanRasterizer ras;
+  ras.rasterize(o.scan.view, o.sp.laser);
+  ASSERT_LT(across - 0.1, 1.2);  // inside the corridor of the width at the foot ...
+  EXPECT_TRUE(std::isfinite(f.search(centreOf(lp), 3.0, o.scan.view, o.sp.laser, ras).obstacle_distance));
+  // ... not inside the margin of the row line where it is
+  EXPECT_TRUE(isClear(f.search(centreOf(lp), 3.0, o.scan.view, o.sp.laser, ras, &left, &right)));
+  syn::ObjectScene mid;
+  syn::objectScene(lp, { syn::laneCircle(lp, along, 0.0, 0.1) }, 0.25, &rng, &mid);
+  ras.rasterize(mid.scan.view, mid.sp.laser);
+  EXPECT_NEAR(f.search(centreOf(lp), 3.0, mid.scan.view, mid.sp.laser, ras, &left, &right).obstacle_distance,
+              along - 0.1, 0.08);
+}

@@ -246,7 +246,7 @@ class ControllerParams(object):
         ("front_overhang", 3.2, (0.0, INF, False), "m, base_link to the front bumper"),
         ("row_end_offset", 0.5, (-50.0, 50.0, False),
          "m, stop base_link this far past end_of_row_distance"),
-        ("row_end_blind_extra", 2.5, (0.0, INF, False),
+        ("row_end_blind_extra", 7.0, (0.0, INF, False),
          "m, a row-end point up to gap_distance + this ahead is reached blind"),
         ("distance_window", 0.3, (0.0, 5.0, False),
          "s, obstacle and row-end distances are medians over this window"),
@@ -445,6 +445,7 @@ class Supervisor(object):
         self._heard_mono = None  # own-clock time of the last e-stop heartbeat
         self._moving = False     # driving since a fresh valid estimate: a gap may be crossed
         self._obstacles = DistanceWindow(self.p.distance_window)
+        self._own_way = DistanceWindow(self.p.distance_window)
         self._row_ends = DistanceWindow(self.p.distance_window)
         self._hold_steer = 0.0   # steering angle at the last valid estimate
         self._hold_speed = 0.0   # speed target at the last valid estimate
@@ -500,11 +501,19 @@ class Supervisor(object):
         rows are in view, not along the tractor's way: nothing is added.
         """
         self.estimate = est
-        if not est.valid or self.mode != "row":
+        if self.mode != "row" or not math.isfinite(est.stamp):
+            # a stamp that is not a time places nothing (step() stops on it)
             return
         t = self._mono_at(now)
         mark = self.odometer_at(est.stamp)
         d = est.obstacle_distance
+        if not est.valid:
+            # no lane, but the detector may still see the tractor's own way:
+            # its own window, so a stop needs most scans, and nothing it
+            # holds ever clears what the lane's corridor showed
+            self._own_way.add(t, mark, d if math.isfinite(d) else float("inf"))
+            return
+        self._own_way.clear()
         self._obstacles.add(t, mark, UNKNOWN if math.isnan(d) else d)
         if self.latched != Reason.ROW_END:
             self._row_ends.add(t, mark, est.end_of_row_distance)
@@ -562,6 +571,7 @@ class Supervisor(object):
         if g.mode == "row" and self.mode != "row":
             # a new lane: the distances remembered belong to the last one
             self._obstacles.clear()
+            self._own_way.clear()
             self._row_ends.clear()
             self._row_end = None
         self.guidance = g
@@ -864,6 +874,8 @@ class Supervisor(object):
         v_now = max(self.speed, self.v_model)
         if est is not None and not immediate:
             d_obs = self._obstacles.median(self.odometer)
+            if d_obs != UNKNOWN:
+                d_obs = min(d_obs, self._own_way.median(self.odometer))
             if d_obs == UNKNOWN:
                 self.obstacle_unknown = True
                 self.obstacle_clearance = UNKNOWN

@@ -242,11 +242,28 @@ def test_rows_lost_before_their_end_still_stop_at_row_end(eor, offset):
     assert r.sup.odometer - odo_last > 3.0   # farther than gap_distance, blind
 
 
+@pytest.mark.parametrize("eor", [6.5, 8.0, 9.4])
+def test_sparse_rows_lost_far_before_their_end_still_stop_at_row_end(eor):
+    """Trees 2-3 m apart: too few left in view for a row line 5-9 m before the end."""
+    r = Rig(row_end_offset=0.5, gap_distance=3.0, row_end_blind_extra=7.0)
+    r.drive(3.0)
+    odo0 = r.sup.odometer
+    for _ in range(5):
+        moved = r.sup.odometer - odo0
+        r.step(feed=lambda: r.est(eor=eor - moved))
+    for _ in range(600):
+        cmd = r.step(feed=lambda: r.est(valid=False))
+        if cmd.state == "stopped":
+            break
+    assert cmd.reason == "row_end"
+    assert r.sup.odometer - odo0 == pytest.approx(eor + 0.5, abs=0.02)
+
+
 def test_row_end_far_ahead_does_not_extend_a_gap():
-    r = Rig(gap_distance=3.0)
+    r = Rig(gap_distance=3.0, row_end_blind_extra=7.0)
     r.drive(3.0)
     for _ in range(5):
-        r.step(feed=lambda: r.est(eor=9.0))
+        r.step(feed=lambda: r.est(eor=10.5))
     odo0 = r.sup.odometer
     for _ in range(400):
         cmd = r.step(feed=lambda: r.est(valid=False))
@@ -396,3 +413,46 @@ def test_distance_window_never_ties():
     assert w.median(0.0) == UNKNOWN          # newest three: unknown, clear, unknown
     w.add(0.4, 0.0, float("inf"))
     assert w.median(0.0) == float("inf")     # five: three clear, two unknown
+
+
+def test_obstacle_on_its_own_way_stops_the_tractor_without_a_lane():
+    # Rows lost (a gap, the last metres before a row end), a post straight
+    # ahead: the invalid estimates still carry it, and the tractor stops.
+    r = Rig(gap_distance=3.0, stop_margin=1.0, front_overhang=3.2, max_decel=1.0)
+    r.drive(3.0)
+    odo0 = r.sup.odometer
+    post = 3.2 + 1.0 + 2.5           # m ahead of base_link when the rows are lost
+    for _ in range(100):
+        moved = r.sup.odometer - odo0
+        cmd = r.step(feed=lambda: r.est(valid=False, obs=post - moved))
+        if cmd.state == "stopped":
+            break
+    assert cmd.reason == "obstacle"
+    assert r.sup.odometer - odo0 < post - 3.2   # the bumper short of it
+
+
+def test_a_lone_sighting_on_its_own_way_does_not_stop():
+    # One scan out of many: the median over distance_window rejects it, as in the lane.
+    r = Rig(gap_distance=3.0, distance_window=0.3)
+    r.drive(3.0)
+    cmds = []
+    for k in range(15):
+        cmds.append(r.step(feed=lambda: r.est(valid=False, obs=5.0 if k == 3 else float("nan"))))
+    assert all(c.reason != "obstacle" for c in cmds)
+
+
+def test_own_way_clear_never_clears_the_lane_corridor():
+    # The lane showed an obstacle 9 m ahead; the rows are then lost and the
+    # own way reads clear (NaN): the obstacle stays, counted down.
+    r = Rig(gap_distance=20.0, stop_margin=1.0, front_overhang=3.2)
+    r.drive(3.0)
+    odo0 = r.sup.odometer
+    for _ in range(3):
+        moved = r.sup.odometer - odo0
+        r.step(feed=lambda: r.est(obs=9.0 - moved))
+    for _ in range(200):
+        cmd = r.step(feed=lambda: r.est(valid=False, obs=float("nan")))
+        if cmd.state == "stopped":
+            break
+    assert cmd.reason == "obstacle"
+    assert r.sup.odometer - odo0 < 9.0 - 3.2

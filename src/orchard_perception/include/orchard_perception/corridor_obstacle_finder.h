@@ -63,7 +63,8 @@ struct CorridorResult
  *
  * The corridor is the part of the lane ahead of the centreline's foot
  * (along-lane coordinate t > 0) within row_width / 2 - corridor_margin of the
- * centreline. Clusters are runs of corridor returns in consecutive beams (one
+ * centreline and, with the two row lines given, corridor_margin inside each
+ * of them. Clusters are runs of corridor returns in consecutive beams (one
  * beam without a return may lie inside, and so may any number of unreadable
  * beams, which can be the object's own surface); a return outside the
  * corridor, a gap of two or more beams without a return that are not all
@@ -102,10 +103,16 @@ public:
    * @param laser_in_ref pose of the laser in the reference frame (m, rad).
    * @param rasterizer holding this scan's points and beam table (rasterize() was
    *        called on scan with laser_in_ref); its grid bounds rays without range_max.
+   * @param left, right the lane's two row lines (reference frame), or null:
+   *        given, a return must also lie corridor_margin inside each of them,
+   *        where they are (two lines fitted a few degrees apart close in
+   *        ahead, and a corridor of the width at the foot would reach over
+   *        the canopies there).
    * @return distances (m) along the centreline from its foot.
    */
   CorridorResult search(const Line& centre, double row_width, const ScanView& scan, const Pose2D& laser_in_ref,
-                        const ScanRasterizer& rasterizer) const;
+                        const ScanRasterizer& rasterizer, const Line* left = nullptr,
+                        const Line* right = nullptr) const;
 
   const CorridorConfig& config() const { return config_; }
 

@@ -39,7 +39,11 @@ struct RowDetectorConfig : RowWidthConfig, CorridorConfig, ConsistencyGateConfig
   double min_row_distance = 0.3;    ///< m, a row line must pass at least this far from the reference point
   int single_row_min_votes = 8;     ///< votes a lone row needs to give an estimate
   double support_bin = 0.5;         ///< m, along-line bin of the support count used to rank lines
-  int single_row_min_support = 4;   ///< support bins a lone row needs
+  int single_row_min_support = 4;   ///< support bins a row needs (alone or in a pair) ...
+  /// m, ... or 3 bins whose returns spread at least this far along it: a row
+  /// of trees 3 m apart shows only 3 of them in view, while a line along one
+  /// crown (a canopy up to 1 m in radius, a bush) spreads less.
+  double row_min_extent = 2.5;
   double confidence_votes = 25.0;   ///< votes at which one row counts as fully supported
   double end_of_row_margin = 1.5;   ///< m, rows whose last inlier is this far short of the view end have ended
 
@@ -70,6 +74,8 @@ struct RowEstimateResult
   double end_of_row_distance = kNaN;  ///< m along the lane; +Inf when the rows go on past the view
   /// m along the lane to the nearest obstacle; +Inf when clear; NaN when
   /// invalid, or, with valid true, when the corridor cannot be seen (see unknown_distance).
+  /// Invalid with a vehicle configured: finite when an obstacle stands on
+  /// the vehicle's own way straight ahead (along the reference x axis), else NaN.
   double obstacle_distance = kNaN;
   /// m along the lane to where the unreadable stretch of the corridor begins
   /// (the nearest point of the unreadable rays inside it); +Inf when the
@@ -145,6 +151,10 @@ private:
   };
 
   void clearResult();
+  // The lane's steps of detect(): result_ valid or with its failure.
+  const RowEstimateResult& detectLane(const ScanView& scan, const Pose2D& laser_in_ref, double stamp);
+  // Without a lane: an obstacle on the vehicle's own way straight ahead.
+  void searchOwnWay(const ScanView& scan, const Pose2D& laser_in_ref);
   bool findCandidates(const ScanView& scan, const Pose2D& laser_in_ref);
   void computeSupport();
   Choice choose();
@@ -154,6 +164,8 @@ private:
    *  2 max_parallel_error, rad) lies between the left and right candidates
    *  with at least min_row_width (m) to each. */
   bool rowBetween(std::size_t left, std::size_t right) const;
+  // Candidate i's returns look like a row: enough bins, spread far enough.
+  bool rowLike(std::size_t i) const;
   int chooseSingle(bool gated) const;
   const RowEstimateResult& takePair(const Choice& c, const ScanView& scan, const Pose2D& laser_in_ref, double stamp);
   const RowEstimateResult& takeSingle(int single, const ScanView& scan, const Pose2D& laser_in_ref, double stamp);
@@ -172,6 +184,8 @@ private:
   const std::vector<Line>* candidates_;
   std::vector<float> scratch_;
   std::vector<int> support_;    // per candidate: along-line bins holding returns
+  std::vector<double> extent_;  // per candidate: m from its first to its last supporting return
+  bool rasterized_ = false;     // this scan's returns are in the rasteriser
   bool pair_rejected_ = false;  // the last choosePair() turned down a pair for its width
 };
 
