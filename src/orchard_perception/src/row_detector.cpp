@@ -222,8 +222,7 @@ void RowDetector::computeSupport()
 bool RowDetector::rowLike(std::size_t i) const
 {
   // Three bins are the fewest that say more than any line through two points.
-  return support_[i] >= config_.single_row_min_support ||
-         (support_[i] >= 3 && extent_[i] >= config_.row_min_extent);
+  return support_[i] >= config_.single_row_min_support || (support_[i] >= 3 && extent_[i] >= config_.row_min_extent);
 }
 
 RowDetector::Choice RowDetector::choose()
@@ -326,8 +325,7 @@ int RowDetector::chooseSingle(bool gated) const
   for (std::size_t i = 0; i < c.size(); ++i)
   {
     if (std::fabs(c[i].offset) >= config_.min_row_distance && c[i].votes >= config_.single_row_min_votes &&
-        rowLike(i) &&
-        (best < 0 || support_[i] > support_[static_cast<std::size_t>(best)]))
+        rowLike(i) && (best < 0 || support_[i] > support_[static_cast<std::size_t>(best)]))
     {
       if (gated && !(width_.known() && gate_.consistent(width_.centreOffset(c[i].offset), c[i].angle)))
         continue;
