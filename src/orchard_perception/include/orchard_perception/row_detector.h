@@ -44,8 +44,8 @@ struct RowDetectorConfig : RowWidthConfig, CorridorConfig, ConsistencyGateConfig
   /// of trees 3 m apart shows only 3 of them in view, while a line along one
   /// crown (a canopy up to 1 m in radius, a bush) spreads less.
   double row_min_extent = 2.5;
-  double confidence_votes = 25.0;   ///< votes at which one row counts as fully supported
-  double end_of_row_margin = 1.5;   ///< m, rows whose last inlier is this far short of the view end have ended
+  double confidence_votes = 25.0;  ///< votes at which one row counts as fully supported
+  double end_of_row_margin = 1.5;  ///< m, rows whose last inlier is this far short of the view end have ended
 
   /// @brief Empty string when usable, else the name of the first bad field and why.
   std::string validate() const;
