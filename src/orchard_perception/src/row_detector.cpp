@@ -44,6 +44,8 @@ double pairHeading(const Line& left, const Line& right)
 }
 
 const std::vector<Line> kNoLines;
+// m, returns closer than this along a row belong to one tree.
+constexpr float kTreeGap = 0.3f;
 }  // namespace
 
 RowDetector::RowDetector(const RowDetectorConfig& config)
@@ -466,10 +468,35 @@ void RowDetector::endOfRow(const ScanView& scan, const Pose2D& laser_in_ref)
     if (!(e.along_max >= e.along_min))
       continue;
     last = std::max(last, e.along_max);
-    if (e.along_max >= viewEnd(l, scan, laser_in_ref) - config_.end_of_row_margin)
+    // A row of trees far apart has not ended while its next tree may stand
+    // just beyond the view: the margin is at least 1.2 of its tree spacing.
+    const double margin = std::max(config_.end_of_row_margin, 1.2 * treeSpacing(pts, l, gate));
+    if (e.along_max >= viewEnd(l, scan, laser_in_ref) - margin)
       ended = false;
   }
   r.end_of_row_distance = ended && std::isfinite(last) ? std::max(0.0, last) : RowEstimateResult::kInf;
+}
+
+double RowDetector::treeSpacing(const std::vector<ScanPoint>& pts, const Line& l, double gate)
+{
+  // Along-line places of the row's returns; the gaps between consecutive
+  // ones wider than a trunk's or a crown's own spread of returns are the
+  // spaces between trees: their median is the spacing (m), 0 with none.
+  std::vector<float>& t = scratch_;
+  t.clear();
+  for (const ScanPoint& p : pts)
+    if (p.in_grid && std::fabs(signedDistance(l, p.x, p.y)) <= gate)
+      t.push_back(static_cast<float>(alongLine(l, p.x, p.y)));
+  std::sort(t.begin(), t.end());
+  std::size_t n = 0;
+  for (std::size_t i = 1; i < t.size(); ++i)
+    if (t[i] - t[i - 1] > kTreeGap)
+      t[n++] = t[i] - t[i - 1];
+  if (n == 0)
+    return 0.0;
+  std::nth_element(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(n / 2),
+                   t.begin() + static_cast<std::ptrdiff_t>(n));
+  return t[n / 2];
 }
 
 double RowDetector::viewEnd(const Line& l, const ScanView& scan, const Pose2D& laser_in_ref) const

@@ -382,6 +382,32 @@ TEST_P(BothMethods, RowEndDetectedAtTheLastTree)
   EXPECT_TRUE(std::isinf(r.end_of_row_distance) && r.end_of_row_distance > 0.0);
 }
 
+TEST_P(BothMethods, SparseRowWhoseNextTreeIsBeyondTheViewHasNotEnded)
+{
+  // Trees 2.4 m apart: the last one in view (10.4 m) stands 1.6 m short of
+  // the view's end (12 m), more than end_of_row_margin, and the next one
+  // (12.8 m) is just beyond it. The rows go on; where they do end, that is seen.
+  std::mt19937 rng(23);
+  syn::LaneParams lp;
+  lp.tree_spacing = 2.4;
+  syn::ScanParams sp;
+  sp.resolution = 0.5 * kDeg;
+  RowDetector det(configFor(GetParam()));
+  Scan s;
+  syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+  const RowEstimateResult& r = det.detect(s.view, sp.laser);
+  ASSERT_TRUE(r.valid) << r.failure;
+  EXPECT_TRUE(std::isinf(r.end_of_row_distance) && r.end_of_row_distance > 0.0) << r.end_of_row_distance;
+  // 2.2 m apart, the last at 9.2 m: 2.8 m short of the view's end
+  lp.tree_spacing = 2.2;
+  lp.along_end = 9.2;
+  RowDetector ended(configFor(GetParam()));
+  syn::castScan(syn::makeLane(lp, &rng), sp, &rng, &s.ranges, &s.view);
+  const RowEstimateResult& e = ended.detect(s.view, sp.laser);
+  ASSERT_TRUE(e.valid) << e.failure;
+  EXPECT_NEAR(e.end_of_row_distance, 9.2, kEndOfRowTol);
+}
+
 TEST_P(BothMethods, ObstacleInTheLaneAtTheRightDistance)
 {
   std::mt19937 rng(9);

@@ -166,6 +166,8 @@ private:
   bool rowBetween(std::size_t left, std::size_t right) const;
   // Candidate i's returns look like a row: enough bins, spread far enough.
   bool rowLike(std::size_t i) const;
+  // m, median space between the trees of the row along l (0: one tree or none).
+  double treeSpacing(const std::vector<ScanPoint>& pts, const Line& l, double gate);
   int chooseSingle(bool gated) const;
   const RowEstimateResult& takePair(const Choice& c, const ScanView& scan, const Pose2D& laser_in_ref, double stamp);
   const RowEstimateResult& takeSingle(int single, const ScanView& scan, const Pose2D& laser_in_ref, double stamp);
