@@ -4,7 +4,7 @@
 SHELL := /bin/bash
 export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
 
-.PHONY: all deps build test test-long lint demo bench fuzz soak clean
+.PHONY: all deps build test test-long lint demo bench bench-campaigns fuzz soak clean
 
 # make soak SOAK_S=1800: the soak's length in s (wall)
 SOAK_S ?= 3600
@@ -33,6 +33,11 @@ demo: build
 
 bench: build
 	tools/bench.sh
+
+# The seeded robustness and obstacle campaigns (hours on 2 cores); see the
+# header of tools/bench-campaigns.sh for CAMPAIGN_SEEDS and the others.
+bench-campaigns: build
+	tools/bench-campaigns.sh
 
 soak: build
 	source tools/env.sh && tests/soak/run_soak $(SOAK_S)
