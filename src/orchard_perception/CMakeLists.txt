@@ -98,6 +98,12 @@ if(CATKIN_ENABLE_TESTING)
   )
   target_link_libraries(test_row_detector orchard_row_detector)
 
+  # Scans recorded in generated orchards, where obstacles were reported that were not there.
+  catkin_add_gtest(test_family_scans test/test_family_scans.cpp)
+  target_compile_definitions(test_family_scans PRIVATE
+    FAMILY_SCANS="${CMAKE_CURRENT_SOURCE_DIR}/test/data/family_scans.txt")
+  target_link_libraries(test_family_scans orchard_row_detector)
+
   # The detector's whole output on a fixed scan sequence, against the recorded one.
   catkin_add_gtest(test_row_detector_golden test/test_row_detector_golden.cpp)
   target_compile_definitions(test_row_detector_golden PRIVATE
