@@ -60,5 +60,6 @@ float64 obstacle_distance
 # where the part of the corridor that unreadable beams (NaN, -Inf, below
 # range_min) hide begins; with valid true, finite exactly when
 # obstacle_distance is NaN. +Inf when the corridor is readable; NaN when
-# invalid.
+# invalid, unless unreadable beams hide the vehicle's own way (see
+# obstacle_distance): then where they hide it from.
 float64 unknown_distance

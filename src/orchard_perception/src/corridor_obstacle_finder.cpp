@@ -20,8 +20,6 @@ std::string CorridorConfig::validate() const
       .atLeast({ { "obstacle_min_width", obstacle_min_width }, { "unknown_min_depth", unknown_min_depth } }, 0.0)
       .atLeast("vehicle_half_width", vehicle_half_width, 0.0)
       .require(std::isfinite(vehicle_front), "vehicle_front", "finite")
-      .require(vehicle_half_width == 0.0 || (std::isfinite(vehicle_turn_radius) && vehicle_turn_radius > 0.0),
-               "vehicle_turn_radius", "> 0 and finite when vehicle_half_width > 0")
       .error();
 }
 
@@ -99,15 +97,11 @@ CorridorObstacleFinder::CorridorObstacleFinder(const CorridorConfig& config)
 bool CorridorObstacleFinder::reachable(double x, double y) const
 {
   const CorridorConfig& c = config_;
-  if (!(c.vehicle_half_width > 0.0))
-    return true;
-  const double ahead = x - c.vehicle_front;
-  const double r = c.vehicle_turn_radius;
-  if (ahead >= r)
-    return true;
-  // the widest sideways offset a circle of radius r reaches after `ahead` m
-  const double swing = ahead > 0.0 ? r - std::sqrt(r * r - ahead * ahead) : 0.0;
-  return std::fabs(y) < c.vehicle_half_width + c.corridor_margin + swing;
+  // Not ahead of the front and wider than the body with the margin: beside
+  // the vehicle, which drives forward into nothing it has not first put in
+  // front of its bumper.
+  return !(c.vehicle_half_width > 0.0) || x > c.vehicle_front ||
+         std::fabs(y) < c.vehicle_half_width + c.corridor_margin;
 }
 
 CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_width, const ScanView& scan,
@@ -202,7 +196,10 @@ CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_wid
       const double u = signedDistance(cl, p.x, p.y);
       const double t = alongLine(cl, p.x, p.y);
       const double m = config_.corridor_margin;
-      const bool between = left == nullptr || right == nullptr ||
+      // Within the body's own width straight ahead is in the vehicle's way,
+      // however the row lines close in.
+      const bool own_way = config_.vehicle_half_width > 0.0 && std::fabs(p.y) < config_.vehicle_half_width;
+      const bool between = left == nullptr || right == nullptr || own_way ||
                            (signedDistance(*left, p.x, p.y) <= -m && signedDistance(*right, p.x, p.y) >= m);
       const bool inside = t > 0.0 && std::fabs(u) < half && between && reachable(p.x, p.y);
       const bool jump = prev != nullptr && std::fabs(p.range - prev->range) > config_.obstacle_cluster_radius;
@@ -264,6 +261,7 @@ CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_wid
   close();
 
   out.unknown_beams = unknown;
+  out.nearest_obstacle = nearest;
   if (unknown > 0)
   {
     out.unknown_distance = unknown_near;

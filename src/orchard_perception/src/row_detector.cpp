@@ -96,8 +96,10 @@ void RowDetector::searchOwnWay(const ScanView& scan, const Pose2D& laser_in_ref)
   axis.offset = 0.0;
   const double width = 2.0 * (k.vehicle_half_width + k.corridor_margin);
   const CorridorResult c = corridor_.search(axis, width, scan, laser_in_ref, finder_.rasterizer());
-  if (std::isfinite(c.obstacle_distance))
-    result_.obstacle_distance = c.obstacle_distance;
+  if (std::isfinite(c.nearest_obstacle))
+    result_.obstacle_distance = c.nearest_obstacle;
+  if (c.unknown_beams > 0)
+    result_.unknown_distance = c.unknown_distance;
 }
 
 const RowEstimateResult& RowDetector::detectLane(const ScanView& scan, const Pose2D& laser_in_ref, double stamp)
@@ -479,19 +481,32 @@ void RowDetector::endOfRow(const ScanView& scan, const Pose2D& laser_in_ref)
 
 double RowDetector::treeSpacing(const std::vector<ScanPoint>& pts, const Line& l, double gate)
 {
-  // Along-line places of the row's returns; the gaps between consecutive
-  // ones wider than a trunk's or a crown's own spread of returns are the
-  // spaces between trees: their median is the spacing (m), 0 with none.
+  // Along-line places of the row's returns, grouped into trees (returns
+  // closer than kTreeGap to the previous one); the spacing is the median
+  // distance between the centres of consecutive trees (m), 0 with one tree.
   std::vector<float>& t = scratch_;
   t.clear();
   for (const ScanPoint& p : pts)
     if (p.in_grid && std::fabs(signedDistance(l, p.x, p.y)) <= gate)
       t.push_back(static_cast<float>(alongLine(l, p.x, p.y)));
   std::sort(t.begin(), t.end());
+  // centres of the trees, written over the front of t (never ahead of the reading)
+  std::size_t trees = 0;
+  std::size_t first = 0;
+  for (std::size_t i = 1; i <= t.size(); ++i)
+  {
+    if (i < t.size() && t[i] - t[i - 1] <= kTreeGap)
+      continue;
+    float sum = 0.0f;
+    for (std::size_t k = first; k < i; ++k)
+      sum += t[k];
+    const float centre = sum / static_cast<float>(i - first);
+    t[trees++] = centre;
+    first = i;
+  }
   std::size_t n = 0;
-  for (std::size_t i = 1; i < t.size(); ++i)
-    if (t[i] - t[i - 1] > kTreeGap)
-      t[n++] = t[i] - t[i - 1];
+  for (std::size_t i = 1; i < trees; ++i)
+    t[n++] = t[i] - t[i - 1];
   if (n == 0)
     return 0.0;
   std::nth_element(t.begin(), t.begin() + static_cast<std::ptrdiff_t>(n / 2),

@@ -219,36 +219,32 @@ TEST(CorridorObstacleFinder, RejectsBadConfig)
 
 namespace
 {
-// A vehicle 1.2 m wide whose front is 0.3 m ahead of the test laser, turning
-// on 3 m at the tightest.
+// A vehicle 1.2 m wide whose front is 0.3 m ahead of the test laser.
 CorridorConfig withVehicle()
 {
   CorridorConfig c;
   c.vehicle_front = syn::ScanParams().laser.x + 0.3;
   c.vehicle_half_width = 0.6;
-  c.vehicle_turn_radius = 3.0;
   return c;
 }
 }  // namespace
 
-TEST(CorridorObstacleFinder, ReachIsTheVehicleWidthThenTheTurningCircle)
+TEST(CorridorObstacleFinder, BesideTheFrontOnlyTheBodyWidthAndMarginCount)
 {
   const CorridorConfig c = withVehicle();
   const CorridorObstacleFinder f(c);
   const double band = c.vehicle_half_width + c.corridor_margin;  // 0.9 m
-  // beside and behind the front: its own width and the margin
-  EXPECT_TRUE(f.reachable(c.vehicle_front - 1.0, band - 0.01));
-  EXPECT_FALSE(f.reachable(c.vehicle_front - 1.0, -(band + 0.01)));
-  // 1.5 m ahead of the front a 3 m circle swings 3 - sqrt(9 - 2.25) = 0.402 m out
-  EXPECT_TRUE(f.reachable(c.vehicle_front + 1.5, band + 0.39));
-  EXPECT_FALSE(f.reachable(c.vehicle_front + 1.5, band + 0.41));
-  // a turning radius ahead, anywhere
-  EXPECT_TRUE(f.reachable(c.vehicle_front + 3.01, 100.0));
+  // beside the front: the body's width and the margin
+  EXPECT_TRUE(f.reachable(c.vehicle_front - 0.2, band - 0.01));
+  EXPECT_FALSE(f.reachable(c.vehicle_front - 0.2, -(band + 0.01)));
+  EXPECT_FALSE(f.reachable(c.vehicle_front, band + 0.01));
+  // ahead of the front, anywhere (the lane corridor decides)
+  EXPECT_TRUE(f.reachable(c.vehicle_front + 0.01, 100.0));
   // without a vehicle, everywhere
   EXPECT_TRUE(CorridorObstacleFinder().reachable(0.0, 100.0));
 }
 
-TEST(CorridorObstacleFinder, PostBesideTheFrontIsOutOfReach)
+TEST(CorridorObstacleFinder, PostBesideTheFrontIsBesideTheVehicle)
 {
   std::mt19937 rng(13);
   const syn::LaneParams lp = testLane();
@@ -266,21 +262,11 @@ TEST(CorridorObstacleFinder, PostBesideTheFrontIsOutOfReach)
   syn::ObjectScene ahead;
   syn::objectScene(lp, { syn::laneCircle(lp, laser + 0.6, 0.0, 0.08) }, 0.5, &rng, &ahead);
   EXPECT_NEAR(searchScene(f, lp, ahead).obstacle_distance, laser + 0.6 - 0.08, 0.05);
-  // ... and so does one off its path a turning radius ahead, in the lane corridor.
-  syn::ObjectScene far;
-  syn::objectScene(lp, { syn::laneCircle(lp, laser + 4.0, 1.0, 0.12) }, 0.5, &rng, &far);
-  ASSERT_GE(far.on.size(), 2u);
-  EXPECT_TRUE(std::isfinite(searchScene(CorridorObstacleFinder(), lp, far).obstacle_distance));
-  EXPECT_TRUE(std::isfinite(searchScene(f, lp, far).obstacle_distance));
-}
-
-TEST(CorridorObstacleFinder, VehicleNeedsATurningRadius)
-{
-  CorridorConfig c = withVehicle();
-  c.vehicle_turn_radius = 0.0;
-  EXPECT_THROW(CorridorObstacleFinder{ c }, std::invalid_argument);
-  c.vehicle_half_width = 0.0;  // no vehicle: no radius needed
-  EXPECT_NO_THROW(CorridorObstacleFinder{ c });
+  // ... and so does one off its path ahead of its front, in the lane corridor.
+  syn::ObjectScene off;
+  syn::objectScene(lp, { syn::laneCircle(lp, laser + 1.5, 1.0, 0.12) }, 0.5, &rng, &off);
+  ASSERT_GE(off.on.size(), 2u);
+  EXPECT_TRUE(std::isfinite(searchScene(f, lp, off).obstacle_distance));
 }
 
 TEST(CorridorObstacleFinder, ReturnsWithinTheMarginOfARowLineWhereItIsAreNotObstacles)
@@ -288,7 +274,8 @@ TEST(CorridorObstacleFinder, ReturnsWithinTheMarginOfARowLineWhereItIsAreNotObst
   // The left row line fitted 3 deg askew: 5 m ahead it runs 0.26 m inside
   // the corridor a width measured at the foot gives. A post just inside that
   // line there is the row's own (a canopy bulging over the line); the same
-  // post in the middle of the lane stays an obstacle.
+  // post in the middle of the lane stays an obstacle, and so does one in the
+  // vehicle's own width however far the row lines close in.
   std::mt19937 rng(17);
   const syn::LaneParams lp = testLane();
   const double laser = syn::laserAlong(lp, syn::ScanParams());
@@ -315,4 +302,32 @@ TEST(CorridorObstacleFinder, ReturnsWithinTheMarginOfARowLineWhereItIsAreNotObst
   ras.rasterize(mid.scan.view, mid.sp.laser);
   EXPECT_NEAR(f.search(centreOf(lp), 3.0, mid.scan.view, mid.sp.laser, ras, &left, &right).obstacle_distance,
               along - 0.1, 0.08);
+  // Row lines closing in to 0.5 m of the centre: the post in the middle is
+  // outside their margins, yet within a 1.2 m wide vehicle's body.
+  Line l_in = centreOf(lp);
+  l_in.offset += 0.35;
+  Line r_in = centreOf(lp);
+  r_in.offset -= 0.35;
+  EXPECT_TRUE(isClear(f.search(centreOf(lp), 3.0, mid.scan.view, mid.sp.laser, ras, &l_in, &r_in)));
+  const CorridorObstacleFinder fv(withVehicle());
+  EXPECT_TRUE(
+      std::isfinite(fv.search(centreOf(lp), 3.0, mid.scan.view, mid.sp.laser, ras, &l_in, &r_in).obstacle_distance));
+}
+
+TEST(CorridorObstacleFinder, NearestObstacleIsKeptWhenUnreadableBeamsAlsoHideTheCorridor)
+{
+  std::mt19937 rng(19);
+  const syn::LaneParams lp = testLane();
+  const double along = syn::laserAlong(lp, syn::ScanParams()) + 3.0;
+  syn::ObjectScene o;
+  syn::objectScene(lp, syn::board(lp, along, 0.5), 0.5, &rng, &o);
+  ASSERT_GE(o.on.size(), 2u);
+  // five beams 14-16 deg off the lane, beside the board, read NaN (a vest)
+  const std::size_t mid = o.scan.ranges.size() / 2;
+  for (std::size_t k = mid + 28; k < mid + 33; ++k)
+    o.scan.ranges[k] = kNaNf;
+  const CorridorResult c = searchScene(CorridorObstacleFinder(), lp, o);
+  EXPECT_TRUE(std::isnan(c.obstacle_distance));
+  EXPECT_GT(c.unknown_beams, 0);
+  EXPECT_NEAR(c.nearest_obstacle, along, 0.08);
 }

@@ -1561,3 +1561,38 @@ int main(int argc, char** argv)
   ::testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
 }
+
+TEST(RowDetector, WithoutALaneAnObstacleOnTheOwnWayIsStillReported)
+{
+  // No rows in view (a long gap), a post 4 m ahead of the laser in the
+  // vehicle's way: the estimate is invalid, the post is reported; one 1.5 m
+  // to the side (outside the body) is not; none without a vehicle.
+  std::mt19937 rng(29);
+  syn::LaneParams lp;
+  lp.left_row = false;
+  lp.right_row = false;
+  RowDetectorConfig c;
+  c.vehicle_front = syn::ScanParams().laser.x + 0.3;
+  c.vehicle_half_width = 0.8;
+  const double laser = syn::laserAlong(lp, syn::ScanParams());
+  syn::ObjectScene o;
+  syn::objectScene(lp, { syn::laneCircle(lp, laser + 4.0, 0.1, 0.15) }, 0.5, &rng, &o);
+  RowDetector det(c);
+  const RowEstimateResult& r = det.detect(o.scan.view, o.sp.laser);
+  ASSERT_FALSE(r.valid);
+  EXPECT_NEAR(r.obstacle_distance, laser + 4.0 - 0.15, 0.08);
+  EXPECT_TRUE(std::isnan(r.unknown_distance));
+  RowDetector no_vehicle;
+  EXPECT_TRUE(std::isnan(no_vehicle.detect(o.scan.view, o.sp.laser).obstacle_distance));
+  syn::objectScene(lp, { syn::laneCircle(lp, laser + 4.0, 1.5, 0.15) }, 0.5, &rng, &o);
+  EXPECT_TRUE(std::isnan(det.detect(o.scan.view, o.sp.laser).obstacle_distance));
+  // Unreadable beams straight ahead: where they hide the own way from.
+  syn::objectScene(lp, {}, 0.5, &rng, &o);
+  const std::size_t mid = o.scan.ranges.size() / 2;
+  for (std::size_t k = mid - 3; k <= mid + 3; ++k)
+    o.scan.ranges[k] = std::numeric_limits<float>::quiet_NaN();
+  const RowEstimateResult& h = det.detect(o.scan.view, o.sp.laser);
+  ASSERT_FALSE(h.valid);
+  EXPECT_TRUE(std::isnan(h.obstacle_distance));
+  EXPECT_TRUE(std::isfinite(h.unknown_distance));
+}

@@ -68,15 +68,13 @@ TEST(BadParameter, ReferenceFrameEmpty) { expectOneLineNaming("_reference_frame:
 
 TEST(BadParameter, VehicleWithoutItsFront)
 {
-  expectOneLineNaming("_vehicle/tractor/wheelbase:=2.1", "vehicle/tractor/footprint/front");
+  expectOneLineNaming("_vehicle/tractor/footprint/half_width:=0.8", "vehicle/tractor/footprint/front");
 }
 
-TEST(BadParameter, VehicleSteeringAngleZero)
+TEST(BadParameter, VehicleHalfWidthZero)
 {
-  expectOneLineNaming(
-      "_vehicle/tractor/footprint/front:=3.2 _vehicle/tractor/footprint/half_width:=0.8 "
-      "_vehicle/tractor/wheelbase:=2.1 _vehicle/tractor/max_steering_angle_deg:=0.0",
-      "vehicle/tractor/max_steering_angle_deg");
+  expectOneLineNaming("_vehicle/tractor/footprint/front:=3.2 _vehicle/tractor/footprint/half_width:=0.0",
+                      "vehicle/tractor/footprint/half_width");
 }
 
 TEST(BadParameter, MaxRateBelowMinRate) { expectOneLineNaming("_min_rate:=20.0 _max_rate:=10.0", "max_rate"); }

@@ -6,8 +6,8 @@
   <arg name="manager" doc="nodelet manager holding the detector"/>
   <arg name="config_dir" default="$(find orchard_bringup)/config"/>
   <arg name="frame_prefix" default="" doc="the detector's reference_frame is PREFIX/base_link"/>
-  <arg name="tractor_config" default=""
-       doc="tractor model (tractor.yaml): limits obstacles to where the tractor can reach; empty: the lane corridor only"/>
+  <arg name="tractor_config"
+       doc="tractor model (tractor.yaml): the detector's ~vehicle (its front and width, for obstacles beside it and on its own way without a lane)"/>
 
   <!-- both respawn (see stack.launch: a dead node stops the tractor through
        the controller's stale latch; a respawned one does not restart it) -->
@@ -16,7 +16,7 @@
     <!-- the package's full defaults, then this tractor's values -->
     <rosparam command="load" file="$(find orchard_perception)/config/row_detector.yaml"/>
     <rosparam command="load" file="$(arg config_dir)/detector.yaml"/>
-    <rosparam if="$(eval tractor_config != '')" command="load" file="$(arg tractor_config)" ns="vehicle"/>
+    <rosparam command="load" file="$(arg tractor_config)" ns="vehicle"/>
     <param name="reference_frame"
            value="$(eval (frame_prefix.strip('/') + '/' if frame_prefix.strip('/') else '') + 'base_link')"/>
   </node>

@@ -162,7 +162,7 @@ class RowControllerNode(object):
         """A row_estimate_filtered message (m, rad, stamp s) into the supervisor."""
         est = Estimate(msg.header.stamp.to_sec(), msg.valid, msg.lateral_error,
                        msg.heading_error, msg.confidence, msg.end_of_row_distance,
-                       msg.obstacle_distance)
+                       msg.obstacle_distance, msg.unknown_distance)
         with self.lock:
             self.received += 1
             self.sup.set_estimate(est, rospy.get_time())

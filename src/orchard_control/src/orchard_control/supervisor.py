@@ -130,16 +130,20 @@ class Estimate(object):
         last tree, +Inf: rows go on, NaN: unknown.
     :param obstacle_distance: m ahead of base_link to the nearest obstacle in
         the lane corridor, +Inf: clear, NaN: unknown (with ``valid``: the
-        corridor could not be seen, e.g. unreadable beams).
+        corridor could not be seen, e.g. unreadable beams). Invalid: the
+        nearest obstacle on the tractor's own way straight ahead, NaN: none seen.
+    :param unknown_distance: m ahead of base_link to where unreadable beams
+        hide the corridor (invalid: the own way); +Inf or NaN: not hidden.
     """
 
     __slots__ = ("stamp", "valid", "lateral_error", "heading_error", "confidence",
-                 "end_of_row_distance", "obstacle_distance")
+                 "end_of_row_distance", "obstacle_distance", "unknown_distance")
 
     def __init__(self, stamp: float, valid: bool, lateral_error: float = float("nan"),
                  heading_error: float = float("nan"), confidence: float = 0.0,
                  end_of_row_distance: float = float("inf"),
-                 obstacle_distance: float = float("inf")) -> None:
+                 obstacle_distance: float = float("inf"),
+                 unknown_distance: float = float("inf")) -> None:
         self.stamp = float(stamp)
         self.valid = (bool(valid) and math.isfinite(lateral_error)
                       and math.isfinite(heading_error) and math.isfinite(self.stamp))
@@ -149,6 +153,7 @@ class Estimate(object):
         self.confidence = min(max(c, 0.0), 1.0) if math.isfinite(c) else 0.0
         self.end_of_row_distance = float(end_of_row_distance)
         self.obstacle_distance = float(obstacle_distance)
+        self.unknown_distance = float(unknown_distance)
 
 
 class Guidance(object):
@@ -502,18 +507,25 @@ class Supervisor(object):
         """
         self.estimate = est
         if self.mode != "row" or not math.isfinite(est.stamp):
-            # a stamp that is not a time places nothing (step() stops on it)
+            # a stamp that is not a time places nothing (step() refuses it as stale)
             return
         t = self._mono_at(now)
         mark = self.odometer_at(est.stamp)
         d = est.obstacle_distance
         if not est.valid:
-            # no lane, but the detector may still see the tractor's own way:
-            # its own window, so a stop needs most scans, and nothing it
-            # holds ever clears what the lane's corridor showed
-            self._own_way.add(t, mark, d if math.isfinite(d) else float("inf"))
+            # No lane, but the detector may still see the tractor's own way:
+            # an obstacle there, or where unreadable beams hide it from (taken
+            # as an obstacle there). Its own window, so a stop needs most
+            # scans, and nothing it holds ever clears what the lane's corridor
+            # showed.
+            u = est.unknown_distance
+            near = min(d if math.isfinite(d) else INF, u if math.isfinite(u) else INF)
+            self._own_way.add(t, mark, near)
             return
-        self._own_way.clear()
+        if d == INF:
+            # a clear lane corridor (it holds the own way) counts against
+            # the own-way sightings, by the same median
+            self._own_way.add(t, mark, INF)
         self._obstacles.add(t, mark, UNKNOWN if math.isnan(d) else d)
         if self.latched != Reason.ROW_END:
             self._row_ends.add(t, mark, est.end_of_row_distance)
@@ -700,6 +712,8 @@ class Supervisor(object):
     def _staleness(self, now, est):
         """Why est cannot be used at ROS time now, or '' when it is fresh."""
         age = now - est.stamp
+        if not math.isfinite(age):
+            return "estimate stamped %r: not a time" % (est.stamp,)
         if age > self.p.max_age:
             return "estimate %.3f s old (max_age %.3f s)" % (age, self.p.max_age)
         if -age > self.p.future_tolerance:

@@ -31,9 +31,12 @@ class Rig(object):
             assert self.sup.arm()[0]
 
     def est(self, valid=True, lat=0.0, head=0.0, conf=0.9, eor=float("inf"),
-            obs=float("inf"), stamp=None):
+            obs=None, stamp=None, unknown=float("inf")):
+        # the detector's defaults: a clear corridor, or, invalid, nothing seen (NaN)
+        if obs is None:
+            obs = float("inf") if valid else float("nan")
         self.sup.set_estimate(Estimate(self.t - DT if stamp is None else stamp, valid, lat,
-                                       head, conf, eor, obs), self.t)
+                                       head, conf, eor, obs, unknown), self.t)
 
     def step(self, n=1, feed=None):
         cmd = None
@@ -456,3 +459,42 @@ def test_own_way_clear_never_clears_the_lane_corridor():
             break
     assert cmd.reason == "obstacle"
     assert r.sup.odometer - odo0 < 9.0 - 3.2
+
+
+def test_own_way_hidden_by_unreadable_beams_stops_before_where_it_is_hidden():
+    r = Rig(gap_distance=20.0, stop_margin=1.0, front_overhang=3.2, max_decel=1.0)
+    r.drive(3.0)
+    odo0 = r.sup.odometer
+    hidden = 3.2 + 1.0 + 3.0          # m ahead of base_link where the way is hidden
+    for _ in range(100):
+        moved = r.sup.odometer - odo0
+        cmd = r.step(feed=lambda: r.est(valid=False, unknown=hidden - moved))
+        if cmd.state == "stopped":
+            break
+    assert cmd.reason == "obstacle"
+    assert r.sup.odometer - odo0 < hidden - 3.2
+
+
+def test_one_valid_scan_does_not_forget_the_own_way_sightings():
+    # Rows lost with a post ahead on the own way; a lone valid estimate with
+    # a clear corridor among them does not clear it (one vote in the median).
+    r = Rig(gap_distance=20.0, stop_margin=1.0, front_overhang=3.2, max_decel=1.0,
+            distance_window=0.5)
+    r.drive(3.0)
+    odo0 = r.sup.odometer
+    post = 3.2 + 1.0 + 2.0
+    for k in range(100):
+        moved = r.sup.odometer - odo0
+        valid = k == 4
+        cmd = r.step(feed=lambda: r.est(valid=valid, obs=float("inf") if valid else post - moved))
+        if cmd.state == "stopped":
+            break
+    assert cmd.reason == "obstacle"
+    assert r.sup.odometer - odo0 < post - 3.2
+
+
+def test_an_estimate_stamped_not_a_time_is_stale():
+    r = Rig()
+    r.drive(3.0)
+    cmd = r.step(feed=lambda: r.est(stamp=float("nan")))
+    assert cmd.speed == 0.0 and cmd.reason == "stale"

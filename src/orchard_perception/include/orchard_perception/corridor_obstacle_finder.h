@@ -33,13 +33,13 @@ struct CorridorConfig
   /// a row make the corridor unknown. Sideways beams that only cross the
   /// corridor beside the scanner do not.
   double unknown_min_depth = 0.5;
-  /// The vehicle's reach, in the reference frame (x forward): a return is an
-  /// obstacle only where the vehicle could still go. Just ahead of its front
-  /// it sweeps little more than its own width, however the lane's lines were
-  /// fitted; vehicle_half_width 0 leaves only the lane corridor.
-  double vehicle_front = 0.0;        ///< m, reference-frame x of the vehicle's front
-  double vehicle_half_width = 0.0;   ///< m, half the vehicle's width; 0: no reach limit
-  double vehicle_turn_radius = 0.0;  ///< m, the vehicle's smallest turning radius
+  /// The vehicle, in the reference frame (x forward): a return not ahead of
+  /// its front and wider than its body plus corridor_margin is beside it, not
+  /// in front of it, however the lane's lines were fitted; one within its
+  /// body's width ahead is in its way, however the row lines close in.
+  /// vehicle_half_width 0: the lane corridor alone.
+  double vehicle_front = 0.0;       ///< m, reference-frame x of the vehicle's front
+  double vehicle_half_width = 0.0;  ///< m, half the vehicle's width; 0: no vehicle
 
   /// @brief Empty string when usable, else the name of the first bad field and why.
   std::string validate() const;
@@ -55,6 +55,9 @@ struct CorridorResult
   /// point of the unreadable rays inside the corridor); +Inf when readable.
   double unknown_distance = std::numeric_limits<double>::infinity();
   int unknown_beams = 0;  ///< unreadable beams that made the corridor unknown (0 when readable)
+  /// m along the lane to the nearest obstacle found, whether or not
+  /// unreadable beams also hide part of the corridor; +Inf when none.
+  double nearest_obstacle = std::numeric_limits<double>::infinity();
 };
 
 /**
@@ -74,11 +77,11 @@ struct CorridorResult
  * obstacle_min_width: its width, not its depth, which range noise inflates.
  *
  * With vehicle_half_width > 0 a corridor return at (x, y) in the reference
- * frame also has to lie within the vehicle's reach: |y| < vehicle_half_width +
- * corridor_margin + R - sqrt(R^2 - a^2), a = x - vehicle_front ahead of the
- * front (a <= 0: no extra), R = vehicle_turn_radius (a >= R: no limit). Beside
- * and just ahead of the front the lane corridor of a poorly fitted centreline
- * may reach over the row's trunks; the vehicle cannot.
+ * frame not ahead of the front (x <= vehicle_front) counts only within
+ * |y| < vehicle_half_width + corridor_margin: there, beside the scanner, the
+ * lane corridor of a centreline fitted off near a row's end reaches over the
+ * row's trunks, which stand beside the vehicle. A return within the body's
+ * width (|y| < vehicle_half_width) is never excluded by the row lines.
  *
  * Unreadable beams (NaN, -Inf, below range_min: REP 117 "no measurement" and
  * "too close") may hide anything along their rays. A beam whose ray from the
@@ -117,8 +120,9 @@ public:
   const CorridorConfig& config() const { return config_; }
 
   /**
-   * @brief Whether the vehicle can reach the reference-frame point (x, y) (m)
-   * with the margin: always true with vehicle_half_width 0.
+   * @brief Whether the reference-frame point (x, y) (m) is ahead of the
+   * vehicle's front or within its width plus the margin: always true with
+   * vehicle_half_width 0.
    */
   bool reachable(double x, double y) const;
 
