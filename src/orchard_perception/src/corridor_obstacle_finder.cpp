@@ -20,6 +20,8 @@ std::string CorridorConfig::validate() const
       .atLeast({ { "obstacle_min_width", obstacle_min_width }, { "unknown_min_depth", unknown_min_depth } }, 0.0)
       .atLeast("vehicle_half_width", vehicle_half_width, 0.0)
       .require(std::isfinite(vehicle_front), "vehicle_front", "finite")
+      .require(vehicle_half_width == 0.0 || (std::isfinite(vehicle_turn_radius) && vehicle_turn_radius > 0.0),
+               "vehicle_turn_radius", "> 0 and finite when vehicle_half_width > 0")
       .error();
 }
 
@@ -97,11 +99,17 @@ CorridorObstacleFinder::CorridorObstacleFinder(const CorridorConfig& config)
 bool CorridorObstacleFinder::reachable(double x, double y) const
 {
   const CorridorConfig& c = config_;
-  // Not ahead of the front and wider than the body with the margin: beside
-  // the vehicle, which drives forward into nothing it has not first put in
-  // front of its bumper.
-  return !(c.vehicle_half_width > 0.0) || x > c.vehicle_front ||
-         std::fabs(y) < c.vehicle_half_width + c.corridor_margin;
+  if (!(c.vehicle_half_width > 0.0))
+    return true;
+  const double ahead = x - c.vehicle_front;
+  const double r = c.vehicle_turn_radius;
+  if (ahead >= r)
+    return true;
+  // The sideways offset base_link's path reaches on a circle of radius r
+  // after `ahead` m. A lane-following vehicle's front follows that path; at
+  // full lock its front corners swing wider (see the class comment).
+  const double swing = ahead > 0.0 ? r - std::sqrt(r * r - ahead * ahead) : 0.0;
+  return std::fabs(y) < c.vehicle_half_width + c.corridor_margin + swing;
 }
 
 CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_width, const ScanView& scan,

@@ -101,12 +101,18 @@ void readVehicle(const ParamReader& p, const ros::NodeHandle& pnh, CorridorConfi
 {
   if (!pnh.hasParam("vehicle"))
     return;
-  const char* keys[] = { "vehicle/tractor/footprint/front", "vehicle/tractor/footprint/half_width" };
+  const char* keys[] = { "vehicle/tractor/footprint/front", "vehicle/tractor/footprint/half_width",
+                         "vehicle/tractor/wheelbase", "vehicle/tractor/max_steering_angle_deg" };
   for (const char* k : keys)
     if (!pnh.hasParam(k))
       throw BadParameter(k, "required when ~vehicle is given");
+  double wheelbase = 0.0;
+  double steer_deg = 0.0;
   p.real(keys[0], &c->vehicle_front, closed(-50.0, 50.0));
   p.real(keys[1], &c->vehicle_half_width, positiveUpTo(10.0));
+  p.real(keys[2], &wheelbase, positiveUpTo(20.0));
+  p.real(keys[3], &steer_deg, Range{ 0.0, 89.0, true });
+  c->vehicle_turn_radius = wheelbase / std::tan(steer_deg * M_PI / 180.0);
 }
 
 }  // namespace

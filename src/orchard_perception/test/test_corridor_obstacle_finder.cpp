@@ -219,29 +219,42 @@ TEST(CorridorObstacleFinder, RejectsBadConfig)
 
 namespace
 {
-// A vehicle 1.2 m wide whose front is 0.3 m ahead of the test laser.
+// A vehicle 1.2 m wide whose front is 0.3 m ahead of the test laser,
+// turning on 3 m at the tightest.
 CorridorConfig withVehicle()
 {
   CorridorConfig c;
   c.vehicle_front = syn::ScanParams().laser.x + 0.3;
   c.vehicle_half_width = 0.6;
+  c.vehicle_turn_radius = 3.0;
   return c;
 }
 }  // namespace
 
-TEST(CorridorObstacleFinder, BesideTheFrontOnlyTheBodyWidthAndMarginCount)
+TEST(CorridorObstacleFinder, ReachIsTheVehicleWidthThenTheTurningCircle)
 {
   const CorridorConfig c = withVehicle();
   const CorridorObstacleFinder f(c);
   const double band = c.vehicle_half_width + c.corridor_margin;  // 0.9 m
-  // beside the front: the body's width and the margin
-  EXPECT_TRUE(f.reachable(c.vehicle_front - 0.2, band - 0.01));
-  EXPECT_FALSE(f.reachable(c.vehicle_front - 0.2, -(band + 0.01)));
-  EXPECT_FALSE(f.reachable(c.vehicle_front, band + 0.01));
-  // ahead of the front, anywhere (the lane corridor decides)
-  EXPECT_TRUE(f.reachable(c.vehicle_front + 0.01, 100.0));
+  // beside and behind the front: its own width and the margin
+  EXPECT_TRUE(f.reachable(c.vehicle_front - 1.0, band - 0.01));
+  EXPECT_FALSE(f.reachable(c.vehicle_front - 1.0, -(band + 0.01)));
+  // 1.5 m ahead of the front a 3 m circle swings 3 - sqrt(9 - 2.25) = 0.402 m out
+  EXPECT_TRUE(f.reachable(c.vehicle_front + 1.5, band + 0.39));
+  EXPECT_FALSE(f.reachable(c.vehicle_front + 1.5, band + 0.41));
+  // a turning radius ahead, anywhere
+  EXPECT_TRUE(f.reachable(c.vehicle_front + 3.01, 100.0));
   // without a vehicle, everywhere
   EXPECT_TRUE(CorridorObstacleFinder().reachable(0.0, 100.0));
+}
+
+TEST(CorridorObstacleFinder, VehicleNeedsATurningRadius)
+{
+  CorridorConfig c = withVehicle();
+  c.vehicle_turn_radius = 0.0;
+  EXPECT_THROW(CorridorObstacleFinder{ c }, std::invalid_argument);
+  c.vehicle_half_width = 0.0;  // no vehicle: no radius needed
+  EXPECT_NO_THROW(CorridorObstacleFinder{ c });
 }
 
 TEST(CorridorObstacleFinder, PostBesideTheFrontIsBesideTheVehicle)
@@ -262,9 +275,9 @@ TEST(CorridorObstacleFinder, PostBesideTheFrontIsBesideTheVehicle)
   syn::ObjectScene ahead;
   syn::objectScene(lp, { syn::laneCircle(lp, laser + 0.6, 0.0, 0.08) }, 0.5, &rng, &ahead);
   EXPECT_NEAR(searchScene(f, lp, ahead).obstacle_distance, laser + 0.6 - 0.08, 0.05);
-  // ... and so does one off its path ahead of its front, in the lane corridor.
+  // ... and so does one off its path a turning radius ahead, in the lane corridor.
   syn::ObjectScene off;
-  syn::objectScene(lp, { syn::laneCircle(lp, laser + 1.5, 1.0, 0.12) }, 0.5, &rng, &off);
+  syn::objectScene(lp, { syn::laneCircle(lp, laser + 4.0, 1.0, 0.12) }, 0.5, &rng, &off);
   ASSERT_GE(off.on.size(), 2u);
   EXPECT_TRUE(std::isfinite(searchScene(f, lp, off).obstacle_distance));
 }

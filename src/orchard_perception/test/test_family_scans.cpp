@@ -68,13 +68,14 @@ std::map<std::string, std::vector<RecordedScan>> load()
   return out;
 }
 
-// The row detector's defaults and tractor.yaml's footprint: front 3.2 m,
-// half width 0.8 m.
+// The row detector's defaults and tractor.yaml's footprint and steering:
+// front 3.2 m, half width 0.8 m, wheelbase 2.1 m at 35 deg.
 RowDetectorConfig tractorConfig()
 {
   RowDetectorConfig c;
   c.vehicle_front = 3.2;
   c.vehicle_half_width = 0.8;
+  c.vehicle_turn_radius = 2.1 / std::tan(35.0 * M_PI / 180.0);
   return c;
 }
 

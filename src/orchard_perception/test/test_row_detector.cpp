@@ -1574,6 +1574,7 @@ TEST(RowDetector, WithoutALaneAnObstacleOnTheOwnWayIsStillReported)
   RowDetectorConfig c;
   c.vehicle_front = syn::ScanParams().laser.x + 0.3;
   c.vehicle_half_width = 0.8;
+  c.vehicle_turn_radius = 3.0;
   const double laser = syn::laserAlong(lp, syn::ScanParams());
   syn::ObjectScene o;
   syn::objectScene(lp, { syn::laneCircle(lp, laser + 4.0, 0.1, 0.15) }, 0.5, &rng, &o);

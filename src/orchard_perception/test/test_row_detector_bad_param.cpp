@@ -71,10 +71,12 @@ TEST(BadParameter, VehicleWithoutItsFront)
   expectOneLineNaming("_vehicle/tractor/footprint/half_width:=0.8", "vehicle/tractor/footprint/front");
 }
 
-TEST(BadParameter, VehicleHalfWidthZero)
+TEST(BadParameter, VehicleSteeringAngleZero)
 {
-  expectOneLineNaming("_vehicle/tractor/footprint/front:=3.2 _vehicle/tractor/footprint/half_width:=0.0",
-                      "vehicle/tractor/footprint/half_width");
+  expectOneLineNaming(
+      "_vehicle/tractor/footprint/front:=3.2 _vehicle/tractor/footprint/half_width:=0.8 "
+      "_vehicle/tractor/wheelbase:=2.1 _vehicle/tractor/max_steering_angle_deg:=0.0",
+      "vehicle/tractor/max_steering_angle_deg");
 }
 
 TEST(BadParameter, MaxRateBelowMinRate) { expectOneLineNaming("_min_rate:=20.0 _max_rate:=10.0", "max_rate"); }

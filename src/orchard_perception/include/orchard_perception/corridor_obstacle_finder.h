@@ -33,13 +33,13 @@ struct CorridorConfig
   /// a row make the corridor unknown. Sideways beams that only cross the
   /// corridor beside the scanner do not.
   double unknown_min_depth = 0.5;
-  /// The vehicle, in the reference frame (x forward): a return not ahead of
-  /// its front and wider than its body plus corridor_margin is beside it, not
-  /// in front of it, however the lane's lines were fitted; one within its
-  /// body's width ahead is in its way, however the row lines close in.
-  /// vehicle_half_width 0: the lane corridor alone.
-  double vehicle_front = 0.0;       ///< m, reference-frame x of the vehicle's front
-  double vehicle_half_width = 0.0;  ///< m, half the vehicle's width; 0: no vehicle
+  /// The vehicle, in the reference frame (x forward): a return must lie
+  /// within its reach (see the class comment), however the lane's lines were
+  /// fitted; one within its body's width ahead is in its way, however the
+  /// row lines close in. vehicle_half_width 0: the lane corridor alone.
+  double vehicle_front = 0.0;        ///< m, reference-frame x of the vehicle's front
+  double vehicle_half_width = 0.0;   ///< m, half the vehicle's width; 0: no vehicle
+  double vehicle_turn_radius = 0.0;  ///< m, the vehicle's smallest turning radius
 
   /// @brief Empty string when usable, else the name of the first bad field and why.
   std::string validate() const;
@@ -77,11 +77,17 @@ struct CorridorResult
  * obstacle_min_width: its width, not its depth, which range noise inflates.
  *
  * With vehicle_half_width > 0 a corridor return at (x, y) in the reference
- * frame not ahead of the front (x <= vehicle_front) counts only within
- * |y| < vehicle_half_width + corridor_margin: there, beside the scanner, the
- * lane corridor of a centreline fitted off near a row's end reaches over the
- * row's trunks, which stand beside the vehicle. A return within the body's
- * width (|y| < vehicle_half_width) is never excluded by the row lines.
+ * frame also has to lie within the vehicle's reach: |y| < vehicle_half_width +
+ * corridor_margin + R - sqrt(R^2 - a^2), a = x - vehicle_front ahead of the
+ * front (a <= 0: no extra), R = vehicle_turn_radius (a >= R: no limit): the
+ * sideways swing of base_link's path on its tightest circle. Beside and just
+ * ahead of the front the lane corridor of a poorly fitted centreline reaches
+ * over the row's trunks; a lane-following vehicle does not. The band is a
+ * statement about lane following: at full lock the front corners sweep wider
+ * (hypot(front, R + half width) around the turning centre), so a vehicle
+ * steered hard beside something within the band's margin is not covered.
+ * A return within the body's width (|y| < vehicle_half_width) is never
+ * excluded by the row lines.
  *
  * Unreadable beams (NaN, -Inf, below range_min: REP 117 "no measurement" and
  * "too close") may hide anything along their rays. A beam whose ray from the
@@ -120,9 +126,8 @@ public:
   const CorridorConfig& config() const { return config_; }
 
   /**
-   * @brief Whether the reference-frame point (x, y) (m) is ahead of the
-   * vehicle's front or within its width plus the margin: always true with
-   * vehicle_half_width 0.
+   * @brief Whether the vehicle can reach the reference-frame point (x, y) (m)
+   * with the margin (see the class comment): always true with vehicle_half_width 0.
    */
   bool reachable(double x, double y) const;
 
