@@ -33,9 +33,15 @@ run() {  # run NAME ARGS...: one campaign, its wall time and verdict line
   local t0
   t0=$(date +%s)
   echo "bench-campaigns: $name: rosrun orchard_sim run_trials $* --out $out/$name" >&2
-  if ! rosrun orchard_sim run_trials "$@" --out "$out/$name" > "$out/$name.log" 2>&1; then
-    echo "bench-campaigns: $name: run_trials failed (see $out/$name.log)" >&2
+  # run_trials exits non-zero when a trial fails its outcome: the campaign
+  # still has its report, and the verdict is the k of n lines below
+  local trc=0
+  rosrun orchard_sim run_trials "$@" --out "$out/$name" > "$out/$name.log" 2>&1 || trc=$?
+  if [[ ! -f $out/$name/report.json ]]; then
+    echo "bench-campaigns: $name: no report (exit $trc; see $out/$name.log)" >&2
     rc=1
+  elif (( trc )); then
+    echo "bench-campaigns: $name: not every trial passed (exit $trc)" >&2
   fi
   echo "campaign_${name}_wall_s $(( $(date +%s) - t0 )) s"
 }

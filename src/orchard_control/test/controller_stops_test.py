@@ -77,6 +77,8 @@ class ControllerRig(object):
             m.row_width = 3.0
             m.end_of_row_distance = INF if self.valid else float("nan")
             m.obstacle_distance = self.obstacle
+            # as the detector sends it: readable, or (invalid) nothing known
+            m.unknown_distance = INF if self.valid else float("nan")
             self.last_stamp = m.header.stamp.to_sec()
         self.est_pub.publish(m)
 
