@@ -61,5 +61,7 @@ float64 obstacle_distance
 # range_min) hide begins; with valid true, finite exactly when
 # obstacle_distance is NaN. +Inf when the corridor is readable; NaN when
 # invalid, unless unreadable beams hide the vehicle's own way (see
-# obstacle_distance): then where they hide it from.
+# obstacle_distance): then where they hide it from. A publisher must set it
+# (NaN when invalid and nothing is hidden): left at 0, an invalid estimate
+# reads "hidden from here" and the controller stops.
 float64 unknown_distance
