@@ -14,6 +14,7 @@ import argparse
 import json
 import math
 import os
+import random
 import shlex
 import signal
 import socket
@@ -42,17 +43,36 @@ _PORT_LOCK = threading.Lock()
 _PORTS_GIVEN: set = set()
 
 
+def _ephemeral_low() -> int:
+    """The lowest port the kernel hands out to a bind on port 0 (Linux's
+    ip_local_port_range; 32768 where it cannot be read)."""
+    try:
+        with open("/proc/sys/net/ipv4/ip_local_port_range") as f:
+            return int(f.read().split()[0])
+    except (OSError, ValueError, IndexError):
+        return 32768
+
+
 def free_port() -> int:
-    """:returns: a TCP port on 127.0.0.1 nobody listens on right now, and
-    not given to another trial of this process (parallel trials)."""
+    """:returns: a TCP port on 127.0.0.1 nobody listens on right now, not
+    given to another trial of this process (parallel trials), and below the
+    kernel's ephemeral range: every ROS node binds its XML-RPC and topic
+    servers on ephemeral ports, and a node of one trial took the port just
+    picked for the next trial's master before that master bound it."""
+    low = max(1025, min(_ephemeral_low(), 65536) - 12000)
+    high = max(low + 1, min(_ephemeral_low(), 65536))
     with _PORT_LOCK:
-        while True:
+        for port in random.sample(range(low, high), high - low):
+            if port in _PORTS_GIVEN:
+                continue
             with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
-                s.bind(("127.0.0.1", 0))
-                port = s.getsockname()[1]
-            if port not in _PORTS_GIVEN:
-                _PORTS_GIVEN.add(port)
-                return port
+                try:
+                    s.bind(("127.0.0.1", port))
+                except OSError:
+                    continue
+            _PORTS_GIVEN.add(port)
+            return port
+    raise RuntimeError("no free TCP port in %d-%d for a ROS master" % (low, high - 1))
 
 
 def _descendants(pid):

@@ -19,6 +19,15 @@ def test_parse_speeds():
         trials.parse_speeds("0.36,-1")
 
 
+def test_free_ports_are_below_the_ephemeral_range():
+    # nodes bind ephemeral ports: a master there could lose its port to a
+    # node of a parallel trial between the pick and its bind
+    low = trials._ephemeral_low()
+    ports = [trials.free_port() for _ in range(50)]
+    assert all(1024 < p < low for p in ports)
+    assert len(set(ports)) == 50
+
+
 def test_free_ports_differ():
     assert trials.free_port() > 1024
 
