@@ -61,8 +61,11 @@ def free_port() -> int:
     picked for the next trial's master before that master bound it."""
     low = max(1025, min(_ephemeral_low(), 65536) - 12000)
     high = max(low + 1, min(_ephemeral_low(), 65536))
+    start = random.randrange(low, high)
     with _PORT_LOCK:
-        for port in random.sample(range(low, high), high - low):
+        # every port of the range once, from a random one on
+        for k in range(high - low):
+            port = low + (start - low + k) % (high - low)
             if port in _PORTS_GIVEN:
                 continue
             with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
