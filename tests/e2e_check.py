@@ -23,18 +23,24 @@ estimate and cmd_vel, and asserts what the scenario (~mode) must show:
             + 0.1 s of the last filtered estimate (sim time), the
             controller's state says stale and latches; roslaunch respawns
             the node, the estimates return, the tractor stays at zero until
-            row_controller/resume, then drives on.
+            row_controller/resume, then drives on. Each killed node of
+            ~clean_exit_nodes exited with status 0, as roslaunch saw it (the
+            nodelet manager: nodelet's own crashes or hangs on shutdown).
 
 All times are sim time except ~timeout_s (wall).
 """
+import glob
 import json
 import math
+import os
+import re
 import sys
 import threading
 import time
 import unittest
 
 import rosnode
+import rospkg
 import rospy
 import rostest
 from geometry_msgs.msg import Twist
@@ -114,6 +120,21 @@ def report(name, value, unit):
     rospy.loginfo(line)
     print(line)
     sys.stdout.flush()
+
+
+def launch_exits(node):
+    """What roslaunch logged of node's exits, oldest first: 0 for 'finished
+    cleanly', the exit code of 'process has died', None when the log is not
+    found. The log is this test's parent rostest's (rostest-HOST-PID.log)."""
+    logs = glob.glob(os.path.join(rospkg.get_log_dir(), "rostest-*-%d.log" % os.getppid()))
+    if not logs:
+        return None
+    name = re.escape(node.strip("/").split("/")[-1])
+    pattern = re.compile(r"\[%s-\d+\] process has (finished cleanly|died \[pid \d+, "
+                         r"exit code (-?\d+))" % name)
+    with open(logs[0], errors="replace") as f:
+        return [0 if m.group(1) == "finished cleanly" else int(m.group(2))
+                for m in pattern.finditer(f.read())]
 
 
 class EndToEnd(unittest.TestCase):
@@ -263,12 +284,15 @@ class EndToEnd(unittest.TestCase):
 
     def check_node_death(self):
         nodes = [n.strip() for n in rospy.get_param("~kill_nodes").split(",") if n.strip()]
+        clean = [n.strip() for n in rospy.get_param("~clean_exit_nodes", "").split(",")
+                 if n.strip()]
         max_age = float(rospy.get_param("~max_age", 0.3))
         self.wait_until(lambda s: s["speed_mps"] > 0.1, "the tractor to drive")
         for node in nodes:
             self.wait_until(lambda s: s["speed_mps"] > 0.1, "the tractor to drive before "
                             "killing %s" % node)
             t_kill = rospy.get_time()
+            exits_before = launch_exits(node)
             self.assertTrue(rosnode.kill_nodes([node])[0], "could not kill %s" % node)
             self.wait_until(lambda s: s["stamp"] > t_kill and abs(s["speed_mps"]) < 1e-3,
                             "the tractor to stop after %s died" % node)
@@ -296,6 +320,12 @@ class EndToEnd(unittest.TestCase):
             self.assertTrue(held and max(held) == 0.0,
                             "drove off by itself after %s was respawned" % node)
             report("respawned_in_s[%s]" % node, "%.1f" % (rospy.get_time() - t_kill), "s")
+            if node in clean:
+                self.assertIsNotNone(exits_before, "no rostest log to read %s's exit from" % node)
+                exits = launch_exits(node)[len(exits_before):]
+                report("exit_status[%s]" % node, ",".join(map(str, exits)), "")
+                self.assertEqual(exits, [0], "%s's exits after its shutdown request, as "
+                                 "roslaunch logged them (0 = finished cleanly)" % node)
             self.resume_and_drive(t_kill)
 
     def wait_until_state(self, pred, timeout, since=0.0):

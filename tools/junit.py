@@ -10,6 +10,9 @@
   junit.py summary RESULTS.txt
       from catkin_test_results' output, the closing line
       'N passed, N failed[, N skipped]' ('0 passed, 1 failed' without one).
+  junit.py failures RESULTS_DIR
+      each failing or erroring test case under RESULTS_DIR with the first
+      lines of its message, so that a log's tail says why.
 """
 import os
 import re
@@ -52,6 +55,24 @@ def summary(path):
     return line + (", %d skipped" % skipped if skipped else "")
 
 
+def failures(results_dir, lines=6):
+    """Prints 'FAILED file: case' and up to lines lines of the message of
+    every failing test case in the JUnit files under results_dir."""
+    for root, _, files in sorted(os.walk(results_dir)):
+        for name in sorted(files):
+            if not name.endswith(".xml"):
+                continue
+            path = os.path.join(root, name)
+            for tc in cases(path) or []:
+                for bad in list(tc.iter("failure")) + list(tc.iter("error")):
+                    text = (bad.get("message") or "") + "\n" + (bad.text or "")
+                    body = [ln for ln in text.strip().splitlines() if ln.strip()][:lines]
+                    print("FAILED %s: %s" % (os.path.relpath(path, results_dir),
+                                             tc.get("name")))
+                    for ln in body:
+                        print("    " + ln[:300])
+
+
 def main(argv):
     if len(argv) >= 5 and argv[1] == "write":
         write(argv[2], argv[3], argv[4], argv[5] if len(argv) > 5 else "fail",
@@ -60,6 +81,9 @@ def main(argv):
     if len(argv) == 3 and argv[1] == "count":
         tcs = cases(argv[2])
         print(0 if tcs is None else len(tcs))
+        return 0
+    if len(argv) == 3 and argv[1] == "failures":
+        failures(argv[2])
         return 0
     if len(argv) == 3 and argv[1] == "summary":
         print(summary(argv[2]))

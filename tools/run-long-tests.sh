@@ -20,5 +20,6 @@ for t in tests/long/*.test; do
 done
 catkin_test_results "$results" | tee logs/test_results_long.txt
 verdict=${PIPESTATUS[0]}
+[[ $verdict -eq 0 ]] || /usr/bin/python3 tools/junit.py failures "$results"
 /usr/bin/python3 tools/junit.py summary logs/test_results_long.txt
 exit $verdict

@@ -80,6 +80,8 @@ fi
 echo "== verdict"
 catkin_test_results "$results" | tee logs/test_results.txt
 verdict=${PIPESTATUS[0]}
+# Why each failure failed, before the closing line.
+[[ $verdict -eq 0 ]] || /usr/bin/python3 tools/junit.py failures "$results"
 # One closing line in the plain form, from the same counts as the verdict.
 /usr/bin/python3 tools/junit.py summary logs/test_results.txt
 exit $verdict

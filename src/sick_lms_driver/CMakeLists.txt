@@ -119,7 +119,13 @@ add_executable(lms_driver_node src/ros/lms_driver_node.cpp)
 target_include_directories(lms_driver_node SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(lms_driver_node ${PROJECT_NAME}_core ${catkin_LIBRARIES})
 
-install(TARGETS lms_driver_node ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
+# The manager the driver and its neighbours load into (src/ros/lms_manager.cpp says why
+# it is not nodelet's own).
+add_executable(lms_manager src/ros/lms_manager.cpp)
+target_include_directories(lms_manager SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(lms_manager ${catkin_LIBRARIES})
+
+install(TARGETS lms_driver_node lms_manager ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION}
@@ -174,6 +180,8 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/${t}.test
       DEPENDENCIES test_driver_ros_client lms_driver_node ${PROJECT_NAME}_nodelet lms2xx_emulator)
   endforeach()
+  # The manager killed and respawned, the driver reloaded (a Python check node).
+  add_rostest(test/manager_restart.test DEPENDENCIES lms_manager ${PROJECT_NAME}_nodelet lms2xx_emulator)
 endif()
 # ---- end of driver section ----
 

@@ -41,7 +41,9 @@
   <!-- status names of this stack's nodes start with their namespace ("ns/node: task") -->
   <arg name="diag_ns" value="$(eval ns.strip('/') + '/' if ns.strip('/') else '')"/>
 
-  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"
+  <!-- sick_lms_driver's manager: nodelet's own crashes or hangs on shutdown with
+       bonded nodelets loaded, and a hung manager is never respawned -->
+  <node pkg="sick_lms_driver" type="lms_manager" name="$(arg manager)" output="screen"
         respawn="true" respawn_delay="1"/>
 
   <group ns="lms_driver">
