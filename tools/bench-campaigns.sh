@@ -8,13 +8,21 @@
 #   dev        lanes without an obstacle, seeds 0 .. N-1 (development seeds)
 #   heldout    lanes without an obstacle, seeds 1000 .. 1000+N-1 (never tuned on)
 #   obstacle   a person, post or bin in every lane, seeds 0 .. M-1
+#   unplug     the scanner unplugged at a drawn place for a drawn time at a
+#              drawn speed, seeds 0 .. U-1 (tests/campaigns/stop_campaign.py
+#              over tests/e2e_unplug.test)
+#   gap        a gap of drawn side, place and length in the rows at a drawn
+#              speed, seeds 0 .. G-1 (stop_campaign.py over tests/e2e_gap.test)
 # Each writes DIR/<name>/report.json and report.md (k of n with 95 %
 # Clopper-Pearson intervals, figures per speed, the worst seeds).
 #   CAMPAIGN_OUT       output directory (default out/campaigns)
 #   CAMPAIGN_SEEDS     N lanes per robustness campaign (default 100)
 #   CAMPAIGN_OBSTACLE  M lanes with an obstacle (default 100)
+#   CAMPAIGN_UNPLUG    U unplug runs (default 59: 59 of 59 is the 95 %/95 %
+#                      reliability demonstration)
+#   CAMPAIGN_GAP       G gap runs (default 59)
 #   CAMPAIGN_JOBS      trials at once (default 2)
-#   CAMPAIGN_ONLY      space-separated subset of: default dev heldout obstacle
+#   CAMPAIGN_ONLY      space-separated subset of: default dev heldout obstacle unplug gap
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
 orchard_private_master
@@ -22,8 +30,10 @@ cd "$ORCHARD_WS"
 out=${CAMPAIGN_OUT:-$ORCHARD_WS/out/campaigns}
 n=${CAMPAIGN_SEEDS:-100}
 m=${CAMPAIGN_OBSTACLE:-100}
+u=${CAMPAIGN_UNPLUG:-59}
+g=${CAMPAIGN_GAP:-59}
 jobs=${CAMPAIGN_JOBS:-2}
-only=${CAMPAIGN_ONLY:-default dev heldout obstacle}
+only=${CAMPAIGN_ONLY:-default dev heldout obstacle unplug gap}
 family=$(rospack find orchard_sim)/families/default.yaml
 mkdir -p "$out"
 rc=0
@@ -45,6 +55,19 @@ run() {  # run NAME ARGS...: one campaign, its wall time and verdict line
   fi
   echo "campaign_${name}_wall_s $(( $(date +%s) - t0 )) s"
 }
+stops() {  # stops NAME RUNS: a seeded stop campaign (tests/campaigns/stop_campaign.py)
+  local name=$1 runs=$2 t0 src=0
+  t0=$(date +%s)
+  echo "bench-campaigns: $name: tests/campaigns/stop_campaign.py $name --runs $runs" >&2
+  tests/campaigns/stop_campaign.py "$name" --runs "$runs" --jobs "$jobs" --out "$out/$name" \
+    > "$out/$name.log" 2>&1 || src=$?
+  if [[ ! -f $out/$name/report.json ]]; then
+    echo "bench-campaigns: $name: no report (exit $src; see $out/$name.log)" >&2
+    rc=1
+  fi
+  tail -n 1 "$out/$name.log"
+  echo "campaign_${name}_wall_s $(( $(date +%s) - t0 )) s"
+}
 for c in $only; do
   case $c in
     default) run default --world "$(rospack find orchard_sim)/worlds/default.yaml" \
@@ -55,6 +78,8 @@ for c in $only; do
                --time-scale 3 --jobs "$jobs" --no-obstacle ;;
     obstacle) run obstacle --family "$family" --seeds "$m" --seed-start 0 --speeds 0.36,1.43 \
                 --time-scale 3 --jobs "$jobs" --obstacle ;;
+    unplug) stops unplug "$u" ;;
+    gap) stops gap "$g" ;;
     *) echo "bench-campaigns: unknown campaign '$c'" >&2; exit 2 ;;
   esac
 done
@@ -66,7 +91,9 @@ for name in sys.argv[2:]:
     if not os.path.exists(path):
         continue
     rep = json.load(open(path))
-    camp = rep.get("campaign", {}).get("speeds", {})
+    if not isinstance(rep.get("campaign"), dict):
+        continue  # a stop campaign: its k of n line was printed above
+    camp = rep["campaign"].get("speeds", {})
     for speed, c in sorted(camp.items()):
         for outcome, o in sorted(c.get("outcomes", {}).items()):
             lo, hi = o["ci95"]

@@ -149,12 +149,24 @@ TEST(RowDetectorRos, PublishesEstimatesOfSyntheticScans)
 
   std::lock_guard<std::mutex> l(g_mutex);
   ASSERT_GE(g_estimates.size(), 20u);
+  ASSERT_FALSE(g_scan_stamps.empty());
+  // The detector's scan subscription may connect before this test's (and one
+  // connection may deliver before the other), so only the estimates inside
+  // the span of scans this test saw can be matched to one.
+  const double first_seen = *g_scan_stamps.begin();
+  const double last_seen = *g_scan_stamps.rbegin();
   int valid = 0;
+  int matched = 0;
   for (const auto& e : g_estimates)
   {
     EXPECT_EQ(e.header.frame_id, "base_link");
     // Each estimate carries the stamp of the scan it was made from.
-    EXPECT_EQ(g_scan_stamps.count(e.header.stamp.toSec()), 1u) << e.header.stamp;
+    const double stamp = e.header.stamp.toSec();
+    if (stamp >= first_seen && stamp <= last_seen)
+    {
+      EXPECT_EQ(g_scan_stamps.count(stamp), 1u) << e.header.stamp;
+      ++matched;
+    }
     if (!e.valid)
       continue;
     ++valid;
@@ -176,6 +188,7 @@ TEST(RowDetectorRos, PublishesEstimatesOfSyntheticScans)
     }
   }
   EXPECT_EQ(valid, static_cast<int>(g_estimates.size()));
+  EXPECT_GE(matched, 10) << "of " << g_estimates.size() << " estimates";
   EXPECT_EQ(g_marker_ns.count("rows"), 1u);
   EXPECT_EQ(g_marker_ns.count("course"), 1u);
   EXPECT_EQ(g_marker_ns.count("text"), 1u);
