@@ -188,9 +188,9 @@ def main(argv=None) -> int:
     runs = []
     with concurrent.futures.ThreadPoolExecutor(a.jobs) as pool:
         for r in pool.map(lambda s: run_one(a.campaign, s, a.out), seeds):
+            verdict = "passed" if r["passed"] else "FAILED"
             print("%s seed %d %s %s (%.0f s)" % (a.campaign, r["seed"], json.dumps(r["params"]),
-                                               "passed" if r["passed"] else "FAILED",
-                                               r["wall_s"]), flush=True)
+                                                 verdict, r["wall_s"]), flush=True)
             runs.append(r)
     s = summarise(a.campaign, runs)
     with open(os.path.join(a.out, "report.json"), "w") as f:
