@@ -9,7 +9,8 @@ estimate and cmd_vel, and asserts what the scenario (~mode) must show:
   drive     the tractor reaches the goal without collision or leaving the
             lane; ground-truth lateral / heading RMS over the lane (along-lane
             0 .. goal) at most ~lateral_rms_max_m / ~heading_rms_max_deg
-            (<= 0 disables a bound).
+            (<= 0 disables a bound); with ~no_stop, never standing between
+            its first move and the goal.
   obstacle  the tractor stops before the obstacle in the lane and stays
             stopped for ~hold_s, without collision.
   unplug    at along-lane ~unplug_at_m the emulator is unplugged for
@@ -23,7 +24,8 @@ estimate and cmd_vel, and asserts what the scenario (~mode) must show:
             + 0.1 s of the last filtered estimate (sim time), the
             controller's state says stale and latches; roslaunch respawns
             the node, the estimates return, the tractor stays at zero until
-            row_controller/resume, then drives on. Each killed node of
+            row_controller/resume, then drives on; the next death ~settle_s
+            (sim) after it drives again. Each killed node of
             ~clean_exit_nodes exited with status 0, as roslaunch saw it (the
             nodelet manager: nodelet's own crashes or hangs on shutdown).
 
@@ -129,7 +131,8 @@ def launch_exits(node):
     logs = glob.glob(os.path.join(rospkg.get_log_dir(), "rostest-*-%d.log" % os.getppid()))
     if not logs:
         return None
-    name = re.escape(node.strip("/").split("/")[-1])
+    # roslaunch names a node's process after its full name: [ns/name-N]
+    name = re.escape(node.strip("/"))
     pattern = re.compile(r"\[%s-\d+\] process has (finished cleanly|died \[pid \d+, "
                          r"exit code (-?\d+))" % name)
     with open(logs[0], errors="replace") as f:
@@ -180,6 +183,18 @@ class EndToEnd(unittest.TestCase):
         self.assertFalse(s["left_lane"], "left the lane at %s" % s)
         self.assertTrue(s["goal_reached"])
         self.assertGreater(len(lane), 50, "too few status samples in the lane")
+        if rospy.get_param("~no_stop", False):
+            # never standing between its first move and the goal: a gap or row
+            # end taken for a stop, even one it drove on from, fails the run
+            with self.rec.lock:
+                status = list(self.rec.status)
+            moving = [i for i, x in enumerate(status) if x["speed_mps"] > 0.1]
+            end = next((i for i, x in enumerate(status) if x["goal_reached"]), len(status))
+            stood = [x for x in status[moving[0]:end] if abs(x["speed_mps"]) < 1e-3] \
+                if moving else []
+            report("stood_samples", "%d" % len(stood), "")
+            self.assertFalse(stood, "stood at %.2f m along the lane (t %.2f s) before the goal"
+                             % (stood[0]["along_lane_m"], stood[0]["t"]) if stood else "")
         lat_bound = float(rospy.get_param("~lateral_rms_max_m", 0.0))
         head_bound = float(rospy.get_param("~heading_rms_max_deg", 0.0))
         if lat_bound > 0.0:
@@ -288,9 +303,17 @@ class EndToEnd(unittest.TestCase):
                  if n.strip()]
         max_age = float(rospy.get_param("~max_age", 0.3))
         self.wait_until(lambda s: s["speed_mps"] > 0.1, "the tractor to drive")
+        # Each death is a fault of its own: the next comes ~settle_s (sim) after
+        # the tractor drives again. A manager that dies within about a second
+        # of a nodelet loader's (re)load can leave that loader waiting on a
+        # bond that never breaks, so its nodelet never comes back (the tractor
+        # stays stopped): nodelet's bonds, see the sick_lms_driver README.
+        settle = float(rospy.get_param("~settle_s", 5.0))
         for node in nodes:
-            self.wait_until(lambda s: s["speed_mps"] > 0.1, "the tractor to drive before "
-                            "killing %s" % node)
+            s = self.wait_until(lambda s: s["speed_mps"] > 0.1, "the tractor to drive before "
+                                "killing %s" % node)
+            self.wait_until(lambda x, t0=s["stamp"]: x["stamp"] >= t0 + settle,
+                            "%.1f s of driving before killing %s" % (settle, node))
             t_kill = rospy.get_time()
             exits_before = launch_exits(node)
             self.assertTrue(rosnode.kill_nodes([node])[0], "could not kill %s" % node)

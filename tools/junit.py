@@ -65,7 +65,10 @@ def failures(results_dir, lines=6):
             path = os.path.join(root, name)
             for tc in cases(path) or []:
                 for bad in list(tc.iter("failure")) + list(tc.iter("error")):
-                    text = (bad.get("message") or "") + "\n" + (bad.text or "")
+                    message, body = bad.get("message") or "", bad.text or ""
+                    # the message is usually the body's first line again
+                    text = body if message.strip() and message.strip() in body else \
+                        message + "\n" + body
                     body = [ln for ln in text.strip().splitlines() if ln.strip()][:lines]
                     print("FAILED %s: %s" % (os.path.relpath(path, results_dir),
                                              tc.get("name")))

@@ -21,6 +21,10 @@
   <depend>diagnostic_updater</depend>
 
   <test_depend>rosgraph_msgs</test_depend>
+  <test_depend>rospy</test_depend>
+  <test_depend>rosnode</test_depend>
+  <test_depend>rosgraph</test_depend>
+  <test_depend>rospkg</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>gtest</test_depend>

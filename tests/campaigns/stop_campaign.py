@@ -7,6 +7,8 @@ interval over the seeds.
 
   stop_campaign.py unplug|gap --runs N [--seed-start S] [--jobs J] --out DIR
 
+A run passes when its rostest exits 0 and its JUnit file has no failure.
+
 unplug: tests/e2e_unplug.test (the simulated stack on the lane with a gap)
 with the speed (0.36-1.43 m/s), the place along the lane (1-18 m) and the
 length (0.5-6 s) of the scanner's unplug drawn per seed. A run passes when
@@ -18,7 +20,8 @@ gap: tests/e2e_gap.test on tests/worlds/gap.yaml with its gap redrawn per
 seed: the side (left row, right row or both), where it starts (4-18 m along
 the rows) and its length (1-5 m one-sided; 1-2.5 m on both sides, below the
 controller's gap_distance of 3 m), and the speed (0.36-1.43 m/s). A run
-passes when the tractor drives to the goal without a stop.
+passes when the tractor drives to the goal and never stands between its
+first move and the goal.
 
 Writes DIR/report.json and DIR/report.md; each run's rostest results, log
 (and world) are under DIR/<seed>/. Exits 0 when every run passed.
@@ -29,6 +32,7 @@ import json
 import os
 import random
 import re
+import shutil
 import subprocess
 import sys
 import time
@@ -37,6 +41,7 @@ from typing import Any, Dict, List
 
 import yaml
 from orchard_sim.campaign import clopper_pearson
+from scipy import stats
 
 #: what each campaign draws per seed: name -> (low, high), uniform
 RANGES = {
@@ -113,7 +118,9 @@ def run_one(campaign: str, seed: int, out: str) -> Dict[str, Any]:
     rostest picks) and returns its parameters, verdict, figures and wall time."""
     params = draw(campaign, seed)
     run_dir = os.path.join(out, str(seed))
-    os.makedirs(run_dir, exist_ok=True)
+    # a result left from an earlier campaign in the same place must not count
+    shutil.rmtree(run_dir, ignore_errors=True)
+    os.makedirs(run_dir)
     args = {k: v for k, v in params.items() if k in RANGES[campaign]}
     if campaign == "gap":
         args = {"speed": params["speed"],
@@ -124,14 +131,26 @@ def run_one(campaign: str, seed: int, out: str) -> Dict[str, Any]:
     with open(os.path.join(run_dir, "rostest.log"), "w") as log:
         rc = subprocess.call(cmd, stdout=log, stderr=subprocess.STDOUT)
     result = read_result(run_dir)
+    result["passed"] = result["passed"] and rc == 0
     result.update(seed=seed, params=params, rostest_exit=rc,
                   wall_s=round(time.monotonic() - t0, 1))
     return result
 
 
+def lower_bound(k: int, n: int, confidence: float = 0.95) -> float:
+    """The one-sided Clopper-Pearson lower confidence bound of a proportion k
+    of n (0.05 ** (1 / n) when k == n: 0.9505 for 59 of 59, the 95 %/95 %
+    reliability demonstration); 0 when k is 0 or n is 0."""
+    if n <= 0 or k <= 0:
+        return 0.0
+    return float(stats.beta.ppf(1.0 - confidence, k, n - k + 1))
+
+
 def summarise(campaign: str, runs: List[Dict[str, Any]]) -> Dict[str, Any]:
-    """k of n passed with its 95 % Clopper-Pearson interval, the failed seeds,
-    and per figure its min and max over the passed runs."""
+    """k of n passed with its two-sided 95 % Clopper-Pearson interval and its
+    one-sided 95 % lower bound, the failed seeds, and per figure its min and
+    max over the passed runs. The proportion is over the campaign's draws
+    (uniform in RANGES), not a property of any one scenario."""
     runs = sorted(runs, key=lambda r: r["seed"])
     k = sum(1 for r in runs if r["passed"])
     low, high = clopper_pearson(k, len(runs))
@@ -146,6 +165,7 @@ def summarise(campaign: str, runs: List[Dict[str, Any]]) -> Dict[str, Any]:
                 pass
     return {"campaign": campaign, "ranges": RANGES[campaign], "n": len(runs), "passed": k,
             "ci95": [round(low, 4), round(high, 4)],
+            "lower95_one_sided": round(lower_bound(k, len(runs)), 4),
             "failed_seeds": [r["seed"] for r in runs if not r["passed"]],
             "figures": {n: {"min": min(v), "max": max(v), "n": len(v)}
                         for n, v in sorted(figures.items())},
@@ -155,8 +175,9 @@ def summarise(campaign: str, runs: List[Dict[str, Any]]) -> Dict[str, Any]:
 def report_md(s: Dict[str, Any]) -> str:
     """The summary as Markdown."""
     lines = ["# %s campaign" % s["campaign"], "",
-             "%d of %d runs passed (95 %% Clopper-Pearson %.3f-%.3f)."
-             % (s["passed"], s["n"], s["ci95"][0], s["ci95"][1]), "",
+             "%d of %d runs passed (95 %% Clopper-Pearson %.3f-%.3f; one-sided 95 %% lower "
+             "bound %.3f)." % (s["passed"], s["n"], s["ci95"][0], s["ci95"][1],
+                               s["lower95_one_sided"]), "",
              "Drawn per seed: " + ", ".join("%s %.2f-%.2f" % (k, lo, hi)
                                             for k, (lo, hi) in sorted(s["ranges"].items()))
              + ("; side left, right or both (both at most %.1f m)" % BOTH_SIDES_MAX_M
@@ -174,6 +195,7 @@ def report_md(s: Dict[str, Any]) -> str:
 
 
 def main(argv=None) -> int:
+    """Runs the campaign the command line names; 0 when every run passed."""
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("campaign", choices=sorted(RANGES))
     ap.add_argument("--runs", type=int, required=True, help="seeds to run")
@@ -197,8 +219,9 @@ def main(argv=None) -> int:
         json.dump(s, f, indent=2)
     with open(os.path.join(a.out, "report.md"), "w") as f:
         f.write(report_md(s))
-    print("%s_passed %d of %d (95 %% CI %.3f-%.3f)"
-          % (a.campaign, s["passed"], s["n"], s["ci95"][0], s["ci95"][1]))
+    print("%s_passed %d of %d (95 %% CI %.3f-%.3f, one-sided lower bound %.3f)"
+          % (a.campaign, s["passed"], s["n"], s["ci95"][0], s["ci95"][1],
+             s["lower95_one_sided"]))
     return 0 if s["passed"] == s["n"] else 1
 
 

@@ -81,3 +81,10 @@ def test_gap_world_replaces_the_gap(tmp_path):
     both = yaml.safe_load(open(stop_campaign.gap_world(
         {"side": "both", "gap_start_m": 5.0, "gap_m": 2.0}, str(tmp_path / "b.yaml"))))["rows"]
     assert both[0]["missing"] == both[1]["missing"] == [[5.0, 7.0]]
+
+
+def test_one_sided_lower_bound_is_the_reliability_demonstration():
+    # 59 of 59: 95 % confidence that the pass rate is at least 95 %
+    assert abs(stop_campaign.lower_bound(59, 59) - 0.05 ** (1 / 59)) < 1e-9
+    assert stop_campaign.lower_bound(59, 59) > 0.95 > stop_campaign.lower_bound(58, 59)
+    assert stop_campaign.lower_bound(0, 10) == 0.0
