@@ -13,6 +13,9 @@
 #              over tests/e2e_unplug.test)
 #   gap        a gap of drawn side, place and length in the rows at a drawn
 #              speed, seeds 0 .. G-1 (stop_campaign.py over tests/e2e_gap.test)
+#   appear     an obstacle of drawn place and size appearing at a drawn time
+#              in the lane at a drawn speed, seeds 0 .. A-1 (stop_campaign.py
+#              obstacle over tests/e2e_obstacle.test)
 # Each writes DIR/<name>/report.json and report.md (k of n with 95 %
 # Clopper-Pearson intervals, figures per speed, the worst seeds).
 #   CAMPAIGN_OUT       output directory (default out/campaigns)
@@ -21,8 +24,9 @@
 #   CAMPAIGN_UNPLUG    U unplug runs (default 59: 59 of 59 is the 95 %/95 %
 #                      reliability demonstration)
 #   CAMPAIGN_GAP       G gap runs (default 59)
+#   CAMPAIGN_APPEAR    A runs with an appearing obstacle (default 59)
 #   CAMPAIGN_JOBS      trials at once (default 2)
-#   CAMPAIGN_ONLY      space-separated subset of: default dev heldout obstacle unplug gap
+#   CAMPAIGN_ONLY      space-separated subset of: default dev heldout obstacle unplug gap appear
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
 orchard_private_master
@@ -32,8 +36,9 @@ n=${CAMPAIGN_SEEDS:-100}
 m=${CAMPAIGN_OBSTACLE:-100}
 u=${CAMPAIGN_UNPLUG:-59}
 g=${CAMPAIGN_GAP:-59}
+a=${CAMPAIGN_APPEAR:-59}
 jobs=${CAMPAIGN_JOBS:-2}
-only=${CAMPAIGN_ONLY:-default dev heldout obstacle unplug gap}
+only=${CAMPAIGN_ONLY:-default dev heldout obstacle unplug gap appear}
 family=$(rospack find orchard_sim)/families/default.yaml
 mkdir -p "$out"
 rc=0
@@ -55,11 +60,11 @@ run() {  # run NAME ARGS...: one campaign, its wall time and verdict line
   fi
   echo "campaign_${name}_wall_s $(( $(date +%s) - t0 )) s"
 }
-stops() {  # stops NAME RUNS: a seeded stop campaign (tests/campaigns/stop_campaign.py)
-  local name=$1 runs=$2 t0 src=0
+stops() {  # stops NAME CAMPAIGN RUNS: a seeded stop campaign (tests/campaigns/stop_campaign.py)
+  local name=$1 campaign=$2 runs=$3 t0 src=0
   t0=$(date +%s)
-  echo "bench-campaigns: $name: tests/campaigns/stop_campaign.py $name --runs $runs" >&2
-  tests/campaigns/stop_campaign.py "$name" --runs "$runs" --jobs "$jobs" --out "$out/$name" \
+  echo "bench-campaigns: $name: tests/campaigns/stop_campaign.py $campaign --runs $runs" >&2
+  tests/campaigns/stop_campaign.py "$campaign" --runs "$runs" --jobs "$jobs" --out "$out/$name" \
     > "$out/$name.log" 2>&1 || src=$?
   if [[ ! -f $out/$name/report.json ]]; then
     echo "bench-campaigns: $name: no report (exit $src; see $out/$name.log)" >&2
@@ -78,8 +83,9 @@ for c in $only; do
                --time-scale 3 --jobs "$jobs" --no-obstacle ;;
     obstacle) run obstacle --family "$family" --seeds "$m" --seed-start 0 --speeds 0.36,1.43 \
                 --time-scale 3 --jobs "$jobs" --obstacle ;;
-    unplug) stops unplug "$u" ;;
-    gap) stops gap "$g" ;;
+    unplug) stops unplug unplug "$u" ;;
+    gap) stops gap gap "$g" ;;
+    appear) stops appear obstacle "$a" ;;
     *) echo "bench-campaigns: unknown campaign '$c'" >&2; exit 2 ;;
   esac
 done

@@ -5,7 +5,7 @@
 parameters drawn from the seed, and k of n with a 95 % Clopper-Pearson
 interval over the seeds.
 
-  stop_campaign.py unplug|gap --runs N [--seed-start S] [--jobs J] --out DIR
+  stop_campaign.py unplug|gap|obstacle --runs N [--seed-start S] [--jobs J] --out DIR
 
 A run passes when its rostest exits 0 and its JUnit file has no failure.
 
@@ -22,6 +22,15 @@ the rows) and its length (1-5 m one-sided; 1-2.5 m on both sides, below the
 controller's gap_distance of 3 m), and the speed (0.36-1.43 m/s). A run
 passes when the tractor drives to the goal and never stands between its
 first move and the goal.
+
+obstacle: tests/e2e_obstacle.test on tests/worlds/obstacle.yaml with its
+obstacle redrawn per seed: where it stands (10-25 m along the lane, its
+centre up to 0.5 m off the centreline, so that it is in the tractor's path),
+its radius (0.1-0.4 m), when it appears (from the start up to the last
+moment that leaves the tractor, driving at the drawn speed from its start
+pose, 4 m between its bumper and the obstacle), and the speed (0.36-1.43
+m/s). A run passes when the tractor starts, then stops before the obstacle
+with a positive clearance and stays stopped, without collision.
 
 Writes DIR/report.json and DIR/report.md; each run's rostest results, log
 (and world) are under DIR/<seed>/. Exits 0 when every run passed.
@@ -47,13 +56,24 @@ from scipy import stats
 RANGES = {
     "unplug": {"speed": (0.36, 1.43), "unplug_at_m": (1.0, 18.0), "unplug_s": (0.5, 6.0)},
     "gap": {"speed": (0.36, 1.43), "gap_start_m": (4.0, 18.0), "gap_m": (1.0, 5.0)},
+    "obstacle": {"speed": (0.36, 1.43), "obstacle_x_m": (10.0, 25.0),
+                 "obstacle_y_m": (-0.5, 0.5), "radius_m": (0.1, 0.4), "appear_frac": (0.0, 1.0)},
 }
 #: the rostest of each campaign (package orchard_tests)
-TESTS = {"unplug": "e2e_unplug.test", "gap": "e2e_gap.test"}
+TESTS = {"unplug": "e2e_unplug.test", "gap": "e2e_gap.test", "obstacle": "e2e_obstacle.test"}
 #: a gap on both rows at one place stays this long at most (m): below the
 #: controller's gap_distance (3 m), so that the lane must be driven through
 BOTH_SIDES_MAX_M = 2.5
-GAP_WORLD = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "worlds", "gap.yaml")
+WORLDS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "worlds")
+GAP_WORLD = os.path.join(WORLDS, "gap.yaml")
+OBSTACLE_WORLD = os.path.join(WORLDS, "obstacle.yaml")
+#: the obstacle world's start (m along the lane) and the tractor's bumper
+#: ahead of base_link (m, orchard_bringup config/tractor.yaml)
+START_ALONG_M = -3.0
+FRONT_M = 3.20
+#: an obstacle appears no later than when the bumper, driving at the drawn
+#: speed from the start, is this far from it (m)
+APPEAR_MARGIN_M = 4.0
 
 _FIGURE = re.compile(r"^E2E (\S+) (\S+) (\S*)$", re.M)
 
@@ -64,12 +84,29 @@ def draw(campaign: str, seed: int) -> Dict[str, float]:
     rng = random.Random("%s-%d" % (campaign, seed))
     d: Dict[str, Any] = {k: round(rng.uniform(lo, hi), 2)
                          for k, (lo, hi) in sorted(RANGES[campaign].items())}
+    if campaign == "obstacle":
+        # latest appearance: the bumper APPEAR_MARGIN_M short of the obstacle
+        # at the drawn speed from the start (the start-up delay only adds)
+        room = d["obstacle_x_m"] - d["radius_m"] - APPEAR_MARGIN_M - (START_ALONG_M + FRONT_M)
+        d["appear_at_s"] = round(d.pop("appear_frac") * max(0.0, room) / d["speed"], 2)
     if campaign == "gap":
         d["side"] = rng.choice(["left", "right", "both"])
         if d["side"] == "both":
             lo, hi = RANGES["gap"]["gap_m"]
             d["gap_m"] = round(lo + (d["gap_m"] - lo) * (BOTH_SIDES_MAX_M - lo) / (hi - lo), 2)
     return d
+
+
+def obstacle_world(params: Dict[str, Any], path: str) -> str:
+    """Writes tests/worlds/obstacle.yaml with its obstacle replaced by the
+    drawn one to path and returns path."""
+    with open(OBSTACLE_WORLD) as f:
+        world = yaml.safe_load(f)
+    world["obstacles"] = [{"x": params["obstacle_x_m"], "y": params["obstacle_y_m"],
+                           "radius": params["radius_m"], "appear_at_s": params["appear_at_s"]}]
+    with open(path, "w") as f:
+        yaml.safe_dump(world, f, sort_keys=False)
+    return path
 
 
 def gap_world(params: Dict[str, Any], path: str) -> str:
@@ -125,6 +162,10 @@ def run_one(campaign: str, seed: int, out: str) -> Dict[str, Any]:
     if campaign == "gap":
         args = {"speed": params["speed"],
                 "world": gap_world(params, os.path.join(run_dir, "world.yaml"))}
+    if campaign == "obstacle":
+        args = {"speed": params["speed"],
+                "world": obstacle_world(params, os.path.join(run_dir, "world.yaml")),
+                "obstacle_along_m": params["obstacle_x_m"], "obstacle_radius_m": params["radius_m"]}
     cmd = ["rostest", "--results-base-dir", run_dir, "orchard_tests", TESTS[campaign]] + \
         ["%s:=%s" % kv for kv in sorted(args.items())]
     t0 = time.monotonic()

@@ -88,3 +88,16 @@ def test_one_sided_lower_bound_is_the_reliability_demonstration():
     assert abs(stop_campaign.lower_bound(59, 59) - 0.05 ** (1 / 59)) < 1e-9
     assert stop_campaign.lower_bound(59, 59) > 0.95 > stop_campaign.lower_bound(58, 59)
     assert stop_campaign.lower_bound(0, 10) == 0.0
+
+
+def test_obstacle_draws_leave_room_to_stop(tmp_path):
+    import yaml
+    for seed in range(300):
+        d = stop_campaign.draw("obstacle", seed)
+        assert abs(d["obstacle_y_m"]) <= 0.5 and 0.1 <= d["radius_m"] <= 0.4
+        # where the bumper is at the appearance, driving from the start at speed
+        bumper = stop_campaign.START_ALONG_M + stop_campaign.FRONT_M + d["speed"] * d["appear_at_s"]
+        assert d["obstacle_x_m"] - d["radius_m"] - bumper >= stop_campaign.APPEAR_MARGIN_M - 0.02
+    world = yaml.safe_load(open(stop_campaign.obstacle_world(d, str(tmp_path / "o.yaml"))))
+    assert world["obstacles"] == [{"x": d["obstacle_x_m"], "y": d["obstacle_y_m"],
+                                   "radius": d["radius_m"], "appear_at_s": d["appear_at_s"]}]
