@@ -46,7 +46,7 @@ import subprocess
 import sys
 import time
 import xml.etree.ElementTree as ET
-from typing import Any, Dict, List
+from typing import Any, Callable, Dict, List, NamedTuple, Optional
 
 import yaml
 from orchard_sim.campaign import clopper_pearson
@@ -59,8 +59,6 @@ RANGES = {
     "obstacle": {"speed": (0.36, 1.43), "obstacle_x_m": (10.0, 25.0),
                  "obstacle_y_m": (-0.5, 0.5), "radius_m": (0.1, 0.4), "appear_frac": (0.0, 1.0)},
 }
-#: the rostest of each campaign (package orchard_tests)
-TESTS = {"unplug": "e2e_unplug.test", "gap": "e2e_gap.test", "obstacle": "e2e_obstacle.test"}
 #: a gap on both rows at one place stays this long at most (m): below the
 #: controller's gap_distance (3 m), so that the lane must be driven through
 BOTH_SIDES_MAX_M = 2.5
@@ -78,51 +76,84 @@ APPEAR_MARGIN_M = 4.0
 _FIGURE = re.compile(r"^E2E (\S+) (\S+) (\S*)$", re.M)
 
 
-def draw(campaign: str, seed: int) -> Dict[str, float]:
-    """The scenario parameters of one seed: a value per key of RANGES[campaign],
-    uniform in its range, rounded to 0.01 (units as the rostest's arguments)."""
-    rng = random.Random("%s-%d" % (campaign, seed))
-    d: Dict[str, Any] = {k: round(rng.uniform(lo, hi), 2)
-                         for k, (lo, hi) in sorted(RANGES[campaign].items())}
-    if campaign == "obstacle":
-        # latest appearance: the bumper APPEAR_MARGIN_M short of the obstacle
-        # at the drawn speed from the start (the start-up delay only adds)
-        room = d["obstacle_x_m"] - d["radius_m"] - APPEAR_MARGIN_M - (START_ALONG_M + FRONT_M)
-        d["appear_at_s"] = round(d.pop("appear_frac") * max(0.0, room) / d["speed"], 2)
-    if campaign == "gap":
-        d["side"] = rng.choice(["left", "right", "both"])
-        if d["side"] == "both":
-            lo, hi = RANGES["gap"]["gap_m"]
-            d["gap_m"] = round(lo + (d["gap_m"] - lo) * (BOTH_SIDES_MAX_M - lo) / (hi - lo), 2)
-    return d
+def _edited_world(src: str, path: str, edit: Callable[[Dict[str, Any]], None]) -> str:
+    """Writes the world file src, changed in place by edit, to path; returns path."""
+    with open(src) as f:
+        world = yaml.safe_load(f)
+    edit(world)
+    with open(path, "w") as f:
+        yaml.safe_dump(world, f, sort_keys=False)
+    return path
 
 
 def obstacle_world(params: Dict[str, Any], path: str) -> str:
     """Writes tests/worlds/obstacle.yaml with its obstacle replaced by the
     drawn one to path and returns path."""
-    with open(OBSTACLE_WORLD) as f:
-        world = yaml.safe_load(f)
-    world["obstacles"] = [{"x": params["obstacle_x_m"], "y": params["obstacle_y_m"],
-                           "radius": params["radius_m"], "appear_at_s": params["appear_at_s"]}]
-    with open(path, "w") as f:
-        yaml.safe_dump(world, f, sort_keys=False)
-    return path
+    def edit(world):
+        world["obstacles"] = [{"x": params["obstacle_x_m"], "y": params["obstacle_y_m"],
+                               "radius": params["radius_m"],
+                               "appear_at_s": params["appear_at_s"]}]
+    return _edited_world(OBSTACLE_WORLD, path, edit)
 
 
 def gap_world(params: Dict[str, Any], path: str) -> str:
     """Writes tests/worlds/gap.yaml with its gap replaced by the drawn one
     (rows[0] is the left row, at +1.5 m) to path and returns path."""
-    with open(GAP_WORLD) as f:
-        world = yaml.safe_load(f)
     start = params["gap_start_m"]
     rows = {"left": [0], "right": [1], "both": [0, 1]}[params["side"]]
-    for i, row in enumerate(world["rows"]):
-        row.pop("missing", None)
-        if i in rows:
-            row["missing"] = [[start, round(start + params["gap_m"], 2)]]
-    with open(path, "w") as f:
-        yaml.safe_dump(world, f, sort_keys=False)
-    return path
+
+    def edit(world):
+        for i, row in enumerate(world["rows"]):
+            row.pop("missing", None)
+            if i in rows:
+                row["missing"] = [[start, round(start + params["gap_m"], 2)]]
+    return _edited_world(GAP_WORLD, path, edit)
+
+
+def _finish_obstacle(d: Dict[str, Any], _rng: random.Random) -> None:
+    # latest appearance: the bumper APPEAR_MARGIN_M short of the obstacle at
+    # the drawn speed from the start (the start-up delay only adds)
+    room = d["obstacle_x_m"] - d["radius_m"] - APPEAR_MARGIN_M - (START_ALONG_M + FRONT_M)
+    d["appear_at_s"] = round(d.pop("appear_frac") * max(0.0, room) / d["speed"], 2)
+
+
+def _finish_gap(d: Dict[str, Any], rng: random.Random) -> None:
+    d["side"] = rng.choice(["left", "right", "both"])
+    if d["side"] == "both":
+        lo, hi = RANGES["gap"]["gap_m"]
+        d["gap_m"] = round(lo + (d["gap_m"] - lo) * (BOTH_SIDES_MAX_M - lo) / (hi - lo), 2)
+
+
+class Campaign(NamedTuple):
+    """What a campaign runs (its rostest in orchard_tests), what the draws
+    still need after the uniform ranges (finish), and the rostest arguments
+    of one seed's parameters in its run directory (args)."""
+    test: str
+    finish: Optional[Callable[[Dict[str, Any], random.Random], None]]
+    args: Callable[[Dict[str, Any], str], Dict[str, Any]]
+
+
+CAMPAIGNS = {
+    "unplug": Campaign("e2e_unplug.test", None, lambda p, _d: dict(p)),
+    "gap": Campaign("e2e_gap.test", _finish_gap, lambda p, d: {
+        "speed": p["speed"], "world": gap_world(p, os.path.join(d, "world.yaml"))}),
+    "obstacle": Campaign("e2e_obstacle.test", _finish_obstacle, lambda p, d: {
+        "speed": p["speed"], "world": obstacle_world(p, os.path.join(d, "world.yaml")),
+        "obstacle_along_m": p["obstacle_x_m"], "obstacle_radius_m": p["radius_m"]}),
+}
+
+
+def draw(campaign: str, seed: int) -> Dict[str, float]:
+    """The scenario parameters of one seed: a value per key of RANGES[campaign],
+    uniform in its range, rounded to 0.01 (units as the rostest's arguments),
+    then what the campaign derives from them (CAMPAIGNS[campaign].finish)."""
+    rng = random.Random("%s-%d" % (campaign, seed))
+    d: Dict[str, Any] = {k: round(rng.uniform(lo, hi), 2)
+                         for k, (lo, hi) in sorted(RANGES[campaign].items())}
+    finish = CAMPAIGNS[campaign].finish
+    if finish is not None:
+        finish(d, rng)
+    return d
 
 
 def read_result(results_dir: str) -> Dict[str, Any]:
@@ -158,15 +189,9 @@ def run_one(campaign: str, seed: int, out: str) -> Dict[str, Any]:
     # a result left from an earlier campaign in the same place must not count
     shutil.rmtree(run_dir, ignore_errors=True)
     os.makedirs(run_dir)
-    args = {k: v for k, v in params.items() if k in RANGES[campaign]}
-    if campaign == "gap":
-        args = {"speed": params["speed"],
-                "world": gap_world(params, os.path.join(run_dir, "world.yaml"))}
-    if campaign == "obstacle":
-        args = {"speed": params["speed"],
-                "world": obstacle_world(params, os.path.join(run_dir, "world.yaml")),
-                "obstacle_along_m": params["obstacle_x_m"], "obstacle_radius_m": params["radius_m"]}
-    cmd = ["rostest", "--results-base-dir", run_dir, "orchard_tests", TESTS[campaign]] + \
+    c = CAMPAIGNS[campaign]
+    args = c.args(params, run_dir)
+    cmd = ["rostest", "--results-base-dir", run_dir, "orchard_tests", c.test] + \
         ["%s:=%s" % kv for kv in sorted(args.items())]
     t0 = time.monotonic()
     with open(os.path.join(run_dir, "rostest.log"), "w") as log:
