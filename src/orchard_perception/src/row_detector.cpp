@@ -321,7 +321,7 @@ bool RowDetector::rowBetween(std::size_t left, std::size_t right) const
   return false;
 }
 
-int RowDetector::chooseSingle(bool gated) const
+int RowDetector::chooseSingle(bool gated)
 {
   const std::vector<Line>& c = *candidates_;
   // The best-supported line far enough from the vehicle.
@@ -333,10 +333,38 @@ int RowDetector::chooseSingle(bool gated) const
     {
       if (gated && !(width_.known() && gate_.consistent(width_.centreOffset(c[i].offset), c[i].angle)))
         continue;
+      // A width learned over two lanes (on a headland) would place the
+      // centreline on the row between them and agree with itself scan after
+      // scan: the lone row is not used, and the width, which no lane can
+      // have, is learned afresh from the next pair.
+      if (width_.known() && rowInInferredLane(i))
+      {
+        width_.forget();
+        continue;
+      }
       best = static_cast<int>(i);
     }
   }
   return best;
+}
+
+bool RowDetector::rowInInferredLane(std::size_t row) const
+{
+  const std::vector<Line>& c = *candidates_;
+  const double near = c[row].offset;
+  const double far = near > 0.0 ? near - width_.width() : near + width_.width();
+  const double lo = std::min(near, far) + config_.min_row_width;
+  const double hi = std::max(near, far) - config_.min_row_width;
+  for (std::size_t k = 0; k < c.size(); ++k)
+  {
+    // half the lone row's support at least: a weed line through the lane is no row
+    if (k == row || c[k].offset < lo || c[k].offset > hi || 2 * support_[k] < support_[row] ||
+        c[k].votes < config_.single_row_min_votes || !rowLike(k) ||
+        std::fabs(wrapLineAngle(c[k].angle - c[row].angle)) > 2.0 * config_.max_parallel_error)
+      continue;
+    return true;
+  }
+  return false;
 }
 
 const RowEstimateResult& RowDetector::hold()

@@ -80,4 +80,10 @@ void RowWidthTracker::pairsRejected()
   }
 }
 
+void RowWidthTracker::forget()
+{
+  measured_ = false;
+  rejected_ = 0;
+}
+
 }  // namespace orchard_perception

@@ -642,6 +642,69 @@ TEST_P(BothMethods, PairWithARowBetweenIsNotALane)
   EXPECT_NEAR(det.learnedRowWidth(), 3.0 - 0.2, 0.2);
 }
 
+// A width learned over two lanes on the headland (the middle row hidden)
+// places the lone row of the lane entered half that width away, where the
+// last estimate was: the single row agrees with it scan after scan while the
+// lane's own pair, off the learned width, is turned down. A lone row is not
+// placed by a width whose lane holds a seen row: no estimate, until the pairs
+// have discredited the width and the lane's pair is taken. Over 30 seeds:
+// never a lone-row estimate off the lane, and back on the lane within the
+// gate's hold of a changed geometry (the old code stayed on the two-lane
+// width for all 150 scans of every seed).
+TEST_P(BothMethods, DiscreditedWidthDoesNotHoldALoneRowAgainstThePair)
+{
+  const RowDetectorConfig c = configFor(GetParam());
+  syn::ScanParams sp;
+  sp.noise = 0.025;
+  const int limit = 150;
+  std::vector<double> recovered;
+  for (unsigned seed = 1; seed <= 30; ++seed)
+  {
+    std::mt19937 rng(seed);
+    RowDetector det(c);
+    auto row = [&rng](double y, std::vector<syn::Circle>* out)
+    {
+      std::normal_distribution<double> j(0.0, 0.03);
+      for (double x = 0.0; x < 20.0; x += 1.0)
+        out->push_back({ x + j(rng), y + j(rng), 0.09 });
+    };
+    double stamp = 0.0;
+    for (int k = 0; k < 10; ++k, stamp += 1.0 / 75.0)
+    {
+      std::vector<syn::Circle> circles;
+      row(-1.5, &circles);
+      row(4.5, &circles);
+      Scan s;
+      syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+      ASSERT_TRUE(det.detect(s.view, sp.laser, stamp).valid);
+    }
+    ASSERT_NEAR(det.learnedRowWidth(), 6.0 - 0.18, 0.2) << "seed " << seed;
+    // The lane entered, its rows and the neighbours' in view.
+    int scans = 0;
+    for (; scans < limit; ++scans, stamp += 1.0 / 75.0)
+    {
+      std::vector<syn::Circle> circles;
+      for (double y : { -4.5, -1.5, 1.5, 4.5 })
+        row(y, &circles);
+      Scan s;
+      syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+      const RowEstimateResult& r = det.detect(s.view, sp.laser, stamp);
+      if (r.valid && !(r.left_valid && r.right_valid))
+        EXPECT_LT(std::fabs(r.lateral_error), 0.3) << "seed " << seed << " scan " << scans << ": a lone row "
+                                                   << "placed by the two-lane width";
+      if (r.valid && r.left_valid && r.right_valid && std::fabs(r.lateral_error) < 0.1)
+        break;
+    }
+    EXPECT_LT(scans, limit) << "seed " << seed << ": still on the two-lane width";
+    if (scans < limit)
+      EXPECT_NEAR(det.learnedRowWidth(), 3.0 - 0.18, 0.2) << "seed " << seed;
+    recovered.push_back(scans);
+  }
+  std::printf("back on the lane after %.0f scans (median), %.0f (max) over 30 seeds\n", percentile(recovered, 0.5),
+              percentile(recovered, 1.0));
+  EXPECT_LE(percentile(recovered, 1.0), 2 * c.consistency_reject_limit + 2);
+}
+
 TEST_P(BothMethods, MountTransformIsApplied)
 {
   std::mt19937 rng(3);

@@ -81,6 +81,27 @@ TEST(RowWidthTracker, RelearnsAfterRelearnAfterRejectedScansInARow)
   EXPECT_EQ(t.width(), 4.2);
 }
 
+TEST(RowWidthTracker, ForgetDropsTheMeasuredWidthAtOnce)
+{
+  RowWidthTracker t;
+  t.forget();  // nothing measured: still the prior
+  EXPECT_TRUE(t.known());
+  EXPECT_FALSE(t.measured());
+  EXPECT_EQ(t.width(), 3.0);
+  t.addPair(5.8);
+  double weight = 0.0;
+  EXPECT_FALSE(t.pairWeight(2.9, &weight));
+  t.forget();
+  EXPECT_FALSE(t.measured());
+  // known for a lone row until a pair is seen; that pair is taken as it is
+  EXPECT_TRUE(t.known());
+  EXPECT_EQ(t.width(), 5.8);
+  EXPECT_TRUE(t.pairWeight(2.9, &weight));
+  EXPECT_EQ(t.addPair(2.9), 1.0);
+  EXPECT_EQ(t.width(), 2.9);
+  EXPECT_TRUE(t.measured());
+}
+
 TEST(RowWidthTracker, RejectedScansCountOnlyWhileMeasured)
 {
   RowWidthConfig c;

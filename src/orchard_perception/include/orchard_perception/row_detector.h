@@ -168,7 +168,13 @@ private:
   bool rowLike(std::size_t i) const;
   // m, median space between the trees of the row along l (0: one tree or none).
   double treeSpacing(const std::vector<ScanPoint>& pts, const Line& l, double gate);
-  int chooseSingle(bool gated) const;
+  int chooseSingle(bool gated);
+  /** True when the lane inferred from candidate row (the row and the learned
+   *  width, m) holds another row: a row-like candidate with single_row_min_votes
+   *  and at least half the row's support, along the row (within
+   *  2 max_parallel_error, rad), with at least min_row_width (m) to both of
+   *  the lane's rows. The learned width then spans two lanes. */
+  bool rowInInferredLane(std::size_t row) const;
   const RowEstimateResult& takePair(const Choice& c, const ScanView& scan, const Pose2D& laser_in_ref, double stamp);
   const RowEstimateResult& takeSingle(int single, const ScanView& scan, const Pose2D& laser_in_ref, double stamp);
   const RowEstimateResult& hold();

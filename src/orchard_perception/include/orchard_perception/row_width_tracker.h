@@ -78,6 +78,12 @@ public:
   void pairsRejected();
 
   /**
+   * @brief Drops the measured width at once (the next pair is taken as it
+   * is); still known for a lone row until then. No effect while nothing is measured.
+   */
+  void forget();
+
+  /**
    * @brief Single-row inference: the centreline's offset from one row line's.
    * @param row_offset m, signed offset of the row line (+ left: the left row).
    * @return m, the row's offset moved half the learned width towards the vehicle's side.
