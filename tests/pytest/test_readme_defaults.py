@@ -29,7 +29,7 @@ NODES = [
      "src/orchard_control/config/ar_filter.yaml", ()),
     ("src/orchard_control/README.md", r"^### row_controller",
      "src/orchard_control/config/row_controller.yaml",
-     ("tractor_config", "future_tolerance", "e_stop_timeout", "odom_timeout", "max_dt")),
+     ("tractor_config",)),
     ("src/orchard_control/README.md", r"^### block_mission",
      "src/orchard_control/config/block_mission.yaml", ("tractor_config", "mission_file")),
     ("src/orchard_perception/README.md", r"^## Node API: row_detector",

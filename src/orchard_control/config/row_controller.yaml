@@ -2,6 +2,7 @@
 rate: 10.0              # Hz, control cycle
 speed: 0.36             # m/s, speed set-point
 max_age: 0.3            # s, an older estimate stops the tractor
+future_tolerance: 0.05  # s, an estimate stamped further ahead of now is stale (a clock fault)
 gap_distance: 3.0       # m, blind travel on invalid estimates before stopping
 gap_steer_decay: 1.0    # m, e-folding distance of the held steering angle in a gap
 max_accel: 0.5          # m/s^2
@@ -16,7 +17,10 @@ lookahead_min: 2.5      # m, pure-pursuit look-ahead at standstill
 lookahead_gain: 1.0     # s, look-ahead added per m/s
 acquire_timeout: 2.0    # s, armed at standstill without a lane this long: lane_not_found
 guidance_timeout: 0.5   # s, with guided: older mission guidance stops the tractor
+odom_timeout: 0.2       # s, older measured odometry is not used
+e_stop_timeout: 0.5     # s, e-stop heartbeat silence that stops and latches (0: none required)
 guided: false           # true: a mission (block_mission) guides the tractor
 max_travel_per_scan: 0.1  # m between scans at most: speed <= this x the driver's scan_rate
+max_dt: 0.5             # s, longest cycle over which the speed is ramped
 # The wheelbase, the steering limits, max_decel and the front overhang come
 # from ~tractor_config (tractor.yaml, required) and nowhere else.
