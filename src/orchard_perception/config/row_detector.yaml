@@ -43,6 +43,7 @@ confidence_votes: 25.0        # votes of a fully supported row
 # End of row and obstacles
 end_of_row_margin: 1.5        # m
 corridor_margin: 0.3          # m
+corridor_margin_rms: 4.0      # row-line RMS residuals the corridor also stays inside each row line
 obstacle_min_points: 2        # returns an obstacle cluster needs at least
 obstacle_cluster_radius: 0.15 # m, a larger range jump between consecutive corridor returns splits clusters
 obstacle_min_width: 0.12      # m, a corridor cluster this wide across the beams is an obstacle (weeds are not)

@@ -14,7 +14,7 @@ namespace orchard_perception
 std::string CorridorConfig::validate() const
 {
   return ConfigCheck()
-      .atLeast("corridor_margin", corridor_margin, 0.0)
+      .atLeast({ { "corridor_margin", corridor_margin }, { "corridor_margin_rms", corridor_margin_rms } }, 0.0)
       .atLeast("obstacle_min_points", obstacle_min_points, 1)
       .greater("obstacle_cluster_radius", obstacle_cluster_radius, 0.0)
       .atLeast({ { "obstacle_min_width", obstacle_min_width }, { "unknown_min_depth", unknown_min_depth } }, 0.0)
@@ -123,6 +123,10 @@ CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_wid
   const Line& cl = centre;
   const double dx = std::cos(cl.angle);
   const double dy = std::sin(cl.angle);
+  // Each row line's inset: wider for a row whose returns scatter about it.
+  const double m = config_.corridor_margin;
+  const double m_left = left != nullptr ? std::max(m, config_.corridor_margin_rms * left->rms) : m;
+  const double m_right = right != nullptr ? std::max(m, config_.corridor_margin_rms * right->rms) : m;
   const double lt = alongLine(cl, laser_in_ref.x, laser_in_ref.y);
   const double lu = signedDistance(cl, laser_in_ref.x, laser_in_ref.y);
   const double cy = std::cos(laser_in_ref.yaw);
@@ -203,12 +207,11 @@ CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_wid
       endRun();
       const double u = signedDistance(cl, p.x, p.y);
       const double t = alongLine(cl, p.x, p.y);
-      const double m = config_.corridor_margin;
       // Within the body's own width straight ahead is in the vehicle's way,
       // however the row lines close in.
       const bool own_way = config_.vehicle_half_width > 0.0 && std::fabs(p.y) < config_.vehicle_half_width;
       const bool between = left == nullptr || right == nullptr || own_way ||
-                           (signedDistance(*left, p.x, p.y) <= -m && signedDistance(*right, p.x, p.y) >= m);
+                           (signedDistance(*left, p.x, p.y) <= -m_left && signedDistance(*right, p.x, p.y) >= m_right);
       const bool inside = t > 0.0 && std::fabs(u) < half && between && reachable(p.x, p.y);
       const bool jump = prev != nullptr && std::fabs(p.range - prev->range) > config_.obstacle_cluster_radius;
       const bool bridged = inside && prev != nullptr && gap > 0 && gap_unreadable && !jump;

@@ -327,6 +327,52 @@ TEST(CorridorObstacleFinder, ReturnsWithinTheMarginOfARowLineWhereItIsAreNotObst
       std::isfinite(fv.search(centreOf(lp), 3.0, mid.scan.view, mid.sp.laser, ras, &l_in, &r_in).obstacle_distance));
 }
 
+TEST(CorridorObstacleFinder, ARowLineOfScatteredReturnsKeepsTheCorridorFurtherInside)
+{
+  // A post 0.4 m inside the left row line, 5 m ahead: outside corridor_margin
+  // (0.3 m), an obstacle beside a line fitted to trunks (rms 0.03 m); inside
+  // corridor_margin_rms (4) times a crown row's rms of 0.15 m, a bulge of
+  // that row. In the middle of the lane it is an obstacle beside either.
+  std::mt19937 rng(19);
+  const syn::LaneParams lp = testLane();
+  const double along = syn::laserAlong(lp, syn::ScanParams()) + 5.0;
+  Line left = centreOf(lp);
+  left.offset += 1.5;
+  Line right = centreOf(lp);
+  right.offset -= 1.5;
+  syn::ObjectScene o;
+  syn::objectScene(lp, { syn::laneCircle(lp, along, 1.5 - 0.4 - 0.08, 0.08) }, 0.25, &rng, &o);
+  ASSERT_GE(o.on.size(), 2u);
+  syn::ObjectScene mid;
+  syn::objectScene(lp, { syn::laneCircle(lp, along, 0.0, 0.08) }, 0.25, &rng, &mid);
+  CorridorObstacleFinder f;
+  ASSERT_EQ(f.config().corridor_margin_rms, 4.0);
+  ScanRasterizer ras;
+  for (double rms : { 0.0, 0.03, 0.15 })
+  {
+    left.rms = right.rms = rms;
+    ras.rasterize(o.scan.view, o.sp.laser);
+    const CorridorResult beside = f.search(centreOf(lp), 3.0, o.scan.view, o.sp.laser, ras, &left, &right);
+    if (rms < 0.1)
+      EXPECT_NEAR(beside.obstacle_distance, along - 0.08, 0.08) << "rms " << rms;
+    else
+      EXPECT_TRUE(isClear(beside)) << "rms " << rms;
+    ras.rasterize(mid.scan.view, mid.sp.laser);
+    EXPECT_NEAR(f.search(centreOf(lp), 3.0, mid.scan.view, mid.sp.laser, ras, &left, &right).obstacle_distance,
+                along - 0.08, 0.08)
+        << "rms " << rms;
+  }
+  // corridor_margin_rms 0: the fixed margin alone, whatever the rms
+  CorridorConfig c;
+  c.corridor_margin_rms = 0.0;
+  const CorridorObstacleFinder f0(c);
+  ras.rasterize(o.scan.view, o.sp.laser);
+  EXPECT_TRUE(
+      std::isfinite(f0.search(centreOf(lp), 3.0, o.scan.view, o.sp.laser, ras, &left, &right).obstacle_distance));
+  c.corridor_margin_rms = -1.0;
+  EXPECT_THROW(CorridorObstacleFinder bad(c), std::invalid_argument);
+}
+
 TEST(CorridorObstacleFinder, NearestObstacleIsKeptWhenUnreadableBeamsAlsoHideTheCorridor)
 {
   std::mt19937 rng(19);

@@ -812,6 +812,72 @@ TEST_P(BothMethods, WeedsAreNotObstacles)
 
 // A post or person (0.15 m radius) on the centreline 1.5, 5 and 10 m ahead of
 // the scanner is found at its near face.
+// Rows of wide crowns (0.6-0.95 m radius, 2.5 m apart, a 4.4 m lane): the
+// row lines are fitted through the crowns' faces, which bulge past them into
+// the lane; a bulge is row, not obstacle (corridor_margin_rms). A post in the
+// middle of the same lanes still is one. Before the row lines' RMS widened
+// the inset, 14-19 of these 60 scans had an obstacle 3-6 m ahead.
+TEST_P(BothMethods, WideCrownsAreNotObstacles)
+{
+  std::mt19937 rng(53);
+  std::uniform_real_distribution<double> crown_d(0.6, 0.95);
+  std::uniform_real_distribution<double> off_d(-0.3, 0.3);
+  std::uniform_real_distribution<double> hd_d(-3.0 * kDeg, 3.0 * kDeg);
+  int scans = 0;
+  int false_obstacles = 0;
+  int posts_seen = 0;
+  for (double res : { 1.0, 0.5, 0.25 })
+  {
+    for (int k = 0; k < 20; ++k)
+    {
+      RowDetectorConfig c = configFor(GetParam());
+      c.vehicle_front = syn::ScanParams().laser.x + 0.3;
+      c.vehicle_half_width = 0.8;
+      c.vehicle_turn_radius = 3.0;
+      RowDetector det(c);
+      syn::LaneParams lp;
+      lp.row_width = 4.4 + 2.0 * 0.12;
+      lp.tree_spacing = 2.5;
+      lp.trunk_radius = 0.12;
+      lp.jitter = 0.1;
+      lp.canopy_prob = 1.0;
+      lp.canopy_radius = crown_d(rng);
+      lp.lateral = off_d(rng);
+      lp.heading = hd_d(rng);
+      syn::ScanParams sp;
+      sp.resolution = res * kDeg;
+      sp.noise = 0.025;
+      std::vector<syn::Circle> circles = syn::makeLane(lp, &rng);
+      Scan s;
+      syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+      const RowEstimateResult& r = det.detect(s.view, sp.laser);
+      ASSERT_TRUE(r.valid) << r.failure;
+      ++scans;
+      // Far beyond the 12 m the rows are fitted over, their lines are
+      // extrapolated: a crown 30 m ahead may stand inside them; it is seen
+      // again from nearer.
+      if (std::isfinite(r.obstacle_distance))
+      {
+        ++false_obstacles;
+        EXPECT_GT(r.obstacle_distance, 15.0) << "res " << res << " lane " << k << " crown " << lp.canopy_radius;
+      }
+      // A post 0.25 m in radius on the centreline 6 m ahead (its near face 5.75 m).
+      double dx, dy, nx, ny;
+      syn::laneAxes(lp.heading, &dx, &dy, &nx, &ny);
+      circles.push_back({ 6.0 * dx + lp.lateral * nx, 6.0 * dy + lp.lateral * ny, 0.25 });
+      syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+      RowDetector det2(c);
+      const RowEstimateResult& r2 = det2.detect(s.view, sp.laser);
+      if (r2.valid && std::fabs(r2.obstacle_distance - (6.0 - 0.25)) < kObstacleTol)
+        ++posts_seen;
+    }
+  }
+  EXPECT_EQ(scans, 60);
+  std::printf("wide crowns: %d false obstacles in %d scans (all beyond 15 m), posts seen %d of %d\n", false_obstacles,
+              scans, posts_seen, scans);
+  EXPECT_EQ(posts_seen, scans);
+}
+
 TEST_P(BothMethods, SmallObstacleAtTheRightDistanceAtEveryResolution)
 {
   std::mt19937 rng(37);

@@ -20,7 +20,12 @@ namespace orchard_perception
 struct CorridorConfig
 {
   double corridor_margin = 0.3;  ///< m, the obstacle corridor stays this far inside each row line
-  int obstacle_min_points = 2;   ///< returns an obstacle cluster needs at least
+  /// The corridor also stays this many of a row line's RMS residuals
+  /// inside it: the faces of wide crowns, fitted by the line, bulge past it
+  /// by about that much (4: about the refinement's own inlier gate of 4
+  /// robust sigmas, the returns it counts as the row's). 0: corridor_margin alone.
+  double corridor_margin_rms = 4.0;
+  int obstacle_min_points = 2;  ///< returns an obstacle cluster needs at least
   /// m, a larger range jump between consecutive corridor returns splits clusters.
   double obstacle_cluster_radius = 0.15;
   /// m, a corridor cluster is an obstacle when its width (chord across the
@@ -67,13 +72,12 @@ struct CorridorResult
  * The corridor is the part of the lane ahead of the centreline's foot
  * (along-lane coordinate t > 0) within row_width / 2 - corridor_margin of the
  * centreline and, with the two row lines given, corridor_margin inside each
- * of them. Clusters are runs of corridor returns in consecutive beams (one
- * beam without a return may lie inside, and so may any number of unreadable
- * beams, which can be the object's own surface); a return outside the
- * corridor, a gap of two or more beams without a return that are not all
- * unreadable, or a range jump larger than obstacle_cluster_radius ends a run.
- * A cluster of at least obstacle_min_points returns is an obstacle when its
- * chord across the beams (first to last return) is at least
+ * of them, or corridor_margin_rms of the line's RMS residuals where that is
+ * more (a row of wide crowns, its line fitted through their bulging faces). Clusters are runs of corridor returns in
+ * consecutive beams (one beam without a return may lie inside, and so may any number of unreadable beams, which can be
+ * the object's own surface); a return outside the corridor, a gap of two or more beams without a return that are not
+ * all unreadable, or a range jump larger than obstacle_cluster_radius ends a run. A cluster of at least
+ * obstacle_min_points returns is an obstacle when its chord across the beams (first to last return) is at least
  * obstacle_min_width: its width, not its depth, which range noise inflates.
  *
  * With vehicle_half_width > 0 a corridor return at (x, y) in the reference
@@ -113,7 +117,8 @@ public:
    * @param rasterizer holding this scan's points and beam table (rasterize() was
    *        called on scan with laser_in_ref); its grid bounds rays without range_max.
    * @param left, right the lane's two row lines (reference frame), or null:
-   *        given, a return must also lie corridor_margin inside each of them,
+   *        given, a return must also lie corridor_margin (or corridor_margin_rms
+   *        times the line's rms, if more) inside each of them,
    *        where they are (two lines fitted a few degrees apart close in
    *        ahead, and a corridor of the width at the foot would reach over
    *        the canopies there).
