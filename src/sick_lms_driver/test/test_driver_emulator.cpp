@@ -115,7 +115,13 @@ protected:
   Sink sink_;
 };
 
-TEST_F(DriverEmulatorTest, DetectsBaudSwitchesTo38400AndStreamsTheSceneAtTheLinkRate)
+// Timing tests: rates, reconnect and stop times of the driver against the
+// emulator, counted on the wall clock (the real line's pace).
+class DriverEmulatorTiming : public DriverEmulatorTest
+{
+};
+
+TEST_F(DriverEmulatorTiming, DetectsBaudSwitchesTo38400AndStreamsTheSceneAtTheLinkRate)
 {
   EmulatorOptions opt;  // powered-on unit at 9600 Bd
   startEmulator(opt);
@@ -161,7 +167,7 @@ TEST_F(DriverEmulatorTest, DetectsBaudSwitchesTo38400AndStreamsTheSceneAtTheLink
               startup);
 }
 
-TEST_F(DriverEmulatorTest, StreamsAt500kAtTheNativeRate)
+TEST_F(DriverEmulatorTiming, StreamsAt500kAtTheNativeRate)
 {
   EmulatorOptions opt;
   startEmulator(opt);
@@ -205,7 +211,7 @@ TEST_F(DriverEmulatorTest, WritesMillimetreUnitsAndSetsThe100DegreeVariant)
   EXPECT_DOUBLE_EQ(st.resolution, 0.5);
 }
 
-TEST_F(DriverEmulatorTest, HalfDegreeFullScansAndQuarterDegreeInterlacedScansAtTheirRates)
+TEST_F(DriverEmulatorTiming, HalfDegreeFullScansAndQuarterDegreeInterlacedScansAtTheirRates)
 {
   EmulatorOptions opt;
   startEmulator(opt);
@@ -238,7 +244,7 @@ TEST_F(DriverEmulatorTest, HalfDegreeFullScansAndQuarterDegreeInterlacedScansAtT
   }
 }
 
-TEST_F(DriverEmulatorTest, CorruptCrcsAreCountedAndTheRateHolds)
+TEST_F(DriverEmulatorTiming, CorruptCrcsAreCountedAndTheRateHolds)
 {
   EmulatorOptions opt;
   opt.corrupt_every = 4;
@@ -273,7 +279,7 @@ TEST_F(DriverEmulatorTest, GarbageIsSkippedWithoutLosingTheStream)
   expectSceneRanges(sink_.last(), 0.01);
 }
 
-TEST_F(DriverEmulatorTest, ReconnectTimingWithinTwoSecondsOfReplug)
+TEST_F(DriverEmulatorTiming, ReconnectTimingWithinTwoSecondsOfReplug)
 {
   EmulatorOptions opt;
   startEmulator(opt);
@@ -302,7 +308,7 @@ TEST_F(DriverEmulatorTest, ReconnectTimingWithinTwoSecondsOfReplug)
   std::printf("[ reconnect] loss noticed after %.3f s; scans again %.3f s after replug\n", noticed, back);
 }
 
-TEST_F(DriverEmulatorTest, StopTimingIsPromptInEveryState)
+TEST_F(DriverEmulatorTiming, StopTimingIsPromptInEveryState)
 {
   // No device at all: stop while the driver backs off and retries.
   LmsDriverConfig cfg;

@@ -105,6 +105,11 @@ protected:
   std::string link_;
 };
 
+// Timing tests: the emulator's telegram rates, counted on the wall clock.
+class EmulatorTiming : public EmulatorTest
+{
+};
+
 }  // namespace
 
 TEST_F(EmulatorTest, HandshakeStatusTypeConfig)
@@ -223,7 +228,7 @@ TEST_F(EmulatorTest, BaudChangeAnsweredAtOldRateAndMismatchGarbles)
   EXPECT_EQ(emu_->deviceBaud(), 9600u);
 }
 
-TEST_F(EmulatorTest, StreamingRateAt38400)
+TEST_F(EmulatorTiming, StreamingRateAt38400)
 {
   startEmulator("rate38400");
   switchBaud(client_, 38400);
@@ -256,7 +261,7 @@ TEST_F(EmulatorTest, StreamingRateAt38400)
   EXPECT_NE(findTelegram(ev, kReplySwitchMode), nullptr);
 }
 
-TEST_F(EmulatorTest, StreamingRateAt500k)
+TEST_F(EmulatorTiming, StreamingRateAt500k)
 {
   startEmulator("rate500k");
   switchBaud(client_, 500000);
@@ -286,7 +291,7 @@ TEST_F(EmulatorTest, StreamingRateAt500k)
 // On a clock three times faster than wall time (simulated time at time scale 3) the
 // device keeps its rate per second of that clock: 75 Hz at 500000 Bd, the wire-limited
 // 10.3 Hz at 38400 Bd; in wall time the pty carries three times as many telegrams.
-TEST_F(EmulatorTest, RatePerSecondOfItsClock)
+TEST_F(EmulatorTiming, RatePerSecondOfItsClock)
 {
   const double scale = 3.0;
   startEmulator("rate_clock", EmulatorOptions(), scale);
