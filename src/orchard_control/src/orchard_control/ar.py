@@ -448,7 +448,9 @@ class ArFilter(object):
 
 
 def resample(t: npt.ArrayLike, x: npt.ArrayLike, period: float) -> np.ndarray:
-    """A series sampled at a fixed period: at each tick the newest value at or
+    """Resample a series at a fixed period (zero-order hold).
+
+    A series sampled at a fixed period: at each tick the newest value at or
     before it (zero-order hold), ticks from the first stamp.
 
     :param t: stamps (s), increasing.

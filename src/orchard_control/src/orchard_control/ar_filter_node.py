@@ -7,6 +7,7 @@ import threading
 
 import rospy
 import diagnostic_updater
+from diagnostic_updater import DiagnosticStatusWrapper
 from diagnostic_msgs.msg import DiagnosticStatus
 from orchard_msgs.msg import RowEstimate
 
@@ -66,7 +67,7 @@ class ArFilterNode(object):
         self.sub = rospy.Subscriber("row_estimate", RowEstimate, self.callback, queue_size=50)
         self.timer = rospy.Timer(rospy.Duration(0.25), lambda _: self.updater.update())
 
-    def callback(self, msg):
+    def callback(self, msg: RowEstimate) -> None:
         """Filter lateral (m) and heading (rad) error of a valid row_estimate; publish it."""
         with self.lock:
             self.received += 1
@@ -89,7 +90,7 @@ class ArFilterNode(object):
                 msg.heading_error = self.filters["heading_error"].update(stamp, msg.heading_error)
         self.pub.publish(msg)
 
-    def diagnose(self, stat):
+    def diagnose(self, stat: DiagnosticStatusWrapper) -> DiagnosticStatusWrapper:
         """The "AR filter" diagnostics: order, coefficients, sigma2, window fill, counters."""
         with self.lock:
             if not self.enabled:

@@ -24,7 +24,7 @@ class ArmWhenReady(object):
         self.sub = rospy.Subscriber("row_estimate_filtered", RowEstimate, self.estimate_cb,
                                     queue_size=5)
 
-    def estimate_cb(self, msg):
+    def estimate_cb(self, msg: RowEstimate) -> None:
         """Counts valid estimates; arms at the ~valid_count-th in a row."""
         if self.done:
             return

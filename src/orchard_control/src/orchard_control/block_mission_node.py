@@ -7,6 +7,7 @@ import threading
 
 import actionlib
 import diagnostic_updater
+from diagnostic_updater import DiagnosticStatusWrapper
 import numpy as np
 import rospy
 import tf2_ros
@@ -15,9 +16,10 @@ from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Point, PoseStamped
 from nav_msgs.msg import Odometry, Path
 from orchard_msgs.msg import (ControllerState, DriveBlockAction, DriveBlockFeedback,
-                              DriveBlockResult, Guidance as GuidanceMsg, RowEstimate, TurnReport)
+                              DriveBlockGoal, DriveBlockResult, Guidance as GuidanceMsg,
+                              RowEstimate, TurnReport)
 from sensor_msgs.msg import LaserScan
-from std_srvs.srv import Trigger, TriggerResponse
+from std_srvs.srv import Trigger, TriggerRequest, TriggerResponse
 from visualization_msgs.msg import Marker, MarkerArray
 
 from orchard_tractor import TractorConfigError, load_tractor
@@ -123,7 +125,7 @@ class BlockMissionNode(object):
         return Mission(self.block, g, params)
 
     # --- inputs -------------------------------------------------------------
-    def odom_cb(self, msg):
+    def odom_cb(self, msg: Odometry) -> None:
         """odom (nav_msgs/Odometry): base_link in the odom frame, speed (m/s)."""
         p = msg.pose.pose
         pose = (p.position.x, p.position.y, _yaw(p.orientation))
@@ -139,14 +141,14 @@ class BlockMissionNode(object):
             self.driven.header.stamp = msg.header.stamp
             self.path_pub.publish(self.driven)
 
-    def estimate_cb(self, msg):
+    def estimate_cb(self, msg: RowEstimate) -> None:
         """row_estimate_filtered (orchard_msgs/RowEstimate, base_link)."""
         with self.lock:
             self.mission.set_estimate(msg.header.stamp.to_sec(), msg.valid, msg.lateral_error,
                                       msg.heading_error, msg.confidence,
                                       msg.end_of_row_distance)
 
-    def state_cb(self, msg):
+    def state_cb(self, msg: ControllerState) -> None:
         """row_controller/state (orchard_msgs/ControllerState)."""
         with self.lock:
             self.mission.set_controller(msg.state, msg.reason, msg.latched)
@@ -165,7 +167,7 @@ class BlockMissionNode(object):
             self.laser_mount[frame] = (tr.translation.x, tr.translation.y, _yaw(tr.rotation))
         return self.laser_mount[frame]
 
-    def scan_cb(self, msg):
+    def scan_cb(self, msg: LaserScan) -> None:
         """scan (sensor_msgs/LaserScan): returns for the path obstacle check, at most 10 Hz."""
         t = msg.header.stamp.to_sec()
         if 0.0 <= t - self.last_scan_t < 0.1:
@@ -188,14 +190,14 @@ class BlockMissionNode(object):
         with self.lock:
             self.mission.set_points(t, pts)
 
-    def pause_cb(self, _req):
+    def pause_cb(self, _req: TriggerRequest) -> TriggerResponse:
         """Service ~pause: hold the tractor; ~resume goes on."""
         with self.lock:
             ok, text = self.mission.pause()
         rospy.loginfo("block_mission: pause: %s", text)
         return TriggerResponse(success=ok, message=text)
 
-    def resume_cb(self, _req):
+    def resume_cb(self, _req: TriggerRequest) -> TriggerResponse:
         """Service ~resume: go on after ~pause."""
         with self.lock:
             ok, text = self.mission.resume()
@@ -203,7 +205,7 @@ class BlockMissionNode(object):
         return TriggerResponse(success=ok, message=text)
 
     # --- the action -------------------------------------------------------------
-    def execute(self, goal):
+    def execute(self, goal: DriveBlockGoal) -> None:
         """DriveBlock goal: plan every turn, drive until done, failed or preempted."""
         result = DriveBlockResult()
         lanes = list(goal.lanes) or None
@@ -288,7 +290,7 @@ class BlockMissionNode(object):
         return res.success or res.message == "already armed", res.message
 
     # --- cycle ----------------------------------------------------------------
-    def step(self, _event):
+    def step(self, _event: rospy.timer.TimerEvent) -> None:
         """Timer: one mission cycle; publishes the guidance."""
         now = rospy.get_time()
         with self.lock:
@@ -306,7 +308,7 @@ class BlockMissionNode(object):
         self.guidance_pub.publish(msg)
         self.updater.update()
 
-    def publish_markers(self, _event):
+    def publish_markers(self, _event: rospy.timer.TimerEvent) -> None:
         """~markers: the planned turn in odom (when anchored) and the mission's state."""
         with self.lock:
             m = self.mission
@@ -345,7 +347,7 @@ class BlockMissionNode(object):
         arr.markers.append(text)
         self.marker_pub.publish(arr)
 
-    def diagnose(self, stat):
+    def diagnose(self, stat: DiagnosticStatusWrapper) -> DiagnosticStatusWrapper:
         """The "Block mission" diagnostics: phase, lane, turns."""
         with self.lock:
             m = self.mission

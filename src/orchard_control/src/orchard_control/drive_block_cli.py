@@ -7,16 +7,17 @@ import json
 import math
 import sys
 import time
+from typing import List, Optional
 
 import actionlib
 import rospy
 from actionlib_msgs.msg import GoalStatus
-from orchard_msgs.msg import DriveBlockAction, DriveBlockGoal
+from orchard_msgs.msg import DriveBlockAction, DriveBlockGoal, DriveBlockResult
 
 _STATUS = {getattr(GoalStatus, k): k.lower() for k in dir(GoalStatus) if k.isupper()}
 
 
-def result_dict(state_text, result):
+def result_dict(state_text: str, result: DriveBlockResult) -> dict:
     """The result as a JSON-ready dict (floats that are NaN become None)."""
     def num(v):
         return v if math.isfinite(v) else None
@@ -33,7 +34,7 @@ def result_dict(state_text, result):
     }
 
 
-def main(argv=None) -> int:
+def main(argv: Optional[List[str]] = None) -> int:
     """Entry point; returns 0 when every lane was driven."""
     ap = argparse.ArgumentParser(prog="drive_block", description=__doc__)
     ap.add_argument("--lanes", type=int, nargs="*", default=[],

@@ -5,7 +5,7 @@
 
 import rospy
 from std_msgs.msg import Bool
-from std_srvs.srv import SetBool, SetBoolResponse
+from std_srvs.srv import SetBool, SetBoolRequest, SetBoolResponse
 
 from orchard_control.node_util import run_node
 from orchard_control.params import as_bool, as_float
@@ -27,14 +27,14 @@ class EStopSourceNode(object):
         self.srv = rospy.Service("~engage", SetBool, self.engage_cb)
         self.timer = rospy.Timer(rospy.Duration(1.0 / self.rate), self.beat, reset=True)
 
-    def engage_cb(self, req):
+    def engage_cb(self, req: SetBoolRequest) -> SetBoolResponse:
         """Service ~engage: set the state and publish it at once."""
         self.engaged = bool(req.data)
         self.pub.publish(Bool(self.engaged))   # at once, not at the next beat
         rospy.logwarn("e_stop_source: %s", "ENGAGED" if self.engaged else "released")
         return SetBoolResponse(success=True, message="engaged" if self.engaged else "released")
 
-    def beat(self, _event):
+    def beat(self, _event: rospy.timer.TimerEvent) -> None:
         """Timer: one heartbeat."""
         self.pub.publish(Bool(self.engaged))
 

@@ -211,6 +211,7 @@ class OdomHistory(object):
         self.p: collections.deque = collections.deque()
 
     def add(self, stamp: float, pose: Pose) -> None:
+        """Keep the pose (x m, y m, yaw rad) at ROS time stamp (s)."""
         if self.t and stamp < self.t[-1]:
             # the clock stepped back: start again
             self.t.clear()
@@ -285,7 +286,9 @@ class Mission(object):
     # --- mission ----------------------------------------------------------
     def start(self, now: float, lanes: Optional[Sequence[int]] = None,
               kinds: Sequence[str] = KINDS, prefer: Optional[str] = None) -> List[TurnPlan]:
-        """Plan every turn and begin with the first lane (the tractor in it,
+        """Plan every turn and begin with the first lane.
+
+        Plan every turn and begin with the first lane (the tractor in it,
         facing along the block's +x).
 
         :param lanes: lane indices replacing the block's (already checked
@@ -418,7 +421,9 @@ class Mission(object):
         self.confirmed = self.confirmed + 1 if ok else 0
 
     def set_points(self, stamp: float, points: np.ndarray) -> None:
-        """Scan returns (N, 2) in base_link (m), in beam order, at ROS time
+        """Keep a scan's wide clusters while a turn is driven.
+
+        Scan returns (N, 2) in base_link (m), in beam order, at ROS time
         stamp: the wide clusters among them are kept, in the turn frame,
         while a turn is driven."""
         if self.phase not in (Phase.TURN, Phase.ACQUIRE, Phase.PAUSED) or self.frame is None:

@@ -2,10 +2,14 @@
 # SPDX-License-Identifier: BSD-3-Clause
 """ROS wrapper of the row controller: row_estimate_filtered -> cmd_vel."""
 
+import functools
 import threading
+from typing import Callable
 
 import rospy
 import diagnostic_updater
+from diagnostic_updater import DiagnosticStatusWrapper
+import dynamic_reconfigure.encoding
 from dynamic_reconfigure.server import Server as ReconfigureServer
 from diagnostic_msgs.msg import DiagnosticStatus
 from geometry_msgs.msg import Twist
@@ -90,9 +94,10 @@ def _read_params():
     return cparams, sparams, Reason(latched), guided, tractor.max_speed
 
 
-def _guarded(fn):
+def _guarded(fn: Callable) -> Callable:
     """A timer callback that never dies: an exception is logged and a zero
     command published, and the timer goes on."""
+    @functools.wraps(fn)  # keeps the callback's name, docstring and hints
     def run(self, event):
         try:
             fn(self, event)
@@ -158,7 +163,7 @@ class RowControllerNode(object):
         self.watchdog_timer = rospy.Timer(rospy.Duration(0.01), self.watchdog, reset=True)
         rospy.on_shutdown(self.stop)
 
-    def estimate_cb(self, msg):
+    def estimate_cb(self, msg: RowEstimate) -> None:
         """A row_estimate_filtered message (m, rad, stamp s) into the supervisor."""
         est = Estimate(msg.header.stamp.to_sec(), msg.valid, msg.lateral_error,
                        msg.heading_error, msg.confidence, msg.end_of_row_distance,
@@ -167,8 +172,10 @@ class RowControllerNode(object):
             self.received += 1
             self.sup.set_estimate(est, rospy.get_time())
 
-    def scan_rate_cb(self, msg):
-        """The scanner's scan rate (Hz, latched by the driver) -> the speed limit
+    def scan_rate_cb(self, msg: Float64) -> None:
+        """Set the speed limit from the scanner's scan rate.
+
+        The scanner's scan rate (Hz, latched by the driver) -> the speed limit
         (m/s): at most ~max_travel_per_scan between two scans."""
         with self.lock:
             limit = speed_limit_for_scan_rate(msg.data, self.sup.p.max_travel_per_scan)
@@ -181,14 +188,15 @@ class RowControllerNode(object):
                           "(%.2f m per scan)%s", msg.data, limit, self.sup.p.max_travel_per_scan,
                           "; below the set-point %.2f m/s" % setpoint if limit < setpoint else "")
 
-    def e_stop_cb(self, msg):
+    def e_stop_cb(self, msg: Bool) -> None:
         """An e-stop heartbeat; true also runs a cycle at once (zero speed)."""
         with self.lock:
             self.sup.set_e_stop(msg.data, rospy.get_time())
         if msg.data:
             self._step()   # zero now, not at the next cycle
 
-    def reconfigure_cb(self, config, _level):
+    def reconfigure_cb(self, config: dynamic_reconfigure.encoding.Config,
+                       _level: int) -> dynamic_reconfigure.encoding.Config:
         """dynamic_reconfigure: apply the settings from the next cycle (m/s, m, s)."""
         names = ("speed", "lookahead_min", "lookahead_gain", "stop_margin", "row_end_offset")
         with self.lock:
@@ -204,7 +212,7 @@ class RowControllerNode(object):
                       ", ".join("%s %g" % (n, config[n]) for n in names))
         return config
 
-    def guidance_cb(self, msg):
+    def guidance_cb(self, msg: GuidanceMsg) -> None:
         """A mission's Guidance (mode, m/s, rad, m) into the supervisor."""
         try:
             g = Guidance(msg.header.stamp.to_sec(), msg.mode, msg.speed, msg.steering_angle,
@@ -215,15 +223,16 @@ class RowControllerNode(object):
         with self.lock:
             self.sup.set_guidance(g, rospy.get_time())
 
-    def odom_cb(self, msg):
+    def odom_cb(self, msg: Odometry) -> None:
         """Measured speed (twist.linear.x, m/s) into the supervisor's odometer."""
         with self.lock:
             self.sup.set_odometry(msg.twist.twist.linear.x, rospy.get_time())
 
     @_guarded
-    def watchdog(self, _event):
-        """Between cycles: publish a stop as soon as one is due (stale
-        estimate, e-stop heartbeat silent)."""
+    def watchdog(self, _event: rospy.timer.TimerEvent) -> None:
+        """Between cycles: publish a stop as soon as one is due.
+
+        A stop is due on a stale estimate or a silent e-stop heartbeat."""
         with self.lock:
             cmd = self.last_cmd
             due = cmd is not None and cmd.speed != 0.0 and self.sup.urgent(rospy.get_time())
@@ -246,7 +255,7 @@ class RowControllerNode(object):
         return call
 
     @_guarded
-    def step(self, _event):
+    def step(self, _event: rospy.timer.TimerEvent) -> None:
         """One control cycle of the timer."""
         self._step()
 
@@ -306,7 +315,7 @@ class RowControllerNode(object):
         except rospy.ROSException:
             pass
 
-    def diagnose(self, stat):
+    def diagnose(self, stat: DiagnosticStatusWrapper) -> DiagnosticStatusWrapper:
         """The "Row controller" diagnostics: state, reason, speeds (m/s), distances (m)."""
         with self.lock:
             sup = self.sup

@@ -23,7 +23,9 @@ __all__ = ["speed_limit_for_scan_rate"]
 
 
 def speed_limit_for_scan_rate(rate_hz: float, max_travel_per_scan: float = 0.1) -> float:
-    """Highest speed (m/s) at which the tractor travels at most
+    """Highest speed (m/s) that a scan rate allows.
+
+    Highest speed (m/s) at which the tractor travels at most
     ``max_travel_per_scan`` (m) between two scans at ``rate_hz`` (scans/s).
 
     :param rate_hz: the scanner's scan rate, Hz; 0, negative or not finite

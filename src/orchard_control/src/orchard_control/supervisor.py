@@ -531,7 +531,9 @@ class Supervisor(object):
             self._row_ends.add(t, mark, est.end_of_row_distance)
 
     def reconfigure(self, **changes: float) -> None:
-        """Change parameters at run time (ControllerParams and the look-ahead
+        """Change parameters at run time.
+
+        Change parameters at run time (ControllerParams and the look-ahead
         of SteeringParams); they apply from the next cycle, the speed within
         the acceleration limits.
 
@@ -553,7 +555,9 @@ class Supervisor(object):
         self.law = PurePursuit(steering)
 
     def set_speed_limit(self, limit: float) -> None:
-        """Cap every speed from the next cycle at limit (m/s; inf: no cap), e.g.
+        """Cap every speed at limit (m/s) from the next cycle.
+
+        Cap every speed from the next cycle at limit (m/s; inf: no cap), e.g.
         the one the scanner's scan rate allows (scan_rate.speed_limit_for_scan_rate);
         reached within the acceleration limits like a lower set-point.
 
@@ -610,7 +614,9 @@ class Supervisor(object):
             self._odom_mono = self._mono_at(now)
 
     def arm(self) -> Tuple[bool, str]:
-        """The operator's go-ahead: nothing moves before it (a latched stop
+        """Arm: nothing moves before the operator's go-ahead.
+
+        The operator's go-ahead: nothing moves before it (a latched stop
         still needs resume() as well).
 
         :returns: (success, message).
@@ -654,7 +660,9 @@ class Supervisor(object):
         return True, "paused"
 
     def resume(self) -> Tuple[bool, str]:
-        """Go on after a latching stop or a pause: clears the latched reason
+        """Go on after a latching stop or a pause.
+
+        Go on after a latching stop or a pause: clears the latched reason
         (and the pause) only.
 
         Remembered obstacles stay until valid estimates show the way clear;
@@ -692,7 +700,9 @@ class Supervisor(object):
             self.last_stop_reason = reason
 
     def heartbeat_state(self, now: float) -> str:
-        """The e-stop heartbeat at ROS time now (s): 'ok', 'never' (not heard
+        """The state of the e-stop heartbeat at ROS time now (s).
+
+        The e-stop heartbeat at ROS time now (s): 'ok', 'never' (not heard
         yet) or 'silent' (heard, then silent for more than e_stop_timeout)."""
         return self._heartbeat(self._mono_at(now))
 
@@ -722,7 +732,9 @@ class Supervisor(object):
         return ""
 
     def urgent(self, now: float) -> bool:
-        """True when a step at ROS time now (s) would stop at once (e-stop,
+        """Whether a step at ROS time now (s) would stop at once.
+
+        True when a step at ROS time now (s) would stop at once (e-stop,
         heartbeat silence, no or stale estimate, stale guidance or odometry
         on a mission's path, unusable clock)."""
         if not math.isfinite(now):

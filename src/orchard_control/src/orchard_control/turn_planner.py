@@ -38,10 +38,13 @@ others were not chosen. No feasible kind raises :class:`TurnInfeasible`.
 
 import math
 from dataclasses import dataclass, field
-from typing import Dict, List, Optional, Sequence, Tuple
+from typing import TYPE_CHECKING, Dict, List, Optional, Sequence, Tuple
 
 import numpy as np
 from scipy.optimize import least_squares
+
+if TYPE_CHECKING:  # for the hints only: the planner itself needs no tractor module
+    from orchard_tractor import TractorModel
 
 __all__ = ["TurnGeometry", "Segment", "TurnPlan", "TurnInfeasible", "plan_turn",
            "integrate", "KINDS"]
@@ -74,7 +77,8 @@ class TurnGeometry:
     curvature_use: float = 0.9      #: share of the tightest curvature planned with
 
     @classmethod
-    def from_tractor(cls, tractor, lane_width: float, **kwargs: float) -> "TurnGeometry":
+    def from_tractor(cls, tractor: "TractorModel", lane_width: float,
+                     **kwargs: float) -> "TurnGeometry":
         """From an :class:`orchard_tractor.TractorModel` and the lane width (m)."""
         fp = tractor.footprint
         return cls(wheelbase=tractor.wheelbase, max_steering_angle=tractor.max_steering_angle,

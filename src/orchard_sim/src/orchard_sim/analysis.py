@@ -163,7 +163,9 @@ SETTLED_M = 0.05
 
 def settle_distance(along: npt.ArrayLike, lateral: npt.ArrayLike, goal: float,
                     tolerance: float = SETTLED_M) -> float:
-    """Where the run settles: the along-lane distance (m) from which the true
+    """Where the run settles along the lane (m), NaN if it never does.
+
+    Where the run settles: the along-lane distance (m) from which the true
     |lateral error| stays within tolerance (m) up to the goal (m); NaN when
     it never does."""
     along = np.asarray(along, dtype=float)
@@ -292,7 +294,9 @@ def fpe_curves(series: Series, along: npt.ArrayLike, segment: Tuple[float, float
 
 def stationary_metrics(raw: Series, ar_series: Series,
                        truth: Tuple[float, float] = (0.0, 0.0)) -> Dict[str, Any]:
-    """The paper's stationary noise floor (its Fig. 12): RMS of what the
+    """The paper's stationary noise floor (its Fig. 12).
+
+    The paper's stationary noise floor (its Fig. 12): RMS of what the
     detector (raw) and the filter (AR) report about a parked tractor.
 
     :param raw: the measured errors while parked.
@@ -337,7 +341,9 @@ def _f(v, digits=2):
 
 
 def paper_row(speed: float) -> Optional[Tuple[float, ...]]:
-    """The paper's row for a speed (the tabulated speed within 0.02 m/s; they are 0.12 m/s
+    """The paper's row for a speed.
+
+    The paper's row for a speed (the tabulated speed within 0.02 m/s; they are 0.12 m/s
     or more apart, so at most one is).
 
     :param speed: m/s.

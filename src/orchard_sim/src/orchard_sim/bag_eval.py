@@ -136,7 +136,9 @@ def read_bag(path: str, pose_topic: Optional[str] = None) -> Dict[str, Any]:
 
 
 def along_from_odometer(data: Dict[str, Any]) -> Tuple[np.ndarray, np.ndarray]:
-    """Along-lane distance without a pose source: the controller's odometer,
+    """Along-lane distance from the controller's odometer.
+
+    Along-lane distance without a pose source: the controller's odometer,
     0 at the first valid estimate while the tractor moves.
 
     :returns: (stamps s, along m) of the controller's states; empty when the
@@ -155,7 +157,9 @@ def along_from_odometer(data: Dict[str, Any]) -> Tuple[np.ndarray, np.ndarray]:
 
 
 def commanded_speed(data: Dict[str, Any]) -> float:
-    """The run's speed set-point (m/s): the controller's set-point while it
+    """The run's speed set-point (m/s).
+
+    The run's speed set-point (m/s): the controller's set-point while it
     runs (the median, should it change), else the median nonzero command;
     0 for a parked run."""
     c = data.get("controller", [])

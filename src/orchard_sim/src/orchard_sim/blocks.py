@@ -53,7 +53,9 @@ def row_windows(modes: Sequence[Sequence[Any]], t_end: float) -> List[Tuple[floa
 
 
 def turn_windows(modes: Sequence[Sequence[Any]], t_end: float) -> List[Tuple[float, float]]:
-    """The turns of the run: for each row stretch, from the first ``path``
+    """The turns of the run.
+
+    The turns of the run: for each row stretch, from the first ``path``
     after it to the start of the next row stretch (or t_end); a row stretch
     not followed by ``path`` (the last lane, a pause) gives no turn.
 
@@ -78,7 +80,9 @@ def turn_windows(modes: Sequence[Sequence[Any]], t_end: float) -> List[Tuple[flo
 
 
 def row_end_lines(world: WorldSpec, lanes: Sequence[int]) -> List[Tuple[float, bool]]:
-    """Where each turn starts from, along the block's +x (m): the rows' end
+    """Where each turn starts from, along the block's +x (m).
+
+    Where each turn starts from, along the block's +x (m): the rows' end
     for a turn at the far end, the rows' start at the near end (the turn
     planner's origin: the later of the two lanes' ends, the earlier start).
 
@@ -195,7 +199,9 @@ def lane_length(world: WorldSpec) -> float:
 
 def block_record(data: Mapping[str, Any], world: WorldSpec, speed: float,
                  completed: bool) -> RunRecord:
-    """RunRecord of a block run whose truth is taken against the lane being
+    """RunRecord of a block run, against the lane being driven.
+
+    RunRecord of a block run whose truth is taken against the lane being
     driven, and only while the controller follows a lane (mode ``row``):
     along-lane distance from that lane's entry end in the direction of
     travel (0 at the first trees, the lane's length at the far trees), the

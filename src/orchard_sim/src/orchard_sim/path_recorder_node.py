@@ -32,7 +32,7 @@ class PathRecorder:
         self.pub = rospy.Publisher("driven_path", Path, queue_size=1, latch=True)
         self.sub = rospy.Subscriber("sim/ground_truth", Odometry, self.on_odom, queue_size=10)
 
-    def on_odom(self, odom):
+    def on_odom(self, odom: Odometry) -> None:
         """Append the pose of a sim/ground_truth message (m, map) and publish the path."""
         p = odom.pose.pose.position
         poses = self.path.poses

@@ -15,7 +15,9 @@ from .world import Lane, Scene, WorldSpec  # noqa: E402
 
 
 def plot_errors(records: Sequence[RunRecord], path: str) -> None:
-    """The paper's Fig. 10 per speed: raw vs AR lateral (m) and heading (deg)
+    """The paper's Fig. 10 per speed: raw vs AR errors over distance.
+
+    The paper's Fig. 10 per speed: raw vs AR lateral (m) and heading (deg)
     error over along-lane distance (m), with the simulator's ground truth.
 
     :param records: the runs, one row of plots each.
@@ -100,7 +102,9 @@ def plot_paths(scene: Scene, lane: Lane, records: Sequence[RunRecord], goal: flo
 
 def plot_block_paths(world: WorldSpec, scene: Scene, records: Sequence[RunRecord],
                      path: str) -> None:
-    """Driven paths of base_link over a whole block (m): the trees, each
+    """Driven paths of base_link over a whole block.
+
+    Driven paths of base_link over a whole block (m): the trees, each
     lane's centreline, the row-end lines and the headland's edge.
 
     :param world: the block world.
@@ -146,7 +150,9 @@ def plot_block_paths(world: WorldSpec, scene: Scene, records: Sequence[RunRecord
 
 
 def plot_fpe(runs: Sequence[Mapping[str, Any]], path: str) -> None:
-    """The paper's Fig. 9: FPE against the AR order k, lateral and heading,
+    """The paper's Fig. 9: FPE against the AR order k.
+
+    The paper's Fig. 9: FPE against the AR order k, lateral and heading,
     one curve per speed (each normalised to its smallest value).
 
     :param runs: report.json run entries with their "fpe" curves.
@@ -172,7 +178,9 @@ def plot_fpe(runs: Sequence[Mapping[str, Any]], path: str) -> None:
 
 
 def plot_specified(records: Sequence[RunRecord], segment: Sequence[float], path: str) -> None:
-    """The paper's Fig. 11: the AR lateral (m) and heading (deg) error over
+    """The paper's Fig. 11: the AR errors over the specified run.
+
+    The paper's Fig. 11: the AR lateral (m) and heading (deg) error over
     the specified run, per speed, with its maxima marked.
 
     :param records: the runs.
@@ -205,7 +213,9 @@ def plot_specified(records: Sequence[RunRecord], segment: Sequence[float], path:
 
 def plot_stationary(stationary: Mapping[str, Any], runs: Sequence[Mapping[str, Any]],
                     path: str) -> None:
-    """The paper's Fig. 12: RMS errors parked vs moving (raw and AR), lateral
+    """The paper's Fig. 12: RMS errors parked vs moving.
+
+    The paper's Fig. 12: RMS errors parked vs moving (raw and AR), lateral
     (m) and heading (deg).
 
     :param stationary: report.json "stationary".

@@ -118,7 +118,9 @@ def scan_origin(x: float, y: float, yaw: float,
 
 
 def dropouts(ranges: np.ndarray, prob: float, rng: np.random.Generator) -> np.ndarray:
-    """Beams the scanner reads invalid: NaN, as the driver reports the LMS's
+    """Beams the scanner reads invalid (NaN).
+
+    Beams the scanner reads invalid: NaN, as the driver reports the LMS's
     error codes (dazzle, no stop signal), each beam independently.
 
     :param ranges: (B,) ranges (m); modified in place.

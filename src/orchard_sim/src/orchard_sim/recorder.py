@@ -144,8 +144,12 @@ class BlockDriver:
         self.result = result_dict(text, result) if result is not None else {"status": text}
 
     def finish(self, wait_s: float = 5.0) -> Optional[Dict[str, Any]]:
-        """Cancel a goal still running, wait up to wait_s (wall) for its
-        result. :returns: the result dict (drive_block_cli.result_dict) or None."""
+        """Cancel a goal still running and wait for its result.
+
+        Cancel a goal still running, wait up to wait_s (wall) for its
+        result.
+
+        :returns: the result dict (drive_block_cli.result_dict) or None."""
         if self.sent and self.result is None:
             self.client.cancel_goal()
             deadline = time.monotonic() + wait_s
@@ -155,7 +159,9 @@ class BlockDriver:
 
 
 def footprint_of_sim() -> Optional[Dict[str, float]]:
-    """The footprint (m from base_link) of the tractor the simulator drives
+    """The footprint of the tractor the simulator drives.
+
+    The footprint (m from base_link) of the tractor the simulator drives
     (its ~tractor_config), None when it cannot be read."""
     from orchard_tractor import load_tractor
     try:

@@ -215,7 +215,9 @@ class Simulator:
         self._remember()
 
     def command(self, v: float, omega: float) -> None:
-        """A cmd_vel, received at the current sim time. While steering_angle
+        """Take a cmd_vel, received at the current sim time.
+
+        A cmd_vel, received at the current sim time. While steering_angle
         commands come in (command_steering), they set the wheels and the
         twist only the speed: a twist cannot steer a standing tractor.
 
@@ -283,7 +285,9 @@ class Simulator:
             self.goal_reached = True
 
     def scan(self) -> np.ndarray:
-        """One scan from the current pose (the planar ray-cast when the world
+        """One scan from the current pose.
+
+        One scan from the current pose (the planar ray-cast when the world
         needs no 3D one, see WorldSpec.needs_3d).
 
         :returns: (B,) ranges (m), +inf = no return, NaN = unreadable obstacle
@@ -386,7 +390,9 @@ class Simulator:
         return self.chassis.roll, self.chassis.pitch, self.tractor.yaw
 
     def imu(self, noise: Optional[ImuNoise] = None) -> ImuSample:
-        """An IMU reading on base_link now, with white noise drawn from the
+        """An IMU reading on base_link now.
+
+        An IMU reading on base_link now, with white noise drawn from the
         IMU's own generator (the scans' draws are not disturbed).
 
         Angular velocity: the body rates of the chassis' Euler rates (roll
@@ -440,7 +446,9 @@ class Simulator:
         return self.odometry.pose
 
     def map_to_odom(self) -> Tuple[float, float, float]:
-        """The odom frame in the map (x m, y m, yaw rad): the truth composed with
+        """The odom frame in the map (x m, y m, yaw rad).
+
+        The odom frame in the map (x m, y m, yaw rad): the truth composed with
         the inverse of the odometry, so that map -> odom -> base_link is the truth."""
         tr = self.tractor
         ox, oy, oyaw = self.odometry.pose
@@ -462,7 +470,9 @@ def _headland_box(world: WorldSpec):
 
 def cast_mount(world: WorldSpec, tractor: TractorModel,
                mount: PlanarPose) -> Tuple[PlanarPose, Tuple[float, float]]:
-    """Where the scans are cast from: the world's true_mount on the antenna,
+    """Where the scans are cast from.
+
+    Where the scans are cast from: the world's true_mount on the antenna,
     else the stack's mount.
 
     :param world: the world (true_mount: the laser in gps_antenna).

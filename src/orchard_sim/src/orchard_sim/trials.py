@@ -54,11 +54,13 @@ def _ephemeral_low() -> int:
 
 
 def free_port() -> int:
-    """:returns: a TCP port on 127.0.0.1 nobody listens on right now, not
-    given to another trial of this process (parallel trials), and below the
-    kernel's ephemeral range: every ROS node binds its XML-RPC and topic
-    servers on ephemeral ports, and a node of one trial took the port just
-    picked for the next trial's master before that master bound it."""
+    """A free TCP port on 127.0.0.1 for a trial's master.
+
+    :returns: a TCP port on 127.0.0.1 nobody listens on right now, not
+        given to another trial of this process (parallel trials), and below the
+        kernel's ephemeral range: every ROS node binds its XML-RPC and topic
+        servers on ephemeral ports, and a node of one trial took the port just
+        picked for the next trial's master before that master bound it."""
     low = max(1025, min(_ephemeral_low(), 65536) - 12000)
     high = max(low + 1, min(_ephemeral_low(), 65536))
     start = random.randrange(low, high)
@@ -187,7 +189,9 @@ def run_one(world_path: str, speed: float, out_dir: str, time_scale: float, baud
             timeout_s: float, launch: Tuple[str, str], extra: Sequence[str],
             trial_id: Optional[str] = None,
             recorder_args: Sequence[str] = ()) -> Dict[str, Any]:
-    """Run the stack at one speed, isolated: its own ROS master on a free
+    """Run the stack at one speed, isolated from other runs.
+
+    Run the stack at one speed, isolated: its own ROS master on a free
     port, its own ROS_HOME and logs (DIR/logs/<trial>), its own emulator pty
     (sim.launch makes a unique one), ROS pinned to the loopback; several run
     at once without seeing each other.
@@ -361,7 +365,9 @@ def run_trial(args: argparse.Namespace, trial: Trial,
 
 
 def stop_summary(data: Mapping[str, Any]) -> Tuple[List[str], str]:
-    """(stop reasons seen while driving, final reason) of a recording's
+    """The stop reasons of a recording's controller timeline.
+
+    (stop reasons seen while driving, final reason) of a recording's
     controller timeline; reasons before the tractor first moved (waiting
     for the heartbeat or the first estimate) are not stops."""
     timeline = data.get("controller") or []
@@ -480,9 +486,13 @@ STATIONARY_SETTLE_S = 10.0
 
 
 def parked_world(args: argparse.Namespace, world: WorldSpec) -> Tuple[str, float]:
-    """The world with the tractor parked in the lane, on the centreline and
+    """Write the world with the tractor parked in the lane.
+
+    The world with the tractor parked in the lane, on the centreline and
     along the rows, at the start of the specified run (or 5 m in): written to
-    DIR/worlds/stationary.yaml. :returns: (path, along-lane m)."""
+    DIR/worlds/stationary.yaml.
+
+    :returns: (path, along-lane m)."""
     with open(args.world) as f:
         raw = yaml.safe_load(f)
     along = world.specified_segment[0] if world.specified_segment else 5.0
@@ -521,7 +531,9 @@ def stationary_report(data: Mapping[str, Any], world: WorldSpec, along: float,
 
 def record_from_bag(data: Dict[str, Any], speed: float,
                     rows: Optional[WorldSpec]) -> analysis.RunRecord:
-    """RunRecord of a recorded run: ground truth from the surveyed pose and
+    """RunRecord of a recorded run.
+
+    RunRecord of a recorded run: ground truth from the surveyed pose and
     the row lines when there are both, else none (NaN) and the along-lane
     distance from the controller's odometer (bag_eval.along_from_odometer)."""
     if rows is not None and data["truth"]:

@@ -46,7 +46,9 @@ class Stop:
 
 
 def wall_face(world: WorldSpec) -> Tuple[Tuple[float, float, float, float], np.ndarray]:
-    """The wall's face on the right of its row (start -> end): the line
+    """The wall's face on the right of its row (start -> end).
+
+    The wall's face on the right of its row (start -> end): the line
     touching the posts' fronts, trunk_radius in front of their centres.
 
     :param world: a world with one row.
@@ -135,7 +137,9 @@ def _mount(text: str) -> MountSpec:
 
 
 def main(argv: Optional[Sequence[str]] = None) -> int:
-    """``rosrun orchard_sim wall_survey --world WALL.yaml --tractor-config TRACTOR.yaml
+    """Survey a wall: the command line of wall_survey.
+
+    ``rosrun orchard_sim wall_survey --world WALL.yaml --tractor-config TRACTOR.yaml
     --calibration CALIBRATION.yaml --out wall.bag``.
 
     Required: ``--world``, ``--out``, ``--tractor-config`` and

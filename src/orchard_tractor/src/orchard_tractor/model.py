@@ -159,7 +159,9 @@ def _number(data: Mapping[str, Any], path: str, source: Optional[str],
 
 
 def finite(value: Any) -> bool:
-    """math.isfinite() that is False for an integer beyond the float range
+    """math.isfinite() that does not raise on a too large integer.
+
+    math.isfinite() that is False for an integer beyond the float range
     (a YAML or parameter integer too large for a float), instead of raising.
 
     :param value: an int or a float (any unit).
