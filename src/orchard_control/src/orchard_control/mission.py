@@ -288,8 +288,7 @@ class Mission(object):
               kinds: Sequence[str] = KINDS, prefer: Optional[str] = None) -> List[TurnPlan]:
         """Plan every turn and begin with the first lane.
 
-        Plan every turn and begin with the first lane (the tractor in it,
-        facing along the block's +x).
+        The tractor is in the first lane, facing along the block's +x.
 
         :param lanes: lane indices replacing the block's (already checked
             against the block by :func:`orchard_control.block.parse_block`).

@@ -533,9 +533,8 @@ class Supervisor(object):
     def reconfigure(self, **changes: float) -> None:
         """Change parameters at run time.
 
-        Change parameters at run time (ControllerParams and the look-ahead
-        of SteeringParams); they apply from the next cycle, the speed within
-        the acceleration limits.
+        ControllerParams and the look-ahead of SteeringParams; they apply
+        from the next cycle, the speed within the acceleration limits.
 
         :raises ValueError: naming a bad value; nothing is changed then.
         """
@@ -557,9 +556,9 @@ class Supervisor(object):
     def set_speed_limit(self, limit: float) -> None:
         """Cap every speed at limit (m/s) from the next cycle.
 
-        Cap every speed from the next cycle at limit (m/s; inf: no cap), e.g.
-        the one the scanner's scan rate allows (scan_rate.speed_limit_for_scan_rate);
-        reached within the acceleration limits like a lower set-point.
+        inf is no cap; the limit is, e.g., the one the scanner's scan rate
+        allows (scan_rate.speed_limit_for_scan_rate). It is reached within
+        the acceleration limits like a lower set-point.
 
         :raises ValueError: limit is negative or NaN.
         """
@@ -662,8 +661,7 @@ class Supervisor(object):
     def resume(self) -> Tuple[bool, str]:
         """Go on after a latching stop or a pause.
 
-        Go on after a latching stop or a pause: clears the latched reason
-        (and the pause) only.
+        Clears the latched reason (and the pause) only.
 
         Remembered obstacles stay until valid estimates show the way clear;
         the row end just stopped at is forgotten. From standstill the tractor

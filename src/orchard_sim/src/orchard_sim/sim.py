@@ -217,9 +217,8 @@ class Simulator:
     def command(self, v: float, omega: float) -> None:
         """Take a cmd_vel, received at the current sim time.
 
-        A cmd_vel, received at the current sim time. While steering_angle
-        commands come in (command_steering), they set the wheels and the
-        twist only the speed: a twist cannot steer a standing tractor.
+        While steering_angle commands come in (command_steering), they set
+        the wheels and the twist only the speed: a twist cannot steer a standing tractor.
 
         :param v: speed (m/s, negative: reverse).
         :param omega: yaw rate (rad/s).

@@ -456,8 +456,7 @@ def read_yaml(path: str, error: Type[Exception], first_line: bool = False) -> An
 def sorted_rows(world: WorldSpec) -> List[RowSpec]:
     """The rows sorted across the block, most negative lateral offset first.
 
-    The rows sorted across the block, most negative lateral offset first
-    looking along the block's +x (orchard_control.block's order; without a
+    Looking along the block's +x (orchard_control.block's order; without a
     block, the file's order)."""
     if world.block is None:
         return list(world.rows)
