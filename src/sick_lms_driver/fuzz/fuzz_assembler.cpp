@@ -19,18 +19,12 @@
 #include "sick_lms_driver/scan_assembler.h"
 #include "sick_lms_driver/telegram.h"
 
+#include "fuzz_check.h"
+
 using namespace sick_lms_driver;
 
 namespace
 {
-
-// A broken invariant: name it, then abort (libFuzzer keeps the input).
-void fail(int line)
-{
-  std::fprintf(stderr, "invariant broken at %s:%d\n", __FILE__, line);
-  std::abort();
-}
-#define check(ok) ((ok) ? (void)0 : fail(__LINE__))
 
 bool near(double a, double b) { return std::fabs(a - b) < 1e-9; }
 

@@ -16,16 +16,12 @@
 #include "sick_lms_driver/scan_assembler.h"
 #include "sick_lms_driver/telegram.h"
 
+#include "fuzz_check.h"
+
 using namespace sick_lms_driver;
 
 namespace
 {
-
-void check(bool ok)
-{
-  if (!ok)
-    std::abort();
-}
 
 void decodeReplies(const TelegramView& t, ScanAssembler* assemblers)
 {

@@ -19,18 +19,12 @@
 #include "sick_lms_driver/emulator_device.h"
 #include "sick_lms_driver/telegram.h"
 
+#include "fuzz_check.h"
+
 using namespace sick_lms_driver;
 
 namespace
 {
-
-// A broken invariant: name it, then abort (libFuzzer keeps the input).
-void fail(int line)
-{
-  std::fprintf(stderr, "invariant broken at %s:%d\n", __FILE__, line);
-  std::abort();
-}
-#define check(ok) ((ok) ? (void)0 : fail(__LINE__))
 
 /// The host end of the line: keeps what the device wrote.
 struct BufferEnd : WireEnd
