@@ -485,4 +485,12 @@ if __name__ == "__main__":
     names = [a for a in sys.argv[1:] if a in SCENARIOS]
     if len(names) != 1:
         sys.exit("usage: controller_stops_test.py {%s}" % "|".join(SCENARIOS))
-    rostest.rosrun(PKG, "controller_" + names[0], SCENARIOS[names[0]])
+    # the suite's name as its .test file's (controller_timing_*: wall-clock latencies)
+    name = names[0]
+    if name == "stale" and scale > 0.0:
+        suite = "controller_stale_sim_time"
+    elif name == "restart":
+        suite = "controller_restart"
+    else:
+        suite = "controller_timing_" + name
+    rostest.rosrun(PKG, suite, SCENARIOS[name])

@@ -111,6 +111,7 @@ const RowEstimateResult& RowDetector::detectLane(const ScanView& scan, const Pos
   computeSupport();
   // Checked against the last accepted estimate, when it is recent.
   gate_.open(stamp);
+  width_spans_a_row_ = false;
   // The pair, or else a single row.
   const Choice c = choose();
   if (c.held)
@@ -120,6 +121,17 @@ const RowEstimateResult& RowDetector::detectLane(const ScanView& scan, const Pos
   if (pair_rejected_)
     width_.pairsRejected();
   const int single = c.single >= 0 ? c.single : chooseSingle(gate_.active());
+  if (width_spans_a_row_)
+  {
+    // A learned width no lane can have: the next pair is taken as it is. Only
+    // now, after this scan's choice, so that no pair of it goes unjudged.
+    width_.forget();
+    if (single < 0)
+    {
+      result_.failure.assign("the learned row width spans a seen row: learning it afresh");
+      return result_;
+    }
+  }
   if (single < 0)
   {
     result_.failure.assign("no row line with enough votes");
@@ -336,10 +348,10 @@ int RowDetector::chooseSingle(bool gated)
       // A width learned over two lanes (on a headland) would place the
       // centreline on the row between them and agree with itself scan after
       // scan: the lone row is not used, and the width, which no lane can
-      // have, is learned afresh from the next pair.
+      // have, is learned afresh from the next pair (detectLane).
       if (width_.known() && rowInInferredLane(i))
       {
-        width_.forget();
+        width_spans_a_row_ = true;
         continue;
       }
       best = static_cast<int>(i);

@@ -158,7 +158,7 @@ RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
     { "row_min_extent", &c.row_min_extent, closed(0.0, 50.0) },
     { "end_of_row_margin", &c.end_of_row_margin, closed(0.0, 50.0) },
     { "corridor_margin", &c.corridor_margin, closed(0.0, 10.0) },
-    { "corridor_margin_rms", &c.corridor_margin_rms, closed(0.0, 100.0) },
+    { "corridor_margin_rms", &c.corridor_margin_rms, closed(0.0, 10.0) },
     { "obstacle_cluster_radius", &c.obstacle_cluster_radius, positiveUpTo(10.0) },
     { "obstacle_min_width", &c.obstacle_min_width, closed(0.0, 10.0) },
     { "unknown_min_depth", &c.unknown_min_depth, closed(0.0, 100.0) },

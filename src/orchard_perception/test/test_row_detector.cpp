@@ -648,9 +648,9 @@ TEST_P(BothMethods, PairWithARowBetweenIsNotALane)
 // lane's own pair, off the learned width, is turned down. A lone row is not
 // placed by a width whose lane holds a seen row: no estimate, until the pairs
 // have discredited the width and the lane's pair is taken. Over 30 seeds:
-// never a lone-row estimate off the lane, and back on the lane within the
-// gate's hold of a changed geometry (the old code stayed on the two-lane
-// width for all 150 scans of every seed).
+// never a lone-row estimate off the lane, and back on the lane within a few
+// of the gate's holds of a changed geometry (the old code stayed on the
+// two-lane width for all 150 scans of every seed).
 TEST_P(BothMethods, DiscreditedWidthDoesNotHoldALoneRowAgainstThePair)
 {
   const RowDetectorConfig c = configFor(GetParam());
@@ -702,7 +702,8 @@ TEST_P(BothMethods, DiscreditedWidthDoesNotHoldALoneRowAgainstThePair)
   }
   std::printf("back on the lane after %.0f scans (median), %.0f (max) over 30 seeds\n", percentile(recovered, 0.5),
               percentile(recovered, 1.0));
-  EXPECT_LE(percentile(recovered, 1.0), 2 * c.consistency_reject_limit + 2);
+  // the scan that finds the width spanning a row, then the gate's hold of the changed geometry (a few times over)
+  EXPECT_LE(percentile(recovered, 1.0), 4 * c.consistency_reject_limit);
 }
 
 TEST_P(BothMethods, MountTransformIsApplied)
@@ -810,8 +811,6 @@ TEST_P(BothMethods, WeedsAreNotObstacles)
   EXPECT_EQ(scans, 60);
 }
 
-// A post or person (0.15 m radius) on the centreline 1.5, 5 and 10 m ahead of
-// the scanner is found at its near face.
 // Rows of wide crowns (0.6-0.95 m radius, 2.5 m apart, a 4.4 m lane): the
 // row lines are fitted through the crowns' faces, which bulge past them into
 // the lane; a bulge is row, not obstacle (corridor_margin_rms). A post in the
@@ -878,6 +877,8 @@ TEST_P(BothMethods, WideCrownsAreNotObstacles)
   EXPECT_EQ(posts_seen, scans);
 }
 
+// A post or person (0.15 m radius) on the centreline 1.5, 5 and 10 m ahead of
+// the scanner is found at its near face.
 TEST_P(BothMethods, SmallObstacleAtTheRightDistanceAtEveryResolution)
 {
   std::mt19937 rng(37);

@@ -23,7 +23,7 @@ namespace orchard_perception
  * names). The parts' parameters are inherited from their own configurations,
  * so every field keeps its name: RowWidthConfig (expected_row_width,
  * min_row_width, max_row_width, row_width_tolerance, row_width_alpha,
- * relearn_after), CorridorConfig (corridor_margin, obstacle_min_points,
+ * relearn_after), CorridorConfig (corridor_margin, corridor_margin_rms, obstacle_min_points,
  * obstacle_cluster_radius, obstacle_min_width, unknown_min_depth) and
  * ConsistencyGateConfig (consistency_*).
  */
@@ -168,7 +168,7 @@ private:
   bool rowLike(std::size_t i) const;
   // m, median space between the trees of the row along l (0: one tree or none).
   double treeSpacing(const std::vector<ScanPoint>& pts, const Line& l, double gate);
-  int chooseSingle(bool gated);
+  int chooseSingle(bool gated);  // sets width_spans_a_row_ when it passes over a row for rowInInferredLane
   /** True when the lane inferred from candidate row (the row and the learned
    *  width, m) holds another row: a row-like candidate with single_row_min_votes
    *  and at least half the row's support, along the row (within
@@ -191,10 +191,11 @@ private:
   RowEstimateResult result_;
   const std::vector<Line>* candidates_;
   std::vector<float> scratch_;
-  std::vector<int> support_;    // per candidate: along-line bins holding returns
-  std::vector<double> extent_;  // per candidate: m from its first to its last supporting return
-  bool rasterized_ = false;     // this scan's returns are in the rasteriser
-  bool pair_rejected_ = false;  // the last choosePair() turned down a pair for its width
+  std::vector<int> support_;        // per candidate: along-line bins holding returns
+  std::vector<double> extent_;      // per candidate: m from its first to its last supporting return
+  bool rasterized_ = false;         // this scan's returns are in the rasteriser
+  bool pair_rejected_ = false;      // the last choosePair() turned down a pair for its width
+  bool width_spans_a_row_ = false;  // a lone row this scan was placed by a width whose lane holds a row
 };
 
 }  // namespace orchard_perception
