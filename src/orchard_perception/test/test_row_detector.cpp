@@ -706,6 +706,56 @@ TEST_P(BothMethods, DiscreditedWidthDoesNotHoldALoneRowAgainstThePair)
   EXPECT_LE(percentile(recovered, 1.0), 4 * c.consistency_reject_limit);
 }
 
+// The control case of the rule above: a learned width that is right, the
+// left row missing over the whole view (a gap) and the next lane's row seen
+// through it. The lone right row's lane holds no seen row, so it still gives
+// the estimate, scan after scan, on the lane.
+TEST_P(BothMethods, LoneRowBesideAGapWithTheNextLanesRowInViewStillGivesTheEstimate)
+{
+  const RowDetectorConfig c = configFor(GetParam());
+  syn::ScanParams sp;
+  sp.noise = 0.025;
+  int valid = 0;
+  int scans = 0;
+  for (unsigned seed = 1; seed <= 10; ++seed)
+  {
+    std::mt19937 rng(seed);
+    RowDetector det(c);
+    auto row = [&rng](double y, std::vector<syn::Circle>* out)
+    {
+      std::normal_distribution<double> j(0.0, 0.03);
+      for (double x = 0.0; x < 20.0; x += 1.0)
+        out->push_back({ x + j(rng), y + j(rng), 0.09 });
+    };
+    double stamp = 0.0;
+    // the lane and the next one's row: the width settles on the lane's
+    for (int k = 0; k < 20; ++k, stamp += 1.0 / 75.0)
+    {
+      std::vector<syn::Circle> circles;
+      for (double y : { -1.5, 1.5, 4.5 })
+        row(y, &circles);
+      Scan s;
+      syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+      det.detect(s.view, sp.laser, stamp);
+    }
+    ASSERT_NEAR(det.learnedRowWidth(), 3.0 - 0.18, 0.2) << "seed " << seed;
+    for (int k = 0; k < 20; ++k, stamp += 1.0 / 75.0, ++scans)
+    {
+      std::vector<syn::Circle> circles;
+      for (double y : { -1.5, 4.5 })
+        row(y, &circles);
+      Scan s;
+      syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+      const RowEstimateResult& r = det.detect(s.view, sp.laser, stamp);
+      if (!r.valid)
+        continue;
+      ++valid;
+      EXPECT_LT(std::fabs(r.lateral_error), 0.15) << "seed " << seed << " scan " << k;
+    }
+  }
+  EXPECT_GE(valid, scans * 9 / 10);
+}
+
 TEST_P(BothMethods, MountTransformIsApplied)
 {
   std::mt19937 rng(3);
