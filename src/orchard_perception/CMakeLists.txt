@@ -41,6 +41,7 @@ include_directories(include ${catkin_INCLUDE_DIRS} ${OpenCV_INCLUDE_DIRS})
 add_library(orchard_row_detector
   src/consistency_gate.cpp
   src/corridor_obstacle_finder.cpp
+  src/ground_projection.cpp
   src/line_finder.cpp
   src/line_geometry.cpp
   src/row_detector.cpp
@@ -92,6 +93,7 @@ if(CATKIN_ENABLE_TESTING)
     test/alloc_counter.cpp
     test/test_consistency_gate.cpp
     test/test_corridor_obstacle_finder.cpp
+    test/test_ground_projection.cpp
     test/test_line_geometry.cpp
     test/test_row_detector.cpp
     test/test_row_width_tracker.cpp
@@ -112,7 +114,7 @@ if(CATKIN_ENABLE_TESTING)
 
   # Test helper node: synthetic orchard scans for the rostests (also handy for demos).
   add_executable(synthetic_scan_publisher test/synthetic_scan_publisher.cpp)
-  target_link_libraries(synthetic_scan_publisher ${catkin_LIBRARIES})
+  target_link_libraries(synthetic_scan_publisher orchard_row_detector ${catkin_LIBRARIES})
   install(TARGETS synthetic_scan_publisher RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
   add_rostest_gtest(test_row_detector_nodelet test/row_detector_nodelet.test test/test_row_detector_ros.cpp)
@@ -122,6 +124,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/row_detector_no_tf.test DEPENDENCIES test_row_detector_nodelet)
   add_rostest(test/row_detector_node.test DEPENDENCIES test_row_detector_nodelet)
   add_rostest(test/row_detector_unreadable.test DEPENDENCIES test_row_detector_nodelet)
+  add_rostest(test/row_detector_imu.test DEPENDENCIES test_row_detector_nodelet)
   add_rostest(test/test_mount_tf.test)
 
   add_rostest_gtest(test_row_detector_bad_param test/row_detector_bad_param.test test/test_row_detector_bad_param.cpp)

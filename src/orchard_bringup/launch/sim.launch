@@ -17,6 +17,8 @@
   <arg name="pose_topic" default="gps/odometry" doc="surveyed pose of base_link"/>
   <arg name="rviz" default="false" doc="open rviz"/>
   <arg name="time_scale" default="1.0" doc="simulated seconds per wall second"/>
+  <arg name="imu" default="true"
+       doc="the detector projects each scan with the simulated chassis' roll and pitch (imu/data)"/>
   <arg name="baud" default="500000" doc="emulated serial rate: 9600 | 19200 | 38400 | 500000"/>
   <arg name="unit_baud" default="$(arg baud)"
        doc="rate the emulated unit starts at (9600 as after power-on; the driver switches it)"/>

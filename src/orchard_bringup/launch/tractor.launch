@@ -20,6 +20,8 @@
   <arg name="baud" default="500000" doc="serial rate: 9600 | 19200 | 38400 | 500000"/>
   <arg name="speed" default="0.36" doc="m/s, driving speed along the lane"/>
   <arg name="time_offset" default="0.0" doc="s, latency subtracted from the scan stamps"/>
+  <arg name="imu" default="true"
+       doc="the detector projects each scan with the chassis' roll and pitch from imu/data when the tractor's IMU publishes it (REP 145)"/>
   <arg name="calibration" default="$(find orchard_bringup)/config/calibration.yaml"
        doc="scanner mounting calibration (calibrate_lms output)"/>
   <arg name="tractor_config" default="$(find orchard_bringup)/config/tractor.yaml"

@@ -58,6 +58,15 @@ consistency_max_age: 0.5      # s, an older reference is not used
 consistency_min_confidence: 0.25  # a less confident reference is not used
 consistency_reject_limit: 3   # inconsistent scans in a row (invalid) before the new geometry is accepted; 0: off
 
+# Ground projection: each scan onto the ground plane with the chassis' roll
+# and pitch from imu/data (and a tilted mount's own tilt); ground returns out
+use_imu: true                 # subscribe imu/data; false: scans taken as level
+imu_timeout: 0.1              # s, a reading farther than this from the scan's stamp is not used
+ground_clearance: 0.25        # m, a return lower than this above the ground plane is the ground ...
+ground_angle_tolerance: 0.01  # rad, ... plus its range times this (the attitude's error)
+ground_min_range: 5.0         # m, nearer ground returns are kept (seen as without the projection)
+ground_time_constant: 4.0     # s, the ground plane: the attitude low-passed over this
+
 # Wrapper
 tf_recheck_period: 5.0        # s
 marker_lifetime: 0.3          # s

@@ -578,6 +578,11 @@ double RowDetector::viewEnd(const Line& l, const ScanView& scan, const Pose2D& l
     if (disc >= 0.0)
       t = std::min(t, -b + std::sqrt(disc));
   }
+  // Where a tilted scan plane comes down to the ground (its horizon).
+  const double g0 = scan.ground_c + scan.ground_cx * fx + scan.ground_cy * fy;
+  const double gd = scan.ground_cx * dx + scan.ground_cy * dy;
+  if (gd < 0.0 && g0 > 0.0)
+    t = std::min(t, -g0 / gd);
   return t;
 }
 

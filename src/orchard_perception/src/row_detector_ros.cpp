@@ -207,9 +207,25 @@ RowDetectorConfig RowDetectorRos::readConfig(const ros::NodeHandle& pnh)
   return c;
 }
 
+GroundConfig RowDetectorRos::readGroundConfig(const ros::NodeHandle& pnh)
+{
+  const ParamReader p(pnh);
+  GroundConfig g;
+  const RealParam reals[] = {
+    { "ground_clearance", &g.ground_clearance, closed(0.0, 5.0) },
+    { "ground_angle_tolerance", &g.ground_angle_tolerance, closed(0.0, 0.2) },
+    { "ground_min_range", &g.ground_min_range, closed(0.0, 100.0) },
+    { "ground_time_constant", &g.ground_time_constant, positiveUpTo(600.0) },
+  };
+  for (const RealParam& r : reals)
+    p.real(r.name, r.value, r.range);
+  return g;
+}
+
 RowDetectorRos::RowDetectorRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh), pnh_(pnh), updater_(nh, pnh)
 {
   const RowDetectorConfig config = readConfig(pnh_);
+  const GroundConfig ground = readGroundConfig(pnh_);
   method_name_ = houghMethodName(config.finder.method);
   const ParamReader p(pnh_);
   reference_frame_ = "base_link";
@@ -222,13 +238,16 @@ RowDetectorRos::RowDetectorRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh
     { "marker_length", &marker_length_, positiveUpTo(100.0) },
     { "min_rate", &min_rate_, positiveUpTo(1000.0) },
     { "max_rate", &max_rate_, positiveUpTo(10000.0) },
+    { "imu_timeout", &imu_timeout_, positiveUpTo(10.0) },
   };
   for (const RealParam& r : reals)
     p.real(r.name, r.value, r.range);
   if (max_rate_ < min_rate_)
     throw BadParameter("max_rate", "must be >= ~min_rate");
+  p.get("use_imu", &use_imu_);
 
   detector_ = std::make_unique<RowDetector>(config);
+  ground_ = std::make_unique<GroundProjection>(ground);
   tf_listener_ = std::make_unique<tf2_ros::TransformListener>(tf_buffer_, nh_);
 
   // Messages are built once; each scan only overwrites their fields.
@@ -269,6 +288,31 @@ RowDetectorRos::RowDetectorRos(ros::NodeHandle nh, ros::NodeHandle pnh) : nh_(nh
   marker_pub_ = nh_.advertise<visualization_msgs::MarkerArray>("row_markers", 2);
   grid_pub_ = nh_.advertise<sensor_msgs::Image>("row_grid", 1);
   scan_sub_ = nh_.subscribe("scan", 5, &RowDetectorRos::scanCb, this);
+  if (use_imu_)
+    imu_sub_ = nh_.subscribe("imu/data", 20, &RowDetectorRos::imuCb, this);
+}
+
+void RowDetectorRos::imuCb(const sensor_msgs::Imu::ConstPtr& msg)
+{
+  // REP 145: orientation_covariance[0] == -1 means no orientation estimate.
+  if (msg->orientation_covariance[0] == -1.0)
+  {
+    ++imu_without_orientation_;
+    return;
+  }
+  const tf2::Quaternion q(msg->orientation.x, msg->orientation.y, msg->orientation.z, msg->orientation.w);
+  if (!(q.length2() > 0.5))
+  {
+    ++imu_without_orientation_;
+    return;
+  }
+  double roll, pitch, yaw;
+  tf2::Matrix3x3(q.normalized()).getRPY(roll, pitch, yaw);
+  imu_roll_ = roll;
+  imu_pitch_ = pitch;
+  imu_stamp_ = msg->header.stamp;
+  imu_seen_ = true;
+  ground_->addAttitude(roll, pitch, msg->header.stamp.toSec());
 }
 
 const RowDetectorRos::Mount* RowDetectorRos::lookupMount(const std::string& frame)
@@ -287,19 +331,15 @@ const RowDetectorRos::Mount* RowDetectorRos::lookupMount(const std::string& fram
     const geometry_msgs::TransformStamped t = tf_buffer_.lookupTransform(reference_frame_, frame, ros::Time(0));
     const tf2::Quaternion q(t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
                             t.transform.rotation.w);
-    double roll, pitch, yaw;
-    tf2::Matrix3x3(q).getRPY(roll, pitch, yaw);
-    m.pose.x = t.transform.translation.x;
-    m.pose.y = t.transform.translation.y;
-    m.pose.yaw = yaw;
+    // The full pose: a tilted mount is projected onto the ground plane too.
+    const tf2::Matrix3x3 r(q);
+    m.pose.t = { { t.transform.translation.x, t.transform.translation.y, t.transform.translation.z } };
+    for (int i = 0; i < 3; ++i)
+      for (int j = 0; j < 3; ++j)
+        m.pose.r[static_cast<std::size_t>(3 * i + j)] = r[i][j];
     m.ok = true;
     m.checked = now;
     tf_error_.clear();
-    if (std::fabs(roll) > 0.1 || std::fabs(pitch) > 0.1)
-      ROS_WARN_THROTTLE(10.0,
-                        "row_detector: laser frame %s is tilted (roll %.2f, pitch %.2f rad); the scan is "
-                        "treated as planar",
-                        frame.c_str(), roll, pitch);
   }
   catch (const tf2::TransformException& e)
   {
@@ -344,7 +384,17 @@ void RowDetectorRos::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
   view.angle_increment = msg->angle_increment;
   view.range_min = msg->range_min;
   view.range_max = msg->range_max > 0.0f ? msg->range_max : std::numeric_limits<double>::infinity();
-  const RowEstimateResult& r = detector_->detect(view, mount->pose, msg->header.stamp.toSec());
+  // The attitude at the scan: the last IMU reading when within ~imu_timeout of its stamp, else level.
+  const bool with_imu = use_imu_ && imu_seen_ && std::fabs((msg->header.stamp - imu_stamp_).toSec()) <= imu_timeout_;
+  if (with_imu)
+    ++scans_with_imu_;
+  else if (imu_seen_)
+    ++scans_imu_stale_;
+  last_scan_with_imu_ = with_imu;
+  Pose2D laser;
+  const ScanView projected = ground_->project(view, mount->pose, with_imu, imu_roll_, imu_pitch_, &laser);
+  last_ground_returns_ = ground_->groundReturns();
+  const RowEstimateResult& r = detector_->detect(projected, laser, msg->header.stamp.toSec());
 
   orchard_msgs::RowEstimate& e = estimate_msg_;
   e.header.stamp = msg->header.stamp;
@@ -453,6 +503,9 @@ void RowDetectorRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
     stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "lane corridor unreadable in half of the scans or more");
   else
     stat.summary(diagnostic_msgs::DiagnosticStatus::OK, "rows found");
+  // An IMU seen once and now quiet: the scans are taken as level (as without one).
+  if (use_imu_ && imu_seen_ && !last_scan_with_imu_ && scans_ > 0)
+    stat.mergeSummary(diagnostic_msgs::DiagnosticStatus::WARN, "IMU stale: scans taken as level");
   stat.add("Method", method_name_);
   stat.add("Reference frame", reference_frame_);
   stat.add("Scans received", scans_);
@@ -467,6 +520,17 @@ void RowDetectorRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("Scans with an unknown corridor", unknown_scans_);
   stat.add("Last unknown corridor: unreadable beams", last_unknown_beams_);
   stat.addf("Last unknown corridor: from (m)", "%.2f", last_unknown_distance_);
+  const char* imu = !use_imu_             ? "off (~use_imu false)"
+                    : !imu_seen_          ? "none received"
+                    : last_scan_with_imu_ ? "in use"
+                                          : "stale";
+  stat.add("IMU", imu);
+  stat.add("Scans projected with the IMU", scans_with_imu_);
+  stat.add("Scans with a stale IMU", scans_imu_stale_);
+  stat.add("IMU readings without orientation", imu_without_orientation_);
+  stat.add("Ground returns taken out (last scan)", last_ground_returns_);
+  stat.addf("Ground plane roll, pitch (deg)", "%.2f, %.2f", ground_->groundRoll() * 180.0 / M_PI,
+            ground_->groundPitch() * 180.0 / M_PI);
 }
 
 }  // namespace orchard_perception

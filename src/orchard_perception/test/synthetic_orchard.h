@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "orchard_perception/line_geometry.h"
+#include "orchard_perception/ground_projection.h"
 #include "orchard_perception/scan_rasterizer.h"
 
 namespace orchard_perception
@@ -151,6 +152,66 @@ inline void castScan(const std::vector<Circle>& circles, const ScanParams& s, st
   view->angle_increment = s.resolution;
   view->range_min = 0.05;
   view->range_max = s.range_max;
+}
+
+// Ray-casts a laser at `mount` (the reference frame's origin on the ground)
+// on a chassis at (roll, pitch) (rad, REP 103) against gravity, in 3D:
+// vertical trunks (the circles, infinitely tall) standing on a ground plane
+// through the origin at (ground_roll, ground_pitch); each beam stops at the
+// first trunk or the ground, +Inf beyond 80 m. Beams every `resolution` rad
+// over -90..90 deg; noise (m, std dev) drawn from rng when > 0.
+inline void castScan3D(const std::vector<Circle>& trunks, const Mount3D& mount, double roll, double pitch,
+                       double ground_roll, double ground_pitch, double resolution, double noise, std::mt19937* rng,
+                       std::vector<float>* ranges, ScanView* view)
+{
+  const Mount3D lev = Mount3D::fromRpy(0.0, 0.0, 0.0, roll, pitch, 0.0);
+  const Mount3D g = Mount3D::fromRpy(0.0, 0.0, 0.0, ground_roll, ground_pitch, 0.0);
+  const double n[3] = { g.r[2], g.r[5], g.r[8] };
+  double a[9], o[3];
+  for (int i = 0; i < 3; ++i)
+  {
+    o[i] = lev.r[3 * i] * mount.t[0] + lev.r[3 * i + 1] * mount.t[1] + lev.r[3 * i + 2] * mount.t[2];
+    for (int j = 0; j < 3; ++j)
+      a[3 * i + j] = lev.r[3 * i] * mount.r[j] + lev.r[3 * i + 1] * mount.r[3 + j] + lev.r[3 * i + 2] * mount.r[6 + j];
+  }
+  const int count = static_cast<int>(std::lround(M_PI / resolution)) + 1;
+  ranges->assign(static_cast<std::size_t>(count), std::numeric_limits<float>::infinity());
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  for (int b = 0; b < count; ++b)
+  {
+    const double al = -M_PI_2 + b * resolution;
+    const double u[3] = { a[0] * std::cos(al) + a[1] * std::sin(al), a[3] * std::cos(al) + a[4] * std::sin(al),
+                          a[6] * std::cos(al) + a[7] * std::sin(al) };
+    const double uh = std::hypot(u[0], u[1]);
+    double best = std::numeric_limits<double>::infinity();
+    for (const Circle& c : trunks)
+    {
+      // 2D ray-circle along the horizontal direction, then back to the 3D length.
+      const double ex = u[0] / uh, ey = u[1] / uh;
+      const double qx = o[0] - c.x, qy = o[1] - c.y;
+      const double bb = qx * ex + qy * ey;
+      const double disc = bb * bb - (qx * qx + qy * qy - c.r * c.r);
+      if (disc < 0.0)
+        continue;
+      const double s = (-bb - std::sqrt(disc)) / uh;
+      if (s > 0.0)
+        best = std::min(best, s);
+    }
+    const double nu = n[0] * u[0] + n[1] * u[1] + n[2] * u[2];
+    if (nu < 0.0)
+      best = std::min(best, -(n[0] * o[0] + n[1] * o[1] + n[2] * o[2]) / nu);
+    if (best <= 80.0)
+    {
+      const double e = noise > 0.0 && rng != nullptr ? noise * gauss(*rng) : 0.0;
+      (*ranges)[static_cast<std::size_t>(b)] = static_cast<float>(best + e);
+    }
+  }
+  view->ranges = ranges->data();
+  view->count = ranges->size();
+  view->angle_min = -M_PI_2;
+  view->angle_increment = resolution;
+  view->range_min = 0.05;
+  view->range_max = 80.0;
 }
 
 // A cast scan: the ranges and the view of them (the view points into ranges,

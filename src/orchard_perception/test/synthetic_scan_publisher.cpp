@@ -8,7 +8,11 @@
 // cast from: ~laser_x, ~laser_y (m), ~laser_yaw (rad) (it must match the static tf).
 // ~unreadable_ahead (m, 0: none): a round object (0.25 m radius) on the lane
 // centreline this far ahead of the laser whose every beam reads NaN (a
-// dazzling vest).
+// dazzling vest). ~pitch_amplitude_deg (0: a level plane, cast in 2D): the
+// chassis pitches by this much, nose down first, with ~pitch_period (s) on
+// level ground, the laser ~laser_z (m) above base_link: the scans are cast in
+// 3D and meet the ground; ~imu (bool) publishes that attitude on imu/data at
+// each scan's stamp.
 #include <cmath>
 #include <limits>
 #include <random>
@@ -16,6 +20,7 @@
 
 #include <ros/ros.h>
 
+#include <sensor_msgs/Imu.h>
 #include <sensor_msgs/LaserScan.h>
 
 #include "synthetic_orchard.h"
@@ -47,6 +52,16 @@ int main(int argc, char** argv)
   double unreadable_ahead = 0.0;
   pnh.param("unreadable_ahead", unreadable_ahead, 0.0);
   sp.resolution = resolution_deg * M_PI / 180.0;
+  double laser_z = 0.7;
+  double pitch_amplitude_deg = 0.0;
+  double pitch_period = 2.0;
+  bool imu = false;
+  pnh.param("laser_z", laser_z, laser_z);
+  pnh.param("pitch_amplitude_deg", pitch_amplitude_deg, 0.0);
+  pnh.param("pitch_period", pitch_period, pitch_period);
+  pnh.param("imu", imu, false);
+  const orchard_perception::Mount3D mount =
+      orchard_perception::Mount3D::fromRpy(sp.laser.x, sp.laser.y, laser_z, 0.0, 0.0, sp.laser.yaw);
 
   std::mt19937 rng(static_cast<unsigned>(seed));
   std::vector<syn::Circle> circles = syn::makeLane(lp, &rng);
@@ -55,6 +70,18 @@ int main(int argc, char** argv)
     circles.push_back(syn::laneCircle(lp, syn::laserAlong(lp, sp) + unreadable_ahead, 0.0, 0.25));
   std::vector<int> hit;
   ros::Publisher pub = nh.advertise<sensor_msgs::LaserScan>("scan", 10);
+  ros::Publisher imu_pub;
+  sensor_msgs::Imu imu_msg;
+  if (imu)
+  {
+    imu_pub = nh.advertise<sensor_msgs::Imu>("imu/data", 10);
+    imu_msg.header.frame_id = "base_link";
+  }
+  // With ~imu, no scan before a subscriber (the detector) hears the attitude:
+  // scans without it would be taken as level.
+  while (imu && ros::ok() && imu_pub.getNumSubscribers() == 0)
+    ros::Duration(0.05).sleep();
+  const ros::Time start = ros::Time::now();
   sensor_msgs::LaserScan msg;
   msg.header.frame_id = frame_id;
   std::vector<float> ranges;
@@ -62,11 +89,28 @@ int main(int argc, char** argv)
   ros::Rate r(rate);
   while (ros::ok())
   {
-    syn::castScan(circles, sp, &rng, &ranges, &view, &hit);
-    for (std::size_t i = 0; i < ranges.size(); ++i)
-      if (object >= 0 && hit[i] == object)
-        ranges[i] = std::numeric_limits<float>::quiet_NaN();
-    msg.header.stamp = ros::Time::now();
+    const ros::Time now = ros::Time::now();
+    if (pitch_amplitude_deg != 0.0)
+    {
+      const double pitch =
+          pitch_amplitude_deg * M_PI / 180.0 * std::sin(2.0 * M_PI * (now - start).toSec() / pitch_period);
+      syn::castScan3D(circles, mount, 0.0, pitch, 0.0, 0.0, sp.resolution, sp.noise, &rng, &ranges, &view);
+      if (imu)
+      {
+        imu_msg.header.stamp = now;
+        imu_msg.orientation.y = std::sin(0.5 * pitch);
+        imu_msg.orientation.w = std::cos(0.5 * pitch);
+        imu_pub.publish(imu_msg);
+      }
+    }
+    else
+    {
+      syn::castScan(circles, sp, &rng, &ranges, &view, &hit);
+      for (std::size_t i = 0; i < ranges.size(); ++i)
+        if (object >= 0 && hit[i] == object)
+          ranges[i] = std::numeric_limits<float>::quiet_NaN();
+    }
+    msg.header.stamp = now;
     msg.angle_min = static_cast<float>(view.angle_min);
     msg.angle_increment = static_cast<float>(view.angle_increment);
     msg.angle_max = static_cast<float>(view.angle_min + (ranges.size() - 1) * view.angle_increment);

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <initializer_list>
 #include <limits>
 #include <random>
 #include <string>
@@ -239,6 +240,18 @@ const Scenario kScenarios[] = {
 class Realistic : public ::testing::TestWithParam<std::tuple<HoughMethod, int>>
 {
 };
+
+// A scan of straight rows along x at lateral offsets ys (m): trunks 0.09 m in
+// radius 1 m apart from 0 to 20 m, 3 cm position jitter.
+void castRows(std::initializer_list<double> ys, const syn::ScanParams& sp, std::mt19937* rng, Scan* s)
+{
+  std::normal_distribution<double> j(0.0, 0.03);
+  std::vector<syn::Circle> circles;
+  for (double y : ys)
+    for (double x = 0.0; x < 20.0; x += 1.0)
+      circles.push_back({ x + j(*rng), y + j(*rng), 0.09 });
+  syn::castScan(circles, sp, rng, &s->ranges, &s->view);
+}
 
 double percentile(std::vector<double> v, double q)
 {
@@ -662,20 +675,11 @@ TEST_P(BothMethods, DiscreditedWidthDoesNotHoldALoneRowAgainstThePair)
   {
     std::mt19937 rng(seed);
     RowDetector det(c);
-    auto row = [&rng](double y, std::vector<syn::Circle>* out)
-    {
-      std::normal_distribution<double> j(0.0, 0.03);
-      for (double x = 0.0; x < 20.0; x += 1.0)
-        out->push_back({ x + j(rng), y + j(rng), 0.09 });
-    };
     double stamp = 0.0;
     for (int k = 0; k < 10; ++k, stamp += 1.0 / 75.0)
     {
-      std::vector<syn::Circle> circles;
-      row(-1.5, &circles);
-      row(4.5, &circles);
       Scan s;
-      syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+      castRows({ -1.5, 4.5 }, sp, &rng, &s);
       ASSERT_TRUE(det.detect(s.view, sp.laser, stamp).valid);
     }
     ASSERT_NEAR(det.learnedRowWidth(), 6.0 - 0.18, 0.2) << "seed " << seed;
@@ -683,11 +687,8 @@ TEST_P(BothMethods, DiscreditedWidthDoesNotHoldALoneRowAgainstThePair)
     int scans = 0;
     for (; scans < limit; ++scans, stamp += 1.0 / 75.0)
     {
-      std::vector<syn::Circle> circles;
-      for (double y : { -4.5, -1.5, 1.5, 4.5 })
-        row(y, &circles);
       Scan s;
-      syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+      castRows({ -4.5, -1.5, 1.5, 4.5 }, sp, &rng, &s);
       const RowEstimateResult& r = det.detect(s.view, sp.laser, stamp);
       if (r.valid && !(r.left_valid && r.right_valid))
         EXPECT_LT(std::fabs(r.lateral_error), 0.3) << "seed " << seed << " scan " << scans << ": a lone row "
@@ -721,31 +722,19 @@ TEST_P(BothMethods, LoneRowBesideAGapWithTheNextLanesRowInViewStillGivesTheEstim
   {
     std::mt19937 rng(seed);
     RowDetector det(c);
-    auto row = [&rng](double y, std::vector<syn::Circle>* out)
-    {
-      std::normal_distribution<double> j(0.0, 0.03);
-      for (double x = 0.0; x < 20.0; x += 1.0)
-        out->push_back({ x + j(rng), y + j(rng), 0.09 });
-    };
     double stamp = 0.0;
     // the lane and the next one's row: the width settles on the lane's
     for (int k = 0; k < 20; ++k, stamp += 1.0 / 75.0)
     {
-      std::vector<syn::Circle> circles;
-      for (double y : { -1.5, 1.5, 4.5 })
-        row(y, &circles);
       Scan s;
-      syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+      castRows({ -1.5, 1.5, 4.5 }, sp, &rng, &s);
       det.detect(s.view, sp.laser, stamp);
     }
     ASSERT_NEAR(det.learnedRowWidth(), 3.0 - 0.18, 0.2) << "seed " << seed;
     for (int k = 0; k < 20; ++k, stamp += 1.0 / 75.0, ++scans)
     {
-      std::vector<syn::Circle> circles;
-      for (double y : { -1.5, 4.5 })
-        row(y, &circles);
       Scan s;
-      syn::castScan(circles, sp, &rng, &s.ranges, &s.view);
+      castRows({ -1.5, 4.5 }, sp, &rng, &s);
       const RowEstimateResult& r = det.detect(s.view, sp.laser, stamp);
       if (!r.valid)
         continue;

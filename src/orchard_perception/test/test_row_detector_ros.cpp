@@ -7,7 +7,10 @@
 // the diagnostics. Private params: ~lateral, ~heading (the published truth),
 // ~method (the detector's), ~timeout (s), ~expect_no_tf, and
 // ~expect_unknown_from (m, 0: the lane is clear): the scans carry an
-// unreadable object, so the corridor must be unknown from this distance.
+// unreadable object, so the corridor must be unknown from this distance;
+// ~min_estimates (20); ~expect_imu: the scans are projected with imu/data
+// (diagnostics "IMU" in use) and ground returns were taken out.
+#include <algorithm>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -135,20 +138,29 @@ TEST(RowDetectorRos, PublishesEstimatesOfSyntheticScans)
   double unknown_from = 0.0;
   pnh.param("expect_unknown_from", unknown_from, 0.0);
   const bool expect_unknown = unknown_from > 0.0;
+  int min_estimates = 20;
+  pnh.param("min_estimates", min_estimates, 20);
+  bool expect_imu = false;
+  pnh.param("expect_imu", expect_imu, false);
+  int most_ground = 0;
   orchard_perception::test::waitFor(
       timeout,
-      [expect_unknown]
+      [expect_unknown, min_estimates, expect_imu, &most_ground]
       {
         std::lock_guard<std::mutex> l(g_mutex);
         // With an unknown corridor, until the diagnostics have counted it.
         const bool diag_done =
             g_diag_seen && (!expect_unknown || g_diag_level == diagnostic_msgs::DiagnosticStatus::WARN);
-        return g_estimates.size() >= 20 && g_marker_ns.size() >= 3 && g_images > 0 && diag_done;
+        const auto ground = g_diag_values.find("Ground returns taken out (last scan)");
+        if (ground != g_diag_values.end())
+          most_ground = std::max(most_ground, std::stoi(ground->second));
+        return g_estimates.size() >= static_cast<std::size_t>(min_estimates) && g_marker_ns.size() >= 3 &&
+               g_images > 0 && diag_done && (!expect_imu || most_ground > 0);
       });
   spinner.stop();
 
   std::lock_guard<std::mutex> l(g_mutex);
-  ASSERT_GE(g_estimates.size(), 20u);
+  ASSERT_GE(g_estimates.size(), static_cast<std::size_t>(min_estimates));
   ASSERT_FALSE(g_scan_stamps.empty());
   // The detector's scan subscription may connect before this test's (and one
   // connection may deliver before the other), so only the estimates inside
@@ -183,7 +195,8 @@ TEST(RowDetectorRos, PublishesEstimatesOfSyntheticScans)
     }
     else
     {
-      EXPECT_TRUE(std::isinf(e.obstacle_distance) && e.obstacle_distance > 0.0) << e.obstacle_distance;
+      EXPECT_TRUE(std::isinf(e.obstacle_distance) && e.obstacle_distance > 0.0)
+          << e.obstacle_distance << " at " << e.header.stamp;
       EXPECT_TRUE(std::isinf(e.unknown_distance) && e.unknown_distance > 0.0) << e.unknown_distance;
     }
   }
@@ -197,6 +210,17 @@ TEST(RowDetectorRos, PublishesEstimatesOfSyntheticScans)
   EXPECT_TRUE(g_diag_seen);
   EXPECT_EQ(g_diag_method, method);
   ASSERT_EQ(g_diag_values.count("Scans with an unknown corridor"), 1u);
+  ASSERT_EQ(g_diag_values.count("IMU"), 1u);
+  if (expect_imu)
+  {
+    EXPECT_EQ(g_diag_values["IMU"], "in use");
+    EXPECT_NE(g_diag_values["Scans projected with the IMU"], "0");
+    EXPECT_GT(most_ground, 10) << "no diagnostics report counted ground returns";
+  }
+  else
+  {
+    EXPECT_EQ(g_diag_values["IMU"], "none received");
+  }
   if (expect_unknown)
   {
     EXPECT_EQ(g_diag_level, diagnostic_msgs::DiagnosticStatus::WARN);

@@ -6,6 +6,7 @@
   <arg name="manager" doc="nodelet manager holding the detector"/>
   <arg name="config_dir" default="$(find orchard_bringup)/config"/>
   <arg name="frame_prefix" default="" doc="the detector's reference_frame is PREFIX/base_link"/>
+  <arg name="imu" default="true" doc="project the scans with the chassis' roll and pitch from imu/data (the detector's ~use_imu)"/>
   <arg name="tractor_config"
        doc="tractor model (tractor.yaml): the detector's ~vehicle (its front and width, for obstacles beside it and on its own way without a lane)"/>
 
@@ -17,6 +18,7 @@
     <rosparam command="load" file="$(find orchard_perception)/config/row_detector.yaml"/>
     <rosparam command="load" file="$(arg config_dir)/detector.yaml"/>
     <rosparam command="load" file="$(arg tractor_config)" ns="vehicle"/>
+    <param name="use_imu" value="$(arg imu)"/>
     <param name="reference_frame"
            value="$(eval (frame_prefix.strip('/') + '/' if frame_prefix.strip('/') else '') + 'base_link')"/>
   </node>

@@ -11,6 +11,7 @@
   <arg name="e_stop_timeout"/>
   <arg name="fp"/>
   <arg name="frame_prefix"/>
+  <arg name="imu"/>
   <arg name="line_clock"/>
   <arg name="link"/>
   <arg name="mission_file"/>
@@ -67,6 +68,7 @@
     <arg name="turn_speed" value="$(arg turn_speed)"/>
     <arg name="ns" value="$(arg ns)"/>
     <arg name="frame_prefix" value="$(arg frame_prefix)"/>
+    <arg name="imu" value="$(arg imu)"/>
   </include>
 
   <!-- the operator's e-stop heartbeat (the controller stops when it is silent);

@@ -22,6 +22,8 @@
   <arg name="line_clock" default="wall"
        doc="clock the scanner's line is paced on: wall (a real LMS) | ros (the emulator on sim time)"/>
   <arg name="config_dir" default="$(find orchard_bringup)/config"/>
+  <arg name="imu" default="true"
+       doc="the detector projects each scan with the chassis' roll and pitch from imu/data, when it is published"/>
   <arg name="tractor_config" default="$(arg config_dir)/tractor.yaml"/>
   <arg name="calibration" default="$(arg config_dir)/calibration.yaml"/>
   <arg name="manager" default="lms_manager"/>
@@ -63,6 +65,7 @@
     <arg name="manager" value="$(arg manager)"/>
     <arg name="config_dir" value="$(arg config_dir)"/>
     <arg name="frame_prefix" value="$(arg frame_prefix)"/>
+    <arg name="imu" value="$(arg imu)"/>
     <arg name="tractor_config" value="$(arg tractor_config)"/>
   </include>
 

@@ -18,12 +18,14 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <diagnostic_updater/update_functions.h>
 #include <sensor_msgs/Image.h>
+#include <sensor_msgs/Imu.h>
 #include <sensor_msgs/LaserScan.h>
 #include <tf2_ros/buffer.h>
 #include <tf2_ros/transform_listener.h>
 #include <visualization_msgs/MarkerArray.h>
 
 #include "orchard_msgs/RowEstimate.h"
+#include "orchard_perception/ground_projection.h"
 #include "orchard_perception/row_detector.h"
 
 namespace orchard_perception
@@ -47,10 +49,13 @@ private:
 /**
  * @brief ROS wrapper of RowDetector: parameters, tf, topics, diagnostics.
  *
- * Subscribes `scan`; publishes `row_estimate`, `row_markers` and `row_grid`
- * (only while subscribed). The laser mount is looked up in tf once per scan
- * frame_id and re-checked every `~tf_recheck_period` seconds. Callbacks must
- * run on one thread (the nodelet uses its single-threaded handle).
+ * Subscribes `scan` and, with `~use_imu`, `imu/data` (the chassis' roll and
+ * pitch: each scan is projected onto the ground plane and its ground returns
+ * taken out, see GroundProjection); publishes `row_estimate`, `row_markers`
+ * and `row_grid` (only while subscribed). The laser mount (its full 3D pose)
+ * is looked up in tf once per scan frame_id and re-checked every
+ * `~tf_recheck_period` seconds. Callbacks must run on one thread (the nodelet
+ * uses its single-threaded handle).
  */
 class RowDetectorRos
 {
@@ -65,16 +70,21 @@ public:
   /// @brief Reads the `~` parameters into a detector configuration (no ROS I/O besides the reads).
   /// @throws BadParameter naming the first bad parameter.
   static RowDetectorConfig readConfig(const ros::NodeHandle& pnh);
+  /// @brief Reads the ground projection's `~` parameters (ground_clearance, ground_angle_tolerance, ground_min_range,
+  /// ground_time_constant).
+  /// @throws BadParameter naming the first bad parameter.
+  static GroundConfig readGroundConfig(const ros::NodeHandle& pnh);
 
 private:
   struct Mount
   {
-    Pose2D pose;
+    Mount3D pose;
     bool ok = false;
     ros::Time checked;
   };
 
   void scanCb(const sensor_msgs::LaserScan::ConstPtr& msg);
+  void imuCb(const sensor_msgs::Imu::ConstPtr& msg);
   const Mount* lookupMount(const std::string& frame);
   void publishMarkers(const RowEstimateResult& r, const std_msgs::Header& header);
   void setLineMarker(visualization_msgs::Marker* m, const Line& l, bool show, double length);
@@ -83,6 +93,7 @@ private:
   ros::NodeHandle nh_;
   ros::NodeHandle pnh_;
   std::unique_ptr<RowDetector> detector_;
+  std::unique_ptr<GroundProjection> ground_;
   std::string reference_frame_;
   std::string method_name_;
   double tf_recheck_period_ = 5.0;
@@ -90,12 +101,15 @@ private:
   double marker_length_ = 10.0;
   double min_rate_ = 5.0;
   double max_rate_ = 100.0;
+  bool use_imu_ = true;
+  double imu_timeout_ = 0.1;
 
   tf2_ros::Buffer tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   std::unordered_map<std::string, Mount> mounts_;
 
   ros::Subscriber scan_sub_;
+  ros::Subscriber imu_sub_;
   ros::Publisher estimate_pub_;
   ros::Publisher marker_pub_;
   ros::Publisher grid_pub_;
@@ -124,6 +138,16 @@ private:
   int last_unknown_beams_ = 0;
   double last_unknown_distance_ = std::numeric_limits<double>::quiet_NaN();
   std::string last_failure_;
+  // The last IMU attitude (rad) and its stamp; scans projected with it, and taken as level.
+  bool imu_seen_ = false;
+  double imu_roll_ = 0.0;
+  double imu_pitch_ = 0.0;
+  ros::Time imu_stamp_;
+  unsigned long imu_without_orientation_ = 0;
+  unsigned long scans_with_imu_ = 0;
+  unsigned long scans_imu_stale_ = 0;
+  bool last_scan_with_imu_ = false;
+  int last_ground_returns_ = 0;
   std::string tf_error_;
 };
 

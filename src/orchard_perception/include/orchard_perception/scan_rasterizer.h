@@ -33,6 +33,13 @@ struct ScanView
   double angle_increment = 0.0;                                ///< rad
   double range_min = 0.0;                                      ///< m
   double range_max = std::numeric_limits<double>::infinity();  ///< m
+  /// The ground horizon of a tilted scan plane (GroundProjection), in the
+  /// reference frame: the plane is ground_c + ground_cx x + ground_cy y (m)
+  /// above the ground's clearance at (x, y) (m), and sees nothing where that
+  /// is below 0. The defaults (1, 0, 0): a level plane, no horizon.
+  double ground_c = 1.0;
+  double ground_cx = 0.0;  ///< m per m
+  double ground_cy = 0.0;  ///< m per m
 };
 
 /**
