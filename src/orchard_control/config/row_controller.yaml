@@ -21,6 +21,8 @@ odom_timeout: 0.2       # s, older measured odometry is not used
 e_stop_timeout: 0.5     # s, e-stop heartbeat silence that stops and latches (0: none required)
 guided: false           # true: a mission (block_mission) guides the tractor
 max_travel_per_scan: 0.1  # m between scans at most: speed <= this x the driver's scan_rate
+lateral_integral_distance: 10.0  # m of travel, integral action on the lateral error (0: off)
+lateral_integral_limit: 0.1      # m, the integral's largest offset (it accumulates within it)
 max_dt: 0.5             # s, longest cycle over which the speed is ramped
 # The wheelbase, the steering limits, max_decel and the front overhang come
 # from ~tractor_config (tractor.yaml, required) and nowhere else.

@@ -261,6 +261,12 @@ class ControllerParams(object):
          "m, longest travel between two scans: the speed limit is this times the scan rate"),
         ("max_dt", 0.5, (0.0, INF, True),
          "s, longest cycle over which the speed is ramped (the odometer counts any cycle)"),
+        ("lateral_integral_distance", 10.0, (0.0, INF, False),
+         "m of travel, integral action on the lateral error: the steady offset a side "
+         "slip leaves (look-ahead times slip angle) is removed over about this (0: off)"),
+        ("lateral_integral_limit", 0.1, (0.0, 1.0, False),
+         "m, the integral's largest offset; it accumulates only while the lateral error "
+         "is within it"),
     )
 
     def __init__(self, **kwargs: float) -> None:
@@ -453,6 +459,7 @@ class Supervisor(object):
         self._own_way = DistanceWindow(self.p.distance_window)
         self._row_ends = DistanceWindow(self.p.distance_window)
         self._hold_steer = 0.0   # steering angle at the last valid estimate
+        self.lateral_integral = 0.0  # m, added to the lateral error (lateral_integral_distance)
         self._hold_speed = 0.0   # speed target at the last valid estimate
         self.speed_limit = INF   # m/s, from the scanner's scan rate (set_speed_limit)
         self._row_end = None     # (distance incl. offset, odometer then)
@@ -865,8 +872,17 @@ class Supervisor(object):
                 v_set = speed_for_confidence(self.speed_setpoint, est.confidence,
                                              p.confidence_full,
                                              p.min_speed_ratio)
-                steer_target = self.law.steering_angle(est.lateral_error, est.heading_error,
-                                                       v_set)
+                e = est.lateral_error
+                if p.lateral_integral_distance > 0.0 and abs(e) <= p.lateral_integral_limit:
+                    # Integral action over distance: pure pursuit on the body's
+                    # heading settles a side-slipping tractor at L * slip angle off
+                    # the centreline; the integral steers that offset away.
+                    lim = p.lateral_integral_limit
+                    self.lateral_integral = min(max(
+                        self.lateral_integral + e * travel / p.lateral_integral_distance,
+                        -lim), lim)
+                steer_target = self.law.steering_angle(e + self.lateral_integral,
+                                                       est.heading_error, v_set)
                 self._hold_steer = steer_target
                 self._hold_speed = v_set
                 v_target = v_set
@@ -945,6 +961,7 @@ class Supervisor(object):
     def _step_guided(self, now, dt, dt_ramp, stepped_back, heartbeat):
         """A cycle in the mission's path or hold mode."""
         p = self.p
+        self.lateral_integral = 0.0  # a turn ends the lane's integral action
         g = self.guidance
         immediate, detail, waiting = self._first_stop(stepped_back, heartbeat)
         if immediate:
@@ -1043,6 +1060,7 @@ class Supervisor(object):
         self.speed = speed
         if speed == 0.0:
             self._moving = False
+            self.lateral_integral = 0.0  # a stop ends the lane's integral action
         self.state = state
         self.reason = reason
         self.detail = detail

@@ -18,14 +18,18 @@ from orchard_control.supervisor import ControllerParams, Estimate, Supervisor
 
 
 def run(mode=None, speed=0.36, duration=120.0, lat_noise=0.05, head_noise=math.radians(0.5),
-        y0=0.3, yaw0=math.radians(4.0), seed=7, lag=0.2, blend_gain=0.5, window=300):
+        y0=0.3, yaw0=math.radians(4.0), seed=7, lag=0.2, blend_gain=0.5, window=300,
+        slip=0.0, params=None):
     """Simulate; returns (true lateral error series m, true heading series rad).
 
     :param mode: None (raw errors to the controller) or an ArFilter mode.
+    :param slip: rad, side slip: the tractor moves this far left of its heading
+        (a cross slope: negative when the ground falls to the right).
+    :param params: ControllerParams overrides (dict).
     """
     rng = np.random.default_rng(seed)
     sp = SteeringParams()
-    sup = Supervisor(ControllerParams(speed=speed), sp)
+    sup = Supervisor(ControllerParams(speed=speed, **(params or {})), sp)
     sup.set_e_stop(False, 0.0)
     sup.arm()
     filters = None
@@ -59,8 +63,8 @@ def run(mode=None, speed=0.36, duration=120.0, lat_noise=0.05, head_noise=math.r
         rate = (cmd_delta - delta) / lag
         rate = max(min(rate, sp.max_steering_rate), -sp.max_steering_rate)
         delta = max(min(delta + rate * dt_sim, sp.max_steering_angle), -sp.max_steering_angle)
-        x += v * math.cos(yaw) * dt_sim
-        y += v * math.sin(yaw) * dt_sim
+        x += v * math.cos(yaw + slip) * dt_sim
+        y += v * math.sin(yaw + slip) * dt_sim
         yaw += v * math.tan(delta) / sp.wheelbase * dt_sim
     return np.array(lat_true), np.array(head_true)
 

@@ -100,3 +100,28 @@ def test_closed_loop_converges_and_blend_beats_prediction():
     print("closed loop true lateral RMS: blend %.3f m, predict %.3f m" % (blend, pred))
     assert blend < 0.05
     assert blend < pred
+
+
+@pytest.mark.parametrize("speed", [0.36, 1.43])
+def test_lateral_integral_removes_the_offset_of_a_side_slip(speed):
+    """On a cross slope the tractor slips 1 deg downhill of its heading. Pure
+    pursuit on the body's heading alone settles L * slip off the centreline
+    (L = 2.5 + 1.0 s * v: 5.0 cm at 0.36 m/s, 6.9 cm at 1.43); the integral
+    action steers it back to within 5 mm over the lane, without wind-up on
+    the approach from 0.3 m off."""
+    import lane_sim
+    slip = -math.radians(1.0)
+    n = int(round(40.0 / speed * 10))  # 40 m of lane, 10 Hz samples
+    lat_off, _ = lane_sim.run(speed=speed, duration=n / 10.0, lat_noise=0.0, head_noise=0.0,
+                              slip=slip, params={"lateral_integral_distance": 0.0})
+    lat_on, _ = lane_sim.run(speed=speed, duration=n / 10.0, lat_noise=0.0, head_noise=0.0,
+                             slip=slip)
+    L = SteeringParams().lookahead_min + SteeringParams().lookahead_gain * speed
+    last = int(round(5.0 / speed * 10))  # the last 5 m
+    off = float(lane_sim.np.mean(lat_off[-last:]))
+    on = float(lane_sim.np.mean(lat_on[-last:]))
+    # the error convention is the centreline's offset: slipping right leaves it to the left
+    assert off == pytest.approx(-L * math.tan(slip), rel=0.15), off
+    assert abs(on) < 0.005, on
+    # the approach (0.3 m off) is no worse: the integral starts within its limit
+    assert max(abs(lat_on)) <= max(abs(lat_off)) + 0.01
