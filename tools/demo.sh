@@ -3,14 +3,20 @@
 # SPDX-License-Identifier: BSD-3-Clause
 # make demo: the paper's speed trials (Barawid et al. 2007, Tables 1-2) in the
 # orchard simulator. For each of the six speeds the whole stack runs: the
-# simulator ray-casts the default world, the LMS emulator turns the ranges
+# simulator ray-casts worlds/field.yaml (a paper-like field: rough, sloping
+# ground under a suspended chassis, trees with heights, a sensor with
+# dropouts, porous foliage and mixed pixels), the LMS emulator turns the ranges
 # into telegrams on a pseudo-terminal at 500000 baud, the real driver decodes
 # them, the row detector, AR filter and controller steer the simulated
 # tractor. Then it drives the block world (worlds/block.yaml: four lanes,
 # headland turns between them) once at 0.8 m/s through one DriveBlock goal.
 # Prints the report tables, the block's summary and where the plots are.
+#   DEMO_WORLD       world of the speed trials (default worlds/field.yaml;
+#                    worlds/default.yaml, the ideal lane, is also checked
+#                    against its accuracy floors)
 #   DEMO_OUT         output directory (default out/demo)
 #   DEMO_TIME_SCALE  sim seconds per wall second (default 3)
+#   DEMO_JOBS        speed trials run at once, each with its own master (default 2)
 #   DEMO_BLOCK       0: leave the block run out (default 1)
 set -euo pipefail
 source "$(dirname "$0")/env.sh"
@@ -19,6 +25,7 @@ cd "$ORCHARD_WS"
 
 out=${DEMO_OUT:-$ORCHARD_WS/out/demo}
 time_scale=${DEMO_TIME_SCALE:-3}
+jobs=${DEMO_JOBS:-2}
 speeds=0.36,0.48,0.62,0.86,1.23,1.43
 
 if [[ ! -f devel/setup.bash ]]; then
@@ -45,15 +52,19 @@ if (( ${#missing[@]} )); then
   exit 1
 fi
 
-world=$(rospack find orchard_sim)/worlds/default.yaml
+world=${DEMO_WORLD:-$(rospack find orchard_sim)/worlds/field.yaml}
+# The accuracy floors are the ideal lane's (worlds/default.yaml); any other
+# world's figures are reported as they are.
+floors=()
+[[ $(basename "$world") == default.yaml ]] && floors=(--check-floors)
 block_world=$(rospack find orchard_sim)/worlds/block.yaml
 rm -rf "$out"
 mkdir -p "$out"
-echo "demo: speed trials on $world at $speeds m/s, time scale $time_scale, 500000 baud"
+echo "demo: speed trials on $world at $speeds m/s, time scale $time_scale, 500000 baud, $jobs at once"
 start=$(date +%s)
 set +e
 rosrun orchard_sim run_trials --world "$world" --speeds "$speeds" --out "$out" \
-  --time-scale "$time_scale" --baud 500000 --check-floors
+  --time-scale "$time_scale" --baud 500000 --jobs "$jobs" "${floors[@]}"
 rc=$?
 set -e
 trials_wall=$(( $(date +%s) - start ))
