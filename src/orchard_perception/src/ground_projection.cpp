@@ -4,6 +4,7 @@
  */
 #include "orchard_perception/ground_projection.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -71,37 +72,76 @@ GroundProjection::GroundProjection(const GroundConfig& config) : config_(validat
   ranges_.reserve(1024);
 }
 
-void GroundProjection::addAttitude(double roll, double pitch, double stamp)
+namespace
 {
-  if (!std::isfinite(roll) || !std::isfinite(pitch) || !std::isfinite(stamp))
+// The chassis' upward axis in the yaw-fixed frame: Rz(yaw) Ry(pitch) Rx(roll) e_z.
+std::array<double, 3> upAxis(double roll, double pitch, double yaw)
+{
+  const Mount3D m = Mount3D::fromRpy(0.0, 0.0, 0.0, roll, pitch, yaw);
+  return { { m.r[2], m.r[5], m.r[8] } };
+}
+
+// A yaw-fixed vector seen from heading yaw (Rz(-yaw) v).
+std::array<double, 3> toHeading(const std::array<double, 3>& v, double yaw)
+{
+  const double c = std::cos(yaw), s = std::sin(yaw);
+  return { { c * v[0] + s * v[1], -s * v[0] + c * v[1], v[2] } };
+}
+}  // namespace
+
+void GroundProjection::addAttitude(double roll, double pitch, double yaw, double stamp)
+{
+  if (!std::isfinite(roll) || !std::isfinite(pitch) || !std::isfinite(yaw) || !std::isfinite(stamp))
     return;
+  const std::array<double, 3> up = upAxis(roll, pitch, yaw);
   if (!have_plane_ || stamp < last_stamp_)
   {
-    ground_roll_ = roll;
-    ground_pitch_ = pitch;
+    normal_ = up;
     have_plane_ = true;
   }
   else
   {
     const double a = 1.0 - std::exp(-(stamp - last_stamp_) / config_.ground_time_constant);
-    ground_roll_ += a * (roll - ground_roll_);
-    ground_pitch_ += a * (pitch - ground_pitch_);
+    double n2 = 0.0;
+    for (int i = 0; i < 3; ++i)
+    {
+      normal_[static_cast<std::size_t>(i)] +=
+          a * (up[static_cast<std::size_t>(i)] - normal_[static_cast<std::size_t>(i)]);
+      n2 += normal_[static_cast<std::size_t>(i)] * normal_[static_cast<std::size_t>(i)];
+    }
+    const double inv = 1.0 / std::sqrt(n2);
+    for (double& v : normal_)
+      v *= inv;
   }
+  last_yaw_ = yaw;
   last_stamp_ = stamp;
+}
+
+double GroundProjection::groundRoll() const
+{
+  // The third column of Ry(pitch) Rx(roll) is (sin p cos r, -sin r, cos p cos r).
+  return std::asin(std::max(-1.0, std::min(1.0, -toHeading(normal_, last_yaw_)[1])));
+}
+
+double GroundProjection::groundPitch() const
+{
+  const std::array<double, 3> n = toHeading(normal_, last_yaw_);
+  return std::atan2(n[0], n[2]);
 }
 
 void GroundProjection::reset()
 {
   have_plane_ = false;
-  ground_roll_ = ground_pitch_ = 0.0;
+  normal_ = { { 0.0, 0.0, 1.0 } };
+  last_yaw_ = 0.0;
   last_stamp_ = 0.0;
 }
 
 ScanView GroundProjection::project(const ScanView& scan, const Mount3D& mount, bool with_attitude, double roll,
-                                   double pitch, Pose2D* laser_in_ref)
+                                   double pitch, double yaw, Pose2D* laser_in_ref)
 {
   ground_ = near_ground_ = 0;
-  with_attitude = with_attitude && std::isfinite(roll) && std::isfinite(pitch);
+  with_attitude = with_attitude && std::isfinite(roll) && std::isfinite(pitch) && std::isfinite(yaw);
   if (!with_attitude && mount.level())
   {
     laser_in_ref->x = mount.t[0];
@@ -116,10 +156,7 @@ ScanView GroundProjection::project(const ScanView& scan, const Mount3D& mount, b
   // attitude the chassis stands level on level ground.
   Vec3 n{ { 0.0, 0.0, 1.0 } };
   if (with_attitude)
-  {
-    const Mat3 g = have_plane_ ? levelling(ground_roll_, ground_pitch_) : lev;
-    n = { { g[2], g[5], g[8] } };
-  }
+    n = have_plane_ ? toHeading(normal_, yaw) : Vec3{ { lev[2], lev[5], lev[8] } };
   laser_in_ref->x = o[0];
   laser_in_ref->y = o[1];
   laser_in_ref->yaw = std::atan2(a[3], a[0]);

@@ -583,6 +583,8 @@ double RowDetector::viewEnd(const Line& l, const ScanView& scan, const Pose2D& l
   const double gd = scan.ground_cx * dx + scan.ground_cy * dy;
   if (gd < 0.0 && g0 > 0.0)
     t = std::min(t, -g0 / gd);
+  else if (g0 <= 0.0 && gd <= 0.0)
+    t = std::min(t, 0.0);  // under the horizon from its foot on: nothing along it is seen
   return t;
 }
 

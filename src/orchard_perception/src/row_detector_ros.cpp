@@ -306,13 +306,65 @@ void RowDetectorRos::imuCb(const sensor_msgs::Imu::ConstPtr& msg)
     ++imu_without_orientation_;
     return;
   }
+  // The orientation must be the reference frame's own (an IMU mounted turned
+  // on the chassis would swap or negate roll and pitch).
+  const std::string& f = msg->header.frame_id;
+  const std::string frame = !f.empty() && f[0] == '/' ? f.substr(1) : f;
+  if (!frame.empty() && frame != reference_frame_)
+  {
+    ++imu_wrong_frame_;
+    ROS_WARN_THROTTLE(10.0, "row_detector: imu/data in frame %s, not %s: not used", f.c_str(),
+                      reference_frame_.c_str());
+    return;
+  }
   double roll, pitch, yaw;
   tf2::Matrix3x3(q.normalized()).getRPY(roll, pitch, yaw);
-  imu_roll_ = roll;
-  imu_pitch_ = pitch;
-  imu_stamp_ = msg->header.stamp;
+  const double stamp = msg->header.stamp.toSec();
+  // A reading older than the newest (a clock reset) starts the history afresh.
+  if (imu_count_ > 0 && stamp < imu_ring_[static_cast<std::size_t>((imu_next_ + kImuRing - 1) % kImuRing)].stamp)
+    imu_count_ = imu_next_ = 0;
+  imu_ring_[static_cast<std::size_t>(imu_next_)] = { stamp, roll, pitch, yaw };
+  imu_next_ = (imu_next_ + 1) % kImuRing;
+  imu_count_ = std::min(imu_count_ + 1, kImuRing);
   imu_seen_ = true;
-  ground_->addAttitude(roll, pitch, msg->header.stamp.toSec());
+  ground_->addAttitude(roll, pitch, yaw, stamp);
+}
+
+bool RowDetectorRos::attitudeAt(double stamp, double* roll, double* pitch, double* yaw) const
+{
+  if (imu_count_ == 0)
+    return false;
+  const int first = (imu_next_ + kImuRing - imu_count_) % kImuRing;
+  auto at = [&](int k) -> const ImuSample& { return imu_ring_[static_cast<std::size_t>((first + k) % kImuRing)]; };
+  const ImuSample& oldest = at(0);
+  const ImuSample& newest = at(imu_count_ - 1);
+  const ImuSample* use = nullptr;
+  if (stamp >= newest.stamp)
+    use = &newest;
+  else if (stamp <= oldest.stamp)
+    use = &oldest;
+  if (use != nullptr)
+  {
+    if (std::fabs(stamp - use->stamp) > imu_timeout_)
+      return false;
+    *roll = use->roll;
+    *pitch = use->pitch;
+    *yaw = use->yaw;
+    return true;
+  }
+  // Between two readings: linear, the yaw along the shorter way round.
+  int k = imu_count_ - 1;
+  while (k > 0 && at(k - 1).stamp > stamp)
+    --k;
+  const ImuSample& a = at(k - 1);
+  const ImuSample& b = at(k);
+  if (b.stamp - a.stamp > imu_timeout_)
+    return false;
+  const double w = b.stamp > a.stamp ? (stamp - a.stamp) / (b.stamp - a.stamp) : 1.0;
+  *roll = a.roll + w * (b.roll - a.roll);
+  *pitch = a.pitch + w * (b.pitch - a.pitch);
+  *yaw = a.yaw + w * std::remainder(b.yaw - a.yaw, 2.0 * M_PI);
+  return true;
 }
 
 const RowDetectorRos::Mount* RowDetectorRos::lookupMount(const std::string& frame)
@@ -384,15 +436,17 @@ void RowDetectorRos::scanCb(const sensor_msgs::LaserScan::ConstPtr& msg)
   view.angle_increment = msg->angle_increment;
   view.range_min = msg->range_min;
   view.range_max = msg->range_max > 0.0f ? msg->range_max : std::numeric_limits<double>::infinity();
-  // The attitude at the scan: the last IMU reading when within ~imu_timeout of its stamp, else level.
-  const bool with_imu = use_imu_ && imu_seen_ && std::fabs((msg->header.stamp - imu_stamp_).toSec()) <= imu_timeout_;
+  // The attitude at the scan's stamp, interpolated between the IMU readings
+  // around it (or the nearest within ~imu_timeout); else the scan is level.
+  double roll = 0.0, pitch = 0.0, yaw = 0.0;
+  const bool with_imu = use_imu_ && attitudeAt(msg->header.stamp.toSec(), &roll, &pitch, &yaw);
   if (with_imu)
     ++scans_with_imu_;
   else if (imu_seen_)
     ++scans_imu_stale_;
   last_scan_with_imu_ = with_imu;
   Pose2D laser;
-  const ScanView projected = ground_->project(view, mount->pose, with_imu, imu_roll_, imu_pitch_, &laser);
+  const ScanView projected = ground_->project(view, mount->pose, with_imu, roll, pitch, yaw, &laser);
   last_ground_returns_ = ground_->groundReturns();
   const RowEstimateResult& r = detector_->detect(projected, laser, msg->header.stamp.toSec());
 
@@ -528,6 +582,7 @@ void RowDetectorRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("Scans projected with the IMU", scans_with_imu_);
   stat.add("Scans with a stale IMU", scans_imu_stale_);
   stat.add("IMU readings without orientation", imu_without_orientation_);
+  stat.add("IMU readings in another frame", imu_wrong_frame_);
   stat.add("Ground returns taken out (last scan)", last_ground_returns_);
   stat.addf("Ground plane roll, pitch (deg)", "%.2f, %.2f", ground_->groundRoll() * 180.0 / M_PI,
             ground_->groundPitch() * 180.0 / M_PI);

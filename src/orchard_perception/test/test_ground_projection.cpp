@@ -63,7 +63,7 @@ Pose2D planar(const Mount3D& m) { return { m.t[0], m.t[1], std::atan2(m.r[3], m.
 void settle(GroundProjection* gp, double roll, double pitch)
 {
   for (int i = 0; i < 3000; ++i)
-    gp->addAttitude(roll, pitch, 0.01 * i);
+    gp->addAttitude(roll, pitch, 0.0, 0.01 * i);
 }
 
 }  // namespace
@@ -91,7 +91,7 @@ TEST(GroundProjection, ALevelMountWithoutAttitudePassesTheScanThrough)
   cast3D(lane(), m, 0.0, 0.0, kDeg, &ranges, &v);
   GroundProjection gp;
   Pose2D p;
-  const ScanView out = gp.project(v, m, false, 0.0, 0.0, &p);
+  const ScanView out = gp.project(v, m, false, 0.0, 0.0, 0.0, &p);
   EXPECT_EQ(out.ranges, v.ranges);
   EXPECT_DOUBLE_EQ(p.x, 2.87);
   EXPECT_DOUBLE_EQ(p.y, -0.056);
@@ -109,16 +109,46 @@ TEST(GroundProjection, GroundPlaneFollowsTheAttitudeWithItsTimeConstant)
   c.ground_time_constant = 2.0;
   GroundProjection gp(c);
   EXPECT_FALSE(gp.hasGroundPlane());
-  gp.addAttitude(0.0, 0.0, 10.0);
+  gp.addAttitude(0.0, 0.0, 0.0, 10.0);
   for (int i = 1; i <= 200; ++i)
-    gp.addAttitude(0.1, -0.05, 10.0 + 0.01 * i);
-  EXPECT_NEAR(gp.groundRoll(), 0.1 * (1.0 - std::exp(-1.0)), 1e-9);
-  EXPECT_NEAR(gp.groundPitch(), -0.05 * (1.0 - std::exp(-1.0)), 1e-9);
-  gp.addAttitude(0.02, 0.03, 5.0);
-  EXPECT_DOUBLE_EQ(gp.groundRoll(), 0.02);
-  EXPECT_DOUBLE_EQ(gp.groundPitch(), 0.03);
-  gp.addAttitude(std::nan(""), 0.0, 6.0);
-  EXPECT_DOUBLE_EQ(gp.groundRoll(), 0.02);
+    gp.addAttitude(0.1, -0.05, 0.0, 10.0 + 0.01 * i);
+  // the plane's normal is low-passed: for small angles its roll and pitch are
+  EXPECT_NEAR(gp.groundRoll(), 0.1 * (1.0 - std::exp(-1.0)), 2e-3);
+  EXPECT_NEAR(gp.groundPitch(), -0.05 * (1.0 - std::exp(-1.0)), 2e-3);
+  gp.addAttitude(0.02, 0.03, 0.0, 5.0);
+  EXPECT_NEAR(gp.groundRoll(), 0.02, 1e-12);
+  EXPECT_NEAR(gp.groundPitch(), 0.03, 1e-12);
+  gp.addAttitude(std::nan(""), 0.0, 0.0, 6.0);
+  EXPECT_NEAR(gp.groundRoll(), 0.02, 1e-12);
+}
+
+// The plane is held in a frame fixed in yaw: climbing a 5 deg slope, then
+// turned about on the headland (half a second) and coming down it, the
+// tractor is pitched 5 deg nose down on ground that falls as much ahead:
+// still no ground return. Held as body angles, the plane would be 10 deg
+// off and every return beyond 5 m would be taken out as ground.
+TEST(GroundProjection, AHeadlandTurnOnASlopeKeepsTheSlopeAsTheGround)
+{
+  const Mount3D m = tractorMount();
+  const double slope = 5.0 * kDeg;
+  GroundProjection gp;
+  for (int i = 0; i < 3000; ++i)
+    gp.addAttitude(0.0, -slope, 0.0, 0.01 * i);
+  for (int i = 0; i < 50; ++i)
+    gp.addAttitude(0.0, slope, M_PI, 30.0 + 0.01 * i);
+  EXPECT_NEAR(gp.groundPitch(), slope, 1e-6);
+  Scene3D sc = lane();
+  sc.ground_pitch = slope;
+  std::vector<float> ranges;
+  ScanView v;
+  cast3D(sc, m, 0.0, slope, 0.5 * kDeg, &ranges, &v);
+  Pose2D p;
+  const ScanView out = gp.project(v, m, true, 0.0, slope, M_PI, &p);
+  EXPECT_EQ(gp.groundReturns(), 0);
+  RowDetector det;
+  const RowEstimateResult& r = det.detect(out, p);
+  ASSERT_TRUE(r.valid) << r.failure;
+  EXPECT_EQ(r.end_of_row_distance, kInf);
 }
 
 // The nose pitched 4 deg down by a bump on level ground: the plane meets the
@@ -142,7 +172,7 @@ TEST(GroundProjection, GroundReturnsOfAPitchedPlaneAreNeitherRowsNorObstacles)
   GroundProjection gp;
   settle(&gp, 0.0, 0.0);
   Pose2D p;
-  const ScanView out = gp.project(v, m, true, 0.0, pitch, &p);
+  const ScanView out = gp.project(v, m, true, 0.0, pitch, 0.0, &p);
   EXPECT_GT(gp.groundReturns(), 20);
   RowDetector det;
   const RowEstimateResult& r = det.detect(out, p);
@@ -182,7 +212,7 @@ TEST(GroundProjection, ARolledChassisPlacesTheRowsWhereTheTreesStand)
   GroundProjection gp;
   settle(&gp, roll, 0.0);
   Pose2D p;
-  const ScanView out = gp.project(v, m, true, roll, 0.0, &p);
+  const ScanView out = gp.project(v, m, true, roll, 0.0, 0.0, &p);
   EXPECT_EQ(gp.groundReturns() + gp.nearGroundReturns(), 0);
   RowDetector det;
   const RowEstimateResult& r = det.detect(out, p);
@@ -210,7 +240,7 @@ TEST(GroundProjection, ASteadySlopeIsNotGround)
   GroundProjection gp;
   settle(&gp, 0.0, pitch);
   Pose2D p;
-  const ScanView out = gp.project(v, m, true, 0.0, pitch, &p);
+  const ScanView out = gp.project(v, m, true, 0.0, pitch, 0.0, &p);
   EXPECT_EQ(gp.groundReturns() + gp.nearGroundReturns(), 0);
   RowDetector det;
   const RowEstimateResult& r = det.detect(out, p);
@@ -233,7 +263,7 @@ TEST(GroundProjection, AGroundHitNearerThanTheMinimumRangeIsKept)
   GroundProjection gp;
   settle(&gp, 0.0, 0.0);
   Pose2D p;
-  const ScanView out = gp.project(v, m, true, 0.0, pitch, &p);
+  const ScanView out = gp.project(v, m, true, 0.0, pitch, 0.0, &p);
   EXPECT_GT(gp.nearGroundReturns(), 10);
   RowDetector det;
   const RowEstimateResult& r = det.detect(out, p);
@@ -252,7 +282,7 @@ TEST(GroundProjection, AMountPitchedDownIsProjectedWithoutAnAttitude)
   cast3D(lane(), m, 0.0, 0.0, 0.5 * kDeg, &ranges, &v);
   GroundProjection gp;
   Pose2D p;
-  const ScanView out = gp.project(v, m, false, 0.0, 0.0, &p);
+  const ScanView out = gp.project(v, m, false, 0.0, 0.0, 0.0, &p);
   EXPECT_NE(out.ranges, v.ranges);
   EXPECT_GT(gp.groundReturns(), 20);
   RowDetector det;
@@ -276,9 +306,9 @@ TEST(GroundProjection, KeepsNonReturnsAndAllocatesNothingOnceGrown)
   GroundProjection gp;
   settle(&gp, 0.0, 0.0);
   Pose2D p;
-  gp.project(v, m, true, 0.0, 2.0 * kDeg, &p);
+  gp.project(v, m, true, 0.0, 2.0 * kDeg, 0.0, &p);
   const std::uint64_t a0 = orchard_perception::test::allocationCount();
-  const ScanView out = gp.project(v, m, true, 0.01, 2.0 * kDeg, &p);
+  const ScanView out = gp.project(v, m, true, 0.01, 2.0 * kDeg, 0.0, &p);
   EXPECT_EQ(orchard_perception::test::allocationCount(), a0);
   EXPECT_TRUE(std::isnan(out.ranges[3]));
   EXPECT_EQ(out.ranges[4], -std::numeric_limits<float>::infinity());

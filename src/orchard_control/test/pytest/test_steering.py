@@ -123,5 +123,13 @@ def test_lateral_integral_removes_the_offset_of_a_side_slip(speed):
     # the error convention is the centreline's offset: slipping right leaves it to the left
     assert off == pytest.approx(-L * math.tan(slip), rel=0.15), off
     assert abs(on) < 0.005, on
-    # the approach (0.3 m off) is no worse: the integral starts within its limit
-    assert max(abs(lat_on)) <= max(abs(lat_off)) + 0.01
+    # Past the approach's first crossing of the centreline the integral adds
+    # no overshoot of its own (within 5 mm of the run without it) and does
+    # not swing the tractor past the centreline the other way. Wound up (a
+    # distance of 3 m instead of 10) it overshoots 9 mm more and swings
+    # 3-4 cm past.
+    z_on = int(lane_sim.np.argmax(lat_on > 0.0))
+    z_off = int(lane_sim.np.argmax(lat_off > 0.0))
+    assert z_on > 0 and z_off > 0
+    assert lat_on[z_on:].max() <= lat_off[z_off:].max() + 0.005
+    assert lat_on[z_on:].min() >= -0.005

@@ -71,7 +71,9 @@ struct Mount3D
  * rolled chassis carries a scanner 0.7 m up about 5 cm sideways per 4 deg.
  * The ground plane is the attitude low-passed over ground_time_constant (a
  * slope tilts chassis and ground alike; only the tilt against it makes the
- * plane meet the ground). A return less than ground_clearance plus its
+ * plane meet the ground), as the plane's upward normal in a frame fixed in
+ * yaw (the IMU's heading), so that a headland turn on a slope does not carry
+ * the last lane's roll and pitch into the next. A return less than ground_clearance plus its
  * horizontal range times ground_angle_tolerance above that plane is the ground: "nothing in range" (+Inf) when at least
  * ground_min_range away horizontally, else kept as a return. The view ends
  * where the scan plane comes down to ground_clearance (ScanView's ground
@@ -91,16 +93,17 @@ public:
   /**
    * @brief Feeds one attitude reading into the ground plane's low-pass.
    * @param roll, pitch rad, the chassis against gravity.
+   * @param yaw rad, the chassis' heading (any fixed reference: only its changes matter).
    * @param stamp s, the reading's time; a reading older than the last restarts the plane from it.
    */
-  void addAttitude(double roll, double pitch, double stamp);
+  void addAttitude(double roll, double pitch, double yaw, double stamp);
   /// @brief Forgets the ground plane (the next reading starts it).
   void reset();
   /// @return true once an attitude reading has started the ground plane.
   bool hasGroundPlane() const { return have_plane_; }
-  /// @return rad, the ground plane's roll and pitch (0 before any reading).
-  double groundRoll() const { return ground_roll_; }
-  double groundPitch() const { return ground_pitch_; }
+  /// @return rad, the ground plane's roll and pitch seen from the last reading's heading (0 before any).
+  double groundRoll() const;
+  double groundPitch() const;
 
   /**
    * @brief Projects one scan.
@@ -109,13 +112,13 @@ public:
    * @param with_attitude true: the chassis is at (roll, pitch) (rad) against
    *        gravity and the ground plane is the low-passed attitude; false: the
    *        chassis is taken level on level ground (only the mount's own tilt projects).
-   * @param roll, pitch rad, the chassis attitude (used with with_attitude).
+   * @param roll, pitch, yaw rad, the chassis attitude (used with with_attitude).
    * @param[out] laser_in_ref the laser's projected pose in the reference frame (m, rad).
    * @return the projected scan (valid until the next call; the input's own
    *         ranges when nothing is tilted).
    */
   ScanView project(const ScanView& scan, const Mount3D& mount, bool with_attitude, double roll, double pitch,
-                   Pose2D* laser_in_ref);
+                   double yaw, Pose2D* laser_in_ref);
 
   /// @return returns of the last scan taken out as ground ("nothing in range").
   int groundReturns() const { return ground_; }
@@ -132,8 +135,8 @@ private:
   double table_angle_min_ = 0.0;
   double table_angle_increment_ = 0.0;
   bool have_plane_ = false;
-  double ground_roll_ = 0.0;
-  double ground_pitch_ = 0.0;
+  std::array<double, 3> normal_{ { 0.0, 0.0, 1.0 } };  // the plane's upward normal, yaw-fixed frame
+  double last_yaw_ = 0.0;
   double last_stamp_ = 0.0;
   int ground_ = 0;
   int near_ground_ = 0;

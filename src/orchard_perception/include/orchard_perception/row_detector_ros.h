@@ -138,12 +138,23 @@ private:
   int last_unknown_beams_ = 0;
   double last_unknown_distance_ = std::numeric_limits<double>::quiet_NaN();
   std::string last_failure_;
-  // The last IMU attitude (rad) and its stamp; scans projected with it, and taken as level.
+  // The last IMU readings (s, rad), oldest first from imu_next_ once full; a
+  // scan is projected with the attitude interpolated at its stamp.
+  struct ImuSample
+  {
+    double stamp;
+    double roll;
+    double pitch;
+    double yaw;
+  };
+  static constexpr int kImuRing = 64;
+  bool attitudeAt(double stamp, double* roll, double* pitch, double* yaw) const;
+  std::array<ImuSample, kImuRing> imu_ring_{};
+  int imu_count_ = 0;
+  int imu_next_ = 0;
   bool imu_seen_ = false;
-  double imu_roll_ = 0.0;
-  double imu_pitch_ = 0.0;
-  ros::Time imu_stamp_;
   unsigned long imu_without_orientation_ = 0;
+  unsigned long imu_wrong_frame_ = 0;
   unsigned long scans_with_imu_ = 0;
   unsigned long scans_imu_stale_ = 0;
   bool last_scan_with_imu_ = false;
