@@ -165,21 +165,9 @@ ScanView GroundProjection::project(const ScanView& scan, const Mount3D& mount, b
   if (scan.ranges == nullptr || scan.count == 0 || !std::isfinite(scan.angle_min) ||
       !std::isfinite(scan.angle_increment))
     return out;
-  if (scan.count != table_count_ || scan.angle_min != table_angle_min_ ||
-      scan.angle_increment != table_angle_increment_)
-  {
-    cos_.resize(scan.count);
-    sin_.resize(scan.count);
-    for (std::size_t i = 0; i < scan.count; ++i)
-    {
-      const double b = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
-      cos_[i] = static_cast<float>(std::cos(b));
-      sin_[i] = static_cast<float>(std::sin(b));
-    }
-    table_count_ = scan.count;
-    table_angle_min_ = scan.angle_min;
-    table_angle_increment_ = scan.angle_increment;
-  }
+  beams_.update(scan);
+  const std::vector<float>& bc = beams_.cos();
+  const std::vector<float>& bs = beams_.sin();
   ranges_.resize(scan.count);
 
   const double clearance = config_.ground_clearance;
@@ -197,8 +185,8 @@ ScanView GroundProjection::project(const ScanView& scan, const Mount3D& mount, b
       ranges_[i] = d;  // not a return: as it came
       continue;
     }
-    const double c = cos_[i];
-    const double s = sin_[i];
+    const double c = bc[i];
+    const double s = bs[i];
     const double ux = a[0] * c + a[1] * s;
     const double uy = a[3] * c + a[4] * s;
     const double horizontal = std::sqrt(ux * ux + uy * uy);

@@ -36,10 +36,9 @@ ScanRasterizer::ScanRasterizer(const GridConfig& config) : config_(config)
   points_.reserve(2048);
 }
 
-void ScanRasterizer::updateBeamTable(const ScanView& scan)
+void BeamTable::update(const ScanView& scan)
 {
-  if (scan.count == table_count_ && scan.angle_min == table_angle_min_ &&
-      scan.angle_increment == table_angle_increment_)
+  if (scan.count == count_ && scan.angle_min == angle_min_ && scan.angle_increment == angle_increment_)
     return;
   cos_.resize(scan.count);
   sin_.resize(scan.count);
@@ -49,9 +48,9 @@ void ScanRasterizer::updateBeamTable(const ScanView& scan)
     cos_[i] = static_cast<float>(std::cos(a));
     sin_[i] = static_cast<float>(std::sin(a));
   }
-  table_count_ = scan.count;
-  table_angle_min_ = scan.angle_min;
-  table_angle_increment_ = scan.angle_increment;
+  count_ = scan.count;
+  angle_min_ = scan.angle_min;
+  angle_increment_ = scan.angle_increment;
 }
 
 const cv::Mat& ScanRasterizer::rasterize(const ScanView& scan, const Pose2D& laser_in_ref)
@@ -64,7 +63,9 @@ const cv::Mat& ScanRasterizer::rasterize(const ScanView& scan, const Pose2D& las
   if (scan.ranges == nullptr || scan.count == 0 || !std::isfinite(scan.angle_min) ||
       !std::isfinite(scan.angle_increment))
     return grid_;
-  updateBeamTable(scan);
+  beams_.update(scan);
+  const std::vector<float>& bc = beams_.cos();
+  const std::vector<float>& bs = beams_.sin();
 
   const float c = static_cast<float>(std::cos(laser_in_ref.yaw));
   const float s = static_cast<float>(std::sin(laser_in_ref.yaw));
@@ -84,14 +85,14 @@ const cv::Mat& ScanRasterizer::rasterize(const ScanView& scan, const Pose2D& las
     // REP 117: NaN / +-Inf carry no position; out-of-limits values are invalid.
     if (!std::isfinite(d) || d < rmin || d > rmax)
       continue;
-    const float lx = d * cos_[i];
-    const float ly = d * sin_[i];
+    const float lx = d * bc[i];
+    const float ly = d * bs[i];
     ScanPoint p;
     p.x = c * lx - s * ly + tx;
     p.y = s * lx + c * ly + ty;
     p.range = d;
-    p.ux = c * cos_[i] - s * sin_[i];
-    p.uy = s * cos_[i] + c * sin_[i];
+    p.ux = c * bc[i] - s * bs[i];
+    p.uy = s * bc[i] + c * bs[i];
     p.beam = static_cast<std::uint32_t>(i);
     const float fc = (p.x - x0) * inv_cell;
     const float fr = (y1 - p.y) * inv_cell;

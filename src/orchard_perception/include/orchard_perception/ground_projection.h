@@ -129,11 +129,7 @@ public:
 private:
   GroundConfig config_;
   std::vector<float> ranges_;
-  std::vector<float> cos_;
-  std::vector<float> sin_;
-  std::size_t table_count_ = 0;
-  double table_angle_min_ = 0.0;
-  double table_angle_increment_ = 0.0;
+  BeamTable beams_;
   bool have_plane_ = false;
   std::array<double, 3> normal_{ { 0.0, 0.0, 1.0 } };  // the plane's upward normal, yaw-fixed frame
   double last_yaw_ = 0.0;

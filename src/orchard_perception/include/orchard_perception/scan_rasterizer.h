@@ -62,6 +62,27 @@ struct GridConfig
 };
 
 /**
+ * @brief cos / sin of each beam angle of a scan (laser frame), computed
+ * again only when the scan's geometry (count, angle_min, angle_increment)
+ * changes.
+ */
+class BeamTable
+{
+public:
+  /// @brief Makes the table match the scan's geometry (allocates only when the count grows).
+  void update(const ScanView& scan);
+  const std::vector<float>& cos() const { return cos_; }
+  const std::vector<float>& sin() const { return sin_; }
+
+private:
+  std::vector<float> cos_;
+  std::vector<float> sin_;
+  std::size_t count_ = 0;
+  double angle_min_ = std::numeric_limits<double>::quiet_NaN();
+  double angle_increment_ = std::numeric_limits<double>::quiet_NaN();
+};
+
+/**
  * @brief One scan return expressed in the reference frame.
  */
 struct ScanPoint
@@ -103,8 +124,8 @@ public:
   /// @return number of returns of the last call that fell in the grid.
   std::size_t inGridCount() const { return in_grid_count_; }
   /// @return cos / sin of each beam angle of the last scan (laser frame).
-  const std::vector<float>& beamCos() const { return cos_; }
-  const std::vector<float>& beamSin() const { return sin_; }
+  const std::vector<float>& beamCos() const { return beams_.cos(); }
+  const std::vector<float>& beamSin() const { return beams_.sin(); }
 
   const GridConfig& config() const { return config_; }
   int rows() const { return grid_.rows; }
@@ -116,16 +137,10 @@ public:
   double cellCentreY(double row) const { return config_.y_max - (row + 0.5) * config_.cell_size; }
 
 private:
-  void updateBeamTable(const ScanView& scan);
-
   GridConfig config_;
   cv::Mat grid_;
   std::vector<ScanPoint> points_;
-  std::vector<float> cos_;
-  std::vector<float> sin_;
-  std::size_t table_count_ = 0;
-  double table_angle_min_ = std::numeric_limits<double>::quiet_NaN();
-  double table_angle_increment_ = std::numeric_limits<double>::quiet_NaN();
+  BeamTable beams_;
   std::size_t in_grid_count_ = 0;
 };
 
