@@ -19,6 +19,10 @@
   <arg name="time_scale" default="1.0" doc="simulated seconds per wall second"/>
   <arg name="imu" default="true"
        doc="the detector projects each scan with the simulated chassis' roll and pitch (imu/data)"/>
+  <arg name="resolution" default=""
+       doc="deg, the driver's angular resolution (1.0 | 0.5 | 0.25); empty: driver.yaml's (1.0).
+            The emulator answers at the driver's resolution whatever the world's;
+            run_trials gives the world's scanner.resolution_deg"/>
   <arg name="baud" default="500000" doc="emulated serial rate: 9600 | 19200 | 38400 | 500000"/>
   <arg name="unit_baud" default="$(arg baud)"
        doc="rate the emulated unit starts at (9600 as after power-on; the driver switches it)"/>

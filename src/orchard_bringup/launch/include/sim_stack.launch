@@ -12,6 +12,7 @@
   <arg name="fp"/>
   <arg name="frame_prefix"/>
   <arg name="imu"/>
+  <arg name="resolution"/>
   <arg name="line_clock"/>
   <arg name="link"/>
   <arg name="mission_file"/>
@@ -69,6 +70,7 @@
     <arg name="ns" value="$(arg ns)"/>
     <arg name="frame_prefix" value="$(arg frame_prefix)"/>
     <arg name="imu" value="$(arg imu)"/>
+    <arg name="resolution" value="$(arg resolution)"/>
   </include>
 
   <!-- the operator's e-stop heartbeat (the controller stops when it is silent);

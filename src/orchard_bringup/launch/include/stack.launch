@@ -22,6 +22,8 @@
   <arg name="line_clock" default="wall"
        doc="clock the scanner's line is paced on: wall (a real LMS) | ros (the emulator on sim time)"/>
   <arg name="config_dir" default="$(find orchard_bringup)/config"/>
+  <arg name="resolution" default=""
+       doc="deg, the scanner's angular resolution (1.0 | 0.5 | 0.25); empty: driver.yaml's"/>
   <arg name="imu" default="true"
        doc="the detector projects each scan with the chassis' roll and pitch from imu/data, when it is published"/>
   <arg name="tractor_config" default="$(arg config_dir)/tractor.yaml"/>
@@ -56,6 +58,7 @@
     <param name="time_offset" value="$(arg time_offset)"/>
     <param name="line_clock" value="$(arg line_clock)"/>
     <param name="frame_id" value="$(arg fp)laser"/>
+    <param if="$(eval resolution != '')" name="resolution" type="double" value="$(arg resolution)"/>
   </group>
   <!-- on sim time the driver drops (and counts) scans until /clock runs -->
   <node pkg="nodelet" type="nodelet" name="lms_driver" output="screen" respawn="true"

@@ -338,6 +338,24 @@ def _timeout(args: argparse.Namespace, world: WorldSpec, speed: float) -> float:
     return args.timeout or 2.0 * (world.goal_along_lane - start_along) / speed + 30.0
 
 
+def world_launch_args(world: WorldSpec, extra: Sequence[str]) -> List[str]:
+    """The launch arguments a world needs beside the user's own.
+
+    The driver asks the unit for its resolution (driver.yaml: 1 deg) and the
+    emulator samples the simulator's scan at it, so a world's
+    scanner.resolution_deg reaches the stack only when the driver is
+    configured with it: ``resolution:=<deg>``, unless extra gives one.
+
+    :param world: the world of the trial.
+    :param extra: the user's NAME:=VALUE launch arguments.
+    :returns: extra with the world's own added.
+    """
+    out = list(extra)
+    if not any(a.startswith("resolution:=") for a in out):
+        out.append("resolution:=%g" % world.scanner.resolution_deg)
+    return out
+
+
 def run_trial(args: argparse.Namespace, trial: Trial,
               launch: Tuple[str, str]) -> Dict[str, Any]:
     """Run one trial (DIR/runs/<id>.json) and print a line on it.
@@ -346,7 +364,7 @@ def run_trial(args: argparse.Namespace, trial: Trial,
     """
     world = load_world(trial.world_path)
     t0 = time.monotonic()
-    extra, rec_args = list(args.launch_args), []
+    extra, rec_args = world_launch_args(world, args.launch_args), []
     if world.block is not None:
         # the block_mission node drives the lanes; the recorder sends its goal
         extra.append("mission:=true")
@@ -807,7 +825,8 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
         else:
             try:
                 sdata = run_one(path, 0.0, args.out, args.time_scale, args.baud,
-                                args.stationary, launch, args.launch_args, STATIONARY_ID,
+                                args.stationary, launch,
+                                world_launch_args(single, args.launch_args), STATIONARY_ID,
                                 ["--stationary"])
             except (RuntimeError, subprocess.TimeoutExpired) as e:
                 sys.stderr.write("run_trials: %s\n" % e)

@@ -142,3 +142,14 @@ def test_campaign_world_files_are_reproducible(tmp_path):
     b = trials.make_trial(args, 7, 1.43)
     assert open(b.world_path).read() == first and a.trial_id != b.trial_id
     assert a.info["obstacle"] is None
+
+
+def test_the_world_resolution_reaches_the_driver(raw_world):
+    # The emulator samples the simulator's scan at the driver's resolution:
+    # without resolution:= a 0.25 deg world would be scanned at driver.yaml's 1 deg.
+    raw = dict(raw_world)
+    raw["scanner"] = dict(raw.get("scanner", {}), resolution_deg=0.25)
+    world = parse_world(raw)
+    assert trials.world_launch_args(world, ["imu:=false"]) == ["imu:=false", "resolution:=0.25"]
+    # the user's own choice is kept
+    assert trials.world_launch_args(world, ["resolution:=1"]) == ["resolution:=1"]
