@@ -288,10 +288,12 @@ def draw_world(fam: Family, seed: int,
 
     # rows ending at the goal: the goal is a metre before the last trunk, so
     # the run is complete only when the tractor drives to the row end (it
-    # stops just past the last tree), not when it takes the end for a gap
+    # stops just past the last tree), not when it takes the end for a gap.
+    # The last trunk stands at the last whole tree spacing (trunk_positions;
+    # neither end tree is ever missing), up to one spacing short of `length`.
+    last = math.floor(length / spacing + 1e-9) * spacing
     at_goal = rng.random() < fam["rows_end_at_goal_prob"]
-    goal = length - ROW_END_GOAL_M if at_goal else length - _uniform(rng,
-                                                                     fam["rows_beyond_goal_m"])
+    goal = last - ROW_END_GOAL_M if at_goal else last - _uniform(rng, fam["rows_beyond_goal_m"])
     goal = max(goal, 0.5 * length)
 
     left_gaps = _merge(_gaps(rng, fam, length, spacing))

@@ -171,3 +171,25 @@ def test_weeds_of_several_sizes(family):
     assert len(radii) > 20
     assert radii.min() >= c["radius"] - 1e-9 and radii.max() <= c["radius_max"] + 1e-9
     assert np.ptp(radii) > 0.5 * (c["radius_max"] - c["radius"])
+
+
+def test_the_goal_is_placed_from_the_last_trunk(drawn):
+    # The stack stops base_link row_end_offset (0.5 m) past the last trunk it
+    # saw; a goal placed from the row's nominal length instead could lie up to
+    # a tree spacing past that trunk, beyond that stop.
+    from orchard_sim.family import ROW_END_GOAL_M
+    at_goal = beyond = 0
+    for seed, (world, info) in zip(SEEDS, drawn):
+        spec = parse_world(copy.deepcopy(world), name="seed %d" % seed)
+        lane = Lane(spec)
+        # the last trunk of either row, along the lane
+        tr = build_scene(spec).trunks
+        last = max(lane.to_lane(tr[:, 0], tr[:, 1])[0])
+        jitter = 4.0 * world["rows"][0]["position_jitter"] + 1e-3
+        if info["rows_end_at_goal"]:
+            at_goal += 1
+            assert abs(last - ROW_END_GOAL_M - spec.goal_along_lane) <= jitter, seed
+        elif spec.goal_along_lane > 0.5 * info["row_length_m"] + 1e-3:
+            beyond += 1
+            assert last - spec.goal_along_lane >= 5.0 - jitter, seed
+    assert at_goal >= 70 and beyond >= 50
