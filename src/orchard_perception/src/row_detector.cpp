@@ -66,6 +66,7 @@ void RowDetector::reset()
 {
   width_.reset();
   gate_.reset();
+  side_rms_[0] = side_rms_[1] = 0.0;
 }
 
 const RowEstimateResult& RowDetector::detect(const ScanView& scan, const Pose2D& laser_in_ref)
@@ -410,6 +411,8 @@ const RowEstimateResult& RowDetector::takePair(const Choice& c, const ScanView& 
   r.left_valid = r.right_valid = true;
   r.left_line = fl;
   r.right_line = fr;
+  side_rms_[0] = fl.rms;
+  side_rms_[1] = fr.rms;
   r.row_width = w;
   r.confidence = width_.addPair(w);
   finish(scan, laser_in_ref, stamp);
@@ -428,11 +431,13 @@ const RowEstimateResult& RowDetector::takeSingle(int single, const ScanView& sca
   {
     r.left_valid = true;
     r.left_line = fl;
+    side_rms_[0] = fl.rms;
   }
   else
   {
     r.right_valid = true;
     r.right_line = fl;
+    side_rms_[1] = fl.rms;
   }
   r.row_width = width_.width();
   finish(scan, laser_in_ref, stamp);
@@ -444,9 +449,27 @@ void RowDetector::finish(const ScanView& scan, const Pose2D& laser_in_ref, doubl
   RowEstimateResult& r = result_;
   laneErrors();
   endOfRow(scan, laser_in_ref);
-  const bool pair = r.left_valid && r.right_valid;
-  const CorridorResult c = corridor_.search(r.centre_line, r.row_width, scan, laser_in_ref, finder_.rasterizer(),
-                                            pair ? &r.left_line : nullptr, pair ? &r.right_line : nullptr);
+  // With one row seen, the other is its parallel a row width away, its
+  // returns (wide crowns) as scattered about that line as when it was last
+  // fitted, or as the seen row's (the two rows of a lane are alike): the
+  // corridor keeps as far inside it as inside a fitted one. The body's own
+  // width stays watched whatever the margins (CorridorObstacleFinder).
+  Line left = r.left_line;
+  Line right = r.right_line;
+  if (!r.left_valid)
+  {
+    left = right;
+    left.offset = right.offset + r.row_width;
+    left.rms = std::max(side_rms_[0], right.rms);
+  }
+  else if (!r.right_valid)
+  {
+    right = left;
+    right.offset = left.offset - r.row_width;
+    right.rms = std::max(side_rms_[1], left.rms);
+  }
+  const CorridorResult c =
+      corridor_.search(r.centre_line, r.row_width, scan, laser_in_ref, finder_.rasterizer(), &left, &right);
   r.obstacle_distance = c.obstacle_distance;
   r.unknown_distance = c.unknown_distance;
   r.unknown_beams = c.unknown_beams;

@@ -13,6 +13,11 @@
 //   narrow_lane_seed3   2.51 m lane: the same with 0.25 m crowns.
 //   block_lane_end      worlds/block.yaml near a row's end: a centreline fitted
 //                       0.3 m off put a trunk beside the scanner in the corridor.
+//   one_row_crowns_seed7  a 3.62 m lane of crowns 0.81 m in radius, 1.5 m
+//                       apart (scans cast by orchard_sim along the path of a
+//                       run that stopped there): in the scans where only the
+//                       right row was found, the left crowns bulged into a
+//                       corridor kept corridor_margin inside the inferred row.
 // Each label runs through one detector in stamp order, as the node runs it,
 // with the tractor of orchard_bringup's tractor.yaml as its vehicle.
 #include <cmath>
@@ -84,6 +89,8 @@ struct Tally
   int scans = 0;
   int valid = 0;
   int obstacles = 0;  // finite obstacle_distance, valid or not
+  int near = 0;       // ... nearer than 8 m: where a stop from 1.43 m/s begins (2 m at 0.5 m/s^2,
+                      // the 3.2 m front and the 1 m stop margin: 6.2 m), with its window
 };
 
 Tally run(const std::vector<RecordedScan>& scans, const RowDetectorConfig& config = tractorConfig())
@@ -103,6 +110,7 @@ Tally run(const std::vector<RecordedScan>& scans, const RowDetectorConfig& confi
     ++t.scans;
     t.valid += r.valid ? 1 : 0;
     t.obstacles += std::isfinite(r.obstacle_distance) ? 1 : 0;
+    t.near += r.obstacle_distance < 8.0 ? 1 : 0;
   }
   return t;
 }
@@ -116,7 +124,8 @@ const std::map<std::string, std::vector<RecordedScan>>& scans()
 
 TEST(FamilyScans, AllLabelsLoaded)
 {
-  for (const char* label : { "wide_canopy_seed5", "hedgerow_seed7", "narrow_lane_seed3", "block_lane_end" })
+  for (const char* label :
+       { "wide_canopy_seed5", "hedgerow_seed7", "narrow_lane_seed3", "block_lane_end", "one_row_crowns_seed7" })
     EXPECT_GE(scans().count(label) ? scans().at(label).size() : 0u, 9u) << label;
 }
 
@@ -152,4 +161,19 @@ int main(int argc, char** argv)
 {
   testing::InitGoogleTest(&argc, argv);
   return RUN_ALL_TESTS();
+}
+
+TEST(FamilyScans, WithOneRowSeenTheOtherRowsCrownsAreNotObstacles)
+{
+  const std::vector<RecordedScan>& seq = scans().at("one_row_crowns_seed7");
+  // orchard_bringup's detector.yaml keeps 8 Hough lines
+  RowDetectorConfig c = tractorConfig();
+  c.finder.max_lines = 8;
+  const Tally t = run(seq, c);
+  EXPECT_GE(t.valid, t.scans * 9 / 10);
+  EXPECT_EQ(t.near, 0) << t.obstacles << " obstacles at any distance";
+  // Kept only corridor_margin inside the inferred row, as without the row
+  // lines' residuals, the crowns are in the corridor.
+  c.corridor_margin_rms = 0.0;
+  EXPECT_GT(run(seq, c).near, 0);
 }

@@ -196,6 +196,10 @@ private:
   bool rasterized_ = false;         // this scan's returns are in the rasteriser
   bool pair_rejected_ = false;      // the last choosePair() turned down a pair for its width
   bool width_spans_a_row_ = false;  // a lone row this scan was placed by a width whose lane holds a row
+  // m, the RMS residual of the left [0] and right [1] row lines when last
+  // fitted: with one row in view, the other row's returns scatter about its
+  // inferred line as much as they did about its fitted one.
+  double side_rms_[2] = { 0.0, 0.0 };
 };
 
 }  // namespace orchard_perception
