@@ -170,6 +170,12 @@ class Simulator:
         self.history = collections.deque(maxlen=HISTORY_STEPS)
         self._remember()
         self._cylinders = {}
+        # weeds the footprint has reached: pressed down under the bumper and
+        # the body (the scanner sits behind the bumper), no longer cast
+        self.weeds_down = np.zeros(len(self.scene.clutter), dtype=bool)
+        self._weeds_version = 0
+        self._keep = {}
+        self._press_weeds()
         self.offsets = raycast.footprint_offsets(world.scanner.beam_width_deg)
         # the sub-rays' directions in the laser frame (B, K, 3), the beam of each ray
         a = self.angles[:, None] + self.offsets[None, :]
@@ -193,6 +199,7 @@ class Simulator:
         self.velocity = self.acceleration = (0.0, 0.0, 0.0)
         self.history.clear()
         self._remember()
+        self._press_weeds()
 
     def _ground_under(self):
         tr = self.tractor
@@ -252,7 +259,46 @@ class Simulator:
             self.odometry.step(tr.v, tr.steer, dt, tr.yaw_rate)
         self.t += dt
         self._move_body(dt, x0, y0, z0)
+        self._press_weeds()
         self._referee()
+
+    def _press_weeds(self):
+        # The weeds the footprint touches now stay down.
+        clutter = self.scene.clutter
+        if not len(clutter):
+            return
+        tr = self.tractor
+        near = np.flatnonzero((np.abs(clutter[:, 0] - tr.x) < self.reach)
+                              & (np.abs(clutter[:, 1] - tr.y) < self.reach)
+                              & ~self.weeds_down)
+        if not len(near):
+            return
+        hit = near[footprint_hits(self.cfg, tr.x, tr.y, tr.yaw, clutter[near])]
+        if len(hit):
+            self.weeds_down[hit] = True
+            self._weeds_version += 1
+            self._keep.clear()
+            self._cylinders.clear()
+
+    def _standing(self, n: int) -> Optional[np.ndarray]:
+        """Which of the n circles of scene.visible_circles() still stand (None: all)."""
+        if not self._weeds_version:
+            return None
+        if n not in self._keep:
+            keep = np.ones(n, dtype=bool)
+            first = len(self.scene.trunks) + len(self.scene.canopies)
+            keep[first:first + len(self.weeds_down)] = ~self.weeds_down
+            self._keep[n] = keep
+        return self._keep[n]
+
+    def visible_circles(self) -> np.ndarray:
+        """The circles the scanner can see now: the scene's, less the pressed weeds.
+
+        :returns: (N, 3) x, y, r (m, map).
+        """
+        c = self.scene.visible_circles(self.t)
+        keep = self._standing(len(c))
+        return c if keep is None else c[keep]
 
     def _referee(self):
         tr = self.tractor
@@ -302,8 +348,7 @@ class Simulator:
         tr = self.tractor
         ox, oy, oyaw = raycast.scan_origin(tr.x, tr.y, tr.yaw, self.cast_mount)
         max_range = self.world.scanner.max_range
-        clean = raycast.cast(ox, oy, oyaw, self.angles, self.scene.visible_circles(self.t),
-                             max_range)
+        clean = raycast.cast(ox, oy, oyaw, self.angles, self.visible_circles(), max_range)
         r = raycast.add_noise(clean, self.world.scanner.noise_std, self.rng)
         unreadable = self.scene.unreadable_circles(self.t)
         if len(unreadable):
@@ -345,6 +390,9 @@ class Simulator:
         cyl, porous, unreadable = self.scene.visible_cylinders(self.t)
         key = len(cyl)
         if key not in self._cylinders:
+            keep = self._standing(len(cyl))
+            if keep is not None:
+                cyl, porous, unreadable = cyl[keep], porous[keep], unreadable[keep]
             out = cyl.copy()
             base = self.ground.height(cyl[:, 0], cyl[:, 1])
             out[:, 3] += base

@@ -6,7 +6,10 @@ The fingerprints in test/data/scan_digests.json were recorded from the simulator
 before terrain, heights, the 3D ray-cast, the sensor model and the tractor's
 actuator and suspension models were added: every world that uses none of
 them (worlds/default.yaml, the drawn worlds of families/default.yaml, an
-unreadable obstacle) must give the same ranges along the same driven trajectory. A scan's
+unreadable obstacle) must give the same ranges along the same driven trajectory.
+One later change to such worlds is on purpose: weeds the footprint reaches are
+pressed down (not cast), which changed family_seed3 from its 402nd scan and
+family_seed20 from its 156th; the file was regenerated with it. A scan's
 fingerprint is its number of returns and two moments of its ranges (their sum
 and their sum weighted by beam index), compared to 1e-6 m: a beam that moves
 by a micrometre shows, while the last-bit differences of numpy's sin, cos and

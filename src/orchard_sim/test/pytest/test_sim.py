@@ -136,3 +136,30 @@ def test_bad_obstacle_surface_names_the_key(raw_world):
     raw_world["obstacles"] = [{"x": 9.0, "y": 0.0, "radius": 0.3, "surface": "shiny"}]
     with pytest.raises(WorldError, match=r"obstacles\[0\]\.surface"):
         parse_world(raw_world)
+
+
+def test_weeds_under_the_bumper_are_pressed_down(raw_world, tractor_cfg, calibration):
+    # The scanner sits behind the front bumper: a weed the footprint reaches
+    # is pressed down before the scanner could pass through it.
+    raw_world["clutter"] = {"density_per_m2": 2.0, "radius": 0.01, "radius_max": 0.05}
+    raw_world["seed"] = 3
+    sim = make(raw_world, tractor_cfg, calibration)
+    weeds = sim.scene.clutter
+    # weeds on the laser's own path, which it would cross standing
+    on_path = np.abs(weeds[:, 1] - sim.cast_mount.y) < weeds[:, 2]
+    assert on_path.sum() >= 2
+    nearest = np.inf
+    for i in range(int(round(15.0 / 0.005))):
+        if i % 20 == 0:
+            sim.command(1.0, 0.0)
+        sim.step(0.005)
+        if i % 10 == 0:
+            nearest = min(nearest, float(np.nanmin(sim.scan())))
+    assert not sim.collision
+    # pressed: every weed the swath touched, none beside it
+    fp = tractor_cfg.footprint
+    swept = (np.abs(weeds[:, 1]) <= fp.half_width + weeds[:, 2]) & (weeds[:, 0] < sim.tractor.x + fp.front)
+    assert np.array_equal(sim.weeds_down, swept & (weeds[:, 0] > -2.0 - fp.rear - weeds[:, 2]))
+    assert sim.weeds_down[on_path].any()
+    # nothing nearer than the bumper's lead over the scanner, less a weed's size
+    assert nearest > fp.front - sim.cast_mount.x - 0.1
