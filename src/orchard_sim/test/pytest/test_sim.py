@@ -158,8 +158,10 @@ def test_weeds_under_the_bumper_are_pressed_down(raw_world, tractor_cfg, calibra
     assert not sim.collision
     # pressed: every weed the swath touched, none beside it
     fp = tractor_cfg.footprint
-    swept = (np.abs(weeds[:, 1]) <= fp.half_width + weeds[:, 2]) & (weeds[:, 0] < sim.tractor.x + fp.front)
-    assert np.array_equal(sim.weeds_down, swept & (weeds[:, 0] > -2.0 - fp.rear - weeds[:, 2]))
+    swept = ((np.abs(weeds[:, 1]) <= fp.half_width + weeds[:, 2])
+             & (weeds[:, 0] < sim.tractor.x + fp.front)
+             & (weeds[:, 0] > -2.0 - fp.rear - weeds[:, 2]))
+    assert np.array_equal(sim.weeds_down, swept)
     assert sim.weeds_down[on_path].any()
     # nothing nearer than the bumper's lead over the scanner, less a weed's size
     assert nearest > fp.front - sim.cast_mount.x - 0.1
