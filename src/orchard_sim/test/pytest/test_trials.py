@@ -153,3 +153,25 @@ def test_the_world_resolution_reaches_the_driver(raw_world):
     assert trials.world_launch_args(world, ["imu:=false"]) == ["imu:=false", "resolution:=0.25"]
     # the user's own choice is kept
     assert trials.world_launch_args(world, ["resolution:=1"]) == ["resolution:=1"]
+
+
+def test_a_trial_launches_the_stack_at_its_worlds_resolution(raw_world, tmp_path, monkeypatch):
+    import yaml
+    raw = dict(raw_world)
+    raw["scanner"] = dict(raw.get("scanner", {}), resolution_deg=0.5)
+    path = tmp_path / "w.yaml"
+    path.write_text(yaml.safe_dump(raw))
+    seen = {}
+
+    def fake_run_one(world_path, speed, out_dir, time_scale, baud, timeout_s, launch, extra,
+                     trial_id=None, recorder_args=()):
+        seen["extra"] = list(extra)
+        return {"reason": "goal_reached", "status": {"t": 1.0}}
+
+    monkeypatch.setattr(trials, "run_one", fake_run_one)
+    args = trials._args([]).parse_args(["--world", str(path), "--out", str(tmp_path),
+                                        "imu:=false"])
+    (tmp_path / "runs").mkdir()
+    trials.run_trial(args, trials.Trial("t", str(path), 0.36, None, {}),
+                     ("orchard_bringup", "sim.launch"))
+    assert seen["extra"] == ["imu:=false", "resolution:=0.5"]
