@@ -149,6 +149,14 @@ CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_wid
   const ScanPoint* prev = nullptr;
   int n = 0;
   double near_t = kInf;
+  // Whether the open cluster runs on, without a range jump, into a row's
+  // own returns (a crown bulging from its row), and whether it reaches into
+  // the body's width.
+  bool attached = false;
+  bool in_way = false;
+  // The last return of any kind, and whether it lay on a row's side of the corridor.
+  const ScanPoint* last = nullptr;
+  bool last_row_side = false;
   int held = 0;
   double held_near = kInf;
   // The beams since the last return: how many, whether all are unreadable,
@@ -185,7 +193,7 @@ CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_wid
     {
       const double span = inc * static_cast<double>(prev->beam - first->beam);
       const double chord = (first->range + prev->range) * std::sin(0.5 * span);
-      obstacle = chord >= config_.obstacle_min_width;
+      obstacle = chord >= config_.obstacle_min_width && (in_way || !attached);
     }
     if (obstacle)
       nearest = std::min(nearest, near_t);
@@ -194,6 +202,8 @@ CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_wid
     first = prev = nullptr;
     n = 0;
     near_t = kInf;
+    attached = false;
+    in_way = false;
     held = 0;
     held_near = kInf;
   };
@@ -214,6 +224,10 @@ CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_wid
                            (signedDistance(*left, p.x, p.y) <= -m_left && signedDistance(*right, p.x, p.y) >= m_right);
       const bool inside = t > 0.0 && std::fabs(u) < half && between && reachable(p.x, p.y);
       const bool jump = prev != nullptr && std::fabs(p.range - prev->range) > config_.obstacle_cluster_radius;
+      // On a row's side of its line's inset: one of the row's own returns.
+      const bool row_side = t > 0.0 && !between;
+      const bool joins_last = last != nullptr && p.beam <= last->beam + 2 &&
+                              std::fabs(p.range - last->range) <= config_.obstacle_cluster_radius;
       const bool bridged = inside && prev != nullptr && gap > 0 && gap_unreadable && !jump;
       if (bridged)
       {
@@ -230,14 +244,24 @@ CorridorResult CorridorObstacleFinder::search(const Line& centre, double row_wid
       gap_near = kInf;
       if (!inside)
       {
+        if (first != nullptr && row_side && joins_last)
+          attached = true;
         close();
+        last = &p;
+        last_row_side = row_side;
         continue;
       }
       if (prev != nullptr && !bridged && (p.beam > prev->beam + 2 || jump))
         close();
       if (first == nullptr)
+      {
         first = &p;
+        attached = last_row_side && joins_last;
+      }
+      in_way = in_way || own_way;
       prev = &p;
+      last = &p;
+      last_row_side = false;
       ++n;
       near_t = std::min(near_t, t);
       continue;

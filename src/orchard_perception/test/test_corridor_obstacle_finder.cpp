@@ -373,6 +373,45 @@ TEST(CorridorObstacleFinder, ARowLineOfScatteredReturnsKeepsTheCorridorFurtherIn
   EXPECT_THROW(CorridorObstacleFinder bad(c), std::invalid_argument);
 }
 
+TEST(CorridorObstacleFinder, ACrownThatRunsOnIntoItsRowIsTheRowsOwn)
+{
+  // A crown of 0.75 m radius on the left row line 4 m ahead bulges 0.75 m
+  // into a 3 m lane: 0.45 m inside the corridor's margin of the line, 0.15 m
+  // off a 1.2 m wide body, within its reach. Its returns run on without a
+  // range jump into the row's own band beside the line: the row's geometry,
+  // not an obstacle. A post standing free at the crown's depth is one; so
+  // is a crown that reaches into the body's width.
+  std::mt19937 rng(23);
+  const syn::LaneParams lp = testLane();
+  const double along = syn::laserAlong(lp, syn::ScanParams()) + 4.0;
+  Line left = centreOf(lp);
+  left.offset += 1.5;
+  Line right = centreOf(lp);
+  right.offset -= 1.5;
+  const CorridorObstacleFinder f(withVehicle());
+  ScanRasterizer ras;
+  auto search = [&](const syn::ObjectScene& o)
+  {
+    ras.rasterize(o.scan.view, o.sp.laser);
+    return f.search(centreOf(lp), 3.0, o.scan.view, o.sp.laser, ras, &left, &right);
+  };
+  syn::ObjectScene crown;
+  syn::objectScene(lp, { syn::laneCircle(lp, along, 1.5, 0.75) }, 0.5, &rng, &crown);
+  ASSERT_GE(crown.on.size(), 10u);
+  EXPECT_TRUE(isClear(search(crown)));
+  // the rule is what clears it: without the row lines the crown is an obstacle
+  ras.rasterize(crown.scan.view, crown.sp.laser);
+  EXPECT_TRUE(std::isfinite(f.search(centreOf(lp), 3.0, crown.scan.view, crown.sp.laser, ras).obstacle_distance));
+  syn::ObjectScene post;
+  syn::objectScene(lp, { syn::laneCircle(lp, along, 1.5 - 0.75 + 0.1, 0.1) }, 0.5, &rng, &post);
+  ASSERT_GE(post.on.size(), 2u);
+  EXPECT_NEAR(search(post).obstacle_distance, along - 0.1, 0.1);
+  syn::ObjectScene deep;
+  syn::objectScene(lp, { syn::laneCircle(lp, along, 1.3, 1.1) }, 0.5, &rng, &deep);
+  const CorridorResult d = search(deep);
+  EXPECT_TRUE(std::isfinite(d.obstacle_distance)) << d.obstacle_distance << " " << d.nearest_obstacle << " " << d.unknown_beams;
+}
+
 TEST(CorridorObstacleFinder, NearestObstacleIsKeptWhenUnreadableBeamsAlsoHideTheCorridor)
 {
   std::mt19937 rng(19);
