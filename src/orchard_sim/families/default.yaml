@@ -8,7 +8,7 @@ swath:                            # the footprint the lanes are drawn for (orcha
   front_m: 3.2                    # base_link to the front bumper
   rear_m: 0.6
   half_width_m: 0.8
-  margin_m: 0.15                  # the start pose keeps the footprint this far off the row lines
+  margin_m: 0.15                  # the start pose keeps the footprint this far off the trees (crowns, else trunks)
 trunk_radius_m: [0.03, 0.20]
 canopy:
   radius_m: [0.0, 1.0]            # a second circle around each trunk at scan height

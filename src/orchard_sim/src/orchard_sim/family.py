@@ -316,15 +316,17 @@ def draw_world(fam: Family, seed: int,
     before = _uniform(rng, fam["start.before_trees_m"])
     lat = _uniform(rng, fam["start.lateral_m"])
     yaw = _uniform(rng, fam["start.yaw_deg"])
-    # the whole footprint starts inside the lane, margin_m off the row lines
-    # (trunks jitter towards it): in a narrow lane the offset shrinks
+    # the whole footprint starts inside the lane, margin_m off the trees
+    # (their crowns, else their trunks, which jitter towards it): in a narrow
+    # lane or one of wide crowns the offset shrinks
     front, rear = fam["swath.front_m"], fam["swath.rear_m"]
+    tree = max(trunk, canopy)
     cy, sy = math.cos(math.radians(yaw)), math.sin(math.radians(yaw))
     reach = max(abs(fx * sy + fy * cy) for fx in (front, -rear) for fy in (half, -half))
-    room = 0.5 * width - fam["swath.margin_m"] - trunk - 2.0 * jitter - reach
+    room = 0.5 * width - fam["swath.margin_m"] - tree - 2.0 * jitter - reach
     if room < 0.0:
         yaw, reach = 0.0, half
-        room = max(0.0, 0.5 * width - fam["swath.margin_m"] - trunk - 2.0 * jitter - half)
+        room = max(0.0, 0.5 * width - fam["swath.margin_m"] - tree - 2.0 * jitter - half)
     lat = max(-room, min(room, lat))
     sx = origin[0] - before * ux + lat * nx
     sy = origin[1] - before * uy + lat * ny

@@ -104,6 +104,36 @@ def test_start_footprint_inside_the_lane(family, drawn, tmp_path):
         assert not sim.left_lane and not sim.collision, seed
 
 
+def _footprint_clearance(spec, scene, front, rear, half):
+    """m, the least distance from the start pose's footprint rectangle to a
+    trunk or crown circle of the scene (negative: they overlap)."""
+    x, y, yaw_deg = spec.start_pose
+    c, s = math.cos(math.radians(yaw_deg)), math.sin(math.radians(yaw_deg))
+    circles = np.vstack([scene.trunks, scene.canopies])
+    # circle centres in the footprint's frame, then the distance to the box
+    dx, dy = circles[:, 0] - x, circles[:, 1] - y
+    fx, fy = c * dx + s * dy, -s * dx + c * dy
+    ox = np.maximum(np.maximum(-rear - fx, fx - front), 0.0)
+    oy = np.maximum(np.abs(fy) - half, 0.0)
+    return float(np.min(np.hypot(ox, oy) - circles[:, 2]))
+
+
+def test_the_start_footprint_keeps_off_the_crowns(family, drawn):
+    # A tractor parked against a crown cannot drive off without touching it;
+    # the start keeps its footprint clear of every trunk and crown (the
+    # jitter is drawn per tree, so the clearance is at least 0, not margin_m).
+    worst = []
+    for seed, (world, info) in zip(SEEDS, drawn):
+        spec = parse_world(copy.deepcopy(world))
+        scene = build_scene(spec)
+        clear = _footprint_clearance(spec, scene, family["swath.front_m"], family["swath.rear_m"],
+                                     family["swath.half_width_m"])
+        worst.append((clear, seed))
+    assert min(worst)[0] >= 0.0, min(worst)
+    # and the family has many lanes of wide crowns to show it on
+    assert sum(1 for _, i in drawn if i["canopy_radius_m"] > 0.5) > 20
+
+
 def test_facing_gaps_never_both_longer_than_the_limit(family, drawn):
     limit = family["gaps.both_sides_max_m"]
     for world, _ in drawn:
