@@ -688,7 +688,23 @@ def _lane_clutter(world: WorldSpec, rng: np.random.Generator,
         radii = rng.uniform(world.clutter_radius, world.clutter_radius_max, k)
     else:
         radii = np.full(k, world.clutter_radius)
-    return np.column_stack([xy, radii])
+    return _apart(np.column_stack([xy, radii]), WEED_GAP_M)
+
+
+#: m, the least gap between two weeds: each one stays a plant of its own
+#: drawn size (two touching would be one object twice as wide).
+WEED_GAP_M = 0.1
+
+
+def _apart(circles: np.ndarray, gap: float) -> np.ndarray:
+    """The circles (N, 3: x, y, radius, m) in order, without each one that
+    comes within gap (m) of one kept before it."""
+    keep: List[int] = []
+    for i in range(len(circles)):
+        d = np.hypot(circles[keep, 0] - circles[i, 0], circles[keep, 1] - circles[i, 1])
+        if np.all(d >= circles[keep, 2] + circles[i, 2] + gap):
+            keep.append(i)
+    return circles[keep]
 
 
 def build_scene(world: WorldSpec) -> Scene:

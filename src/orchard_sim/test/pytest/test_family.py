@@ -203,6 +203,24 @@ def test_weeds_of_several_sizes(family):
     assert np.ptp(radii) > 0.5 * (c["radius_max"] - c["radius"])
 
 
+def test_no_two_weeds_touch(drawn):
+    # Two weeds that touch are one object as wide as both: a 0.14 m clump at
+    # scan height is as wide as a leg, and the stack stops for it. Each weed
+    # stays a plant of its own size, WEED_GAP_M clear of every other.
+    from orchard_sim.world import WEED_GAP_M
+    weedy = 0
+    for world, _ in drawn:
+        weeds = build_scene(parse_world(copy.deepcopy(world))).clutter
+        if len(weeds) < 2:
+            continue
+        weedy += 1
+        d = np.hypot(weeds[:, None, 0] - weeds[None, :, 0], weeds[:, None, 1] - weeds[None, :, 1])
+        gap = d - weeds[:, None, 2] - weeds[None, :, 2]
+        np.fill_diagonal(gap, np.inf)
+        assert gap.min() >= WEED_GAP_M - 1e-9, world["seed"]
+    assert weedy > 100
+
+
 def test_the_goal_is_placed_from_the_last_trunk(drawn):
     # The stack stops base_link row_end_offset (0.5 m) past the last trunk it
     # saw; a goal placed from the row's nominal length instead could lie up to

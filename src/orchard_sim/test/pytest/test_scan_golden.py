@@ -9,7 +9,10 @@ them (worlds/default.yaml, the drawn worlds of families/default.yaml, an
 unreadable obstacle) must give the same ranges along the same driven trajectory.
 One later change to such worlds is on purpose: weeds the footprint reaches are
 pressed down (not cast), which changed family_seed3 from its 402nd scan and
-family_seed20 from its 156th; the file was regenerated with it. A scan's
+family_seed20 from its 156th; the file was regenerated with it. So it was
+when the family's start pose kept the footprint off the crowns (family_seed3,
+crowns 0.25 m, starts elsewhere) and weeds were kept 0.1 m apart
+(family_seed20), each from its first scan. A scan's
 fingerprint is its number of returns and two moments of its ranges (their sum
 and their sum weighted by beam index), compared to 1e-6 m: a beam that moves
 by a micrometre shows, while the last-bit differences of numpy's sin, cos and
