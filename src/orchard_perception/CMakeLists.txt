@@ -125,6 +125,7 @@ if(CATKIN_ENABLE_TESTING)
   add_rostest(test/row_detector_node.test DEPENDENCIES test_row_detector_nodelet)
   add_rostest(test/row_detector_unreadable.test DEPENDENCIES test_row_detector_nodelet)
   add_rostest(test/row_detector_imu.test DEPENDENCIES test_row_detector_nodelet)
+  add_rostest(test/row_detector_imu_frame.test DEPENDENCIES test_row_detector_nodelet)
   add_rostest(test/test_mount_tf.test)
 
   add_rostest_gtest(test_row_detector_bad_param test/row_detector_bad_param.test test/test_row_detector_bad_param.cpp)

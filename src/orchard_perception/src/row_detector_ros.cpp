@@ -306,19 +306,26 @@ void RowDetectorRos::imuCb(const sensor_msgs::Imu::ConstPtr& msg)
     ++imu_without_orientation_;
     return;
   }
-  // The orientation must be the reference frame's own (an IMU mounted turned
-  // on the chassis would swap or negate roll and pitch).
+  // An IMU mounted turned on the chassis (another frame): its orientation
+  // is rotated into the reference frame's through the static tf between
+  // them, or roll and pitch would be swapped or negated.
   const std::string& f = msg->header.frame_id;
   const std::string frame = !f.empty() && f[0] == '/' ? f.substr(1) : f;
+  tf2::Quaternion chassis = q.normalized();
   if (!frame.empty() && frame != reference_frame_)
   {
-    ++imu_wrong_frame_;
-    ROS_WARN_THROTTLE(10.0, "row_detector: imu/data in frame %s, not %s: not used", f.c_str(),
-                      reference_frame_.c_str());
-    return;
+    if (!lookupImuMount(frame))
+    {
+      ++imu_no_tf_;
+      ROS_WARN_THROTTLE(10.0, "row_detector: no tf from imu/data's frame %s to %s: readings not used", f.c_str(),
+                        reference_frame_.c_str());
+      return;
+    }
+    // world <- imu, times imu <- reference: the reference frame's attitude
+    chassis = chassis * imu_in_ref_.inverse();
   }
   double roll, pitch, yaw;
-  tf2::Matrix3x3(q.normalized()).getRPY(roll, pitch, yaw);
+  tf2::Matrix3x3(chassis).getRPY(roll, pitch, yaw);
   const double stamp = msg->header.stamp.toSec();
   // A reading older than the newest (a clock reset) starts the history afresh.
   if (imu_count_ > 0 && stamp < imu_ring_[static_cast<std::size_t>((imu_next_ + kImuRing - 1) % kImuRing)].stamp)
@@ -365,6 +372,33 @@ bool RowDetectorRos::attitudeAt(double stamp, double* roll, double* pitch, doubl
   *pitch = a.pitch + w * (b.pitch - a.pitch);
   *yaw = a.yaw + w * std::remainder(b.yaw - a.yaw, 2.0 * M_PI);
   return true;
+}
+
+bool RowDetectorRos::lookupImuMount(const std::string& frame)
+{
+  const ros::Time now = ros::Time::now();
+  if (frame == imu_frame_ && imu_mount_ok_)
+    return true;
+  // A failed lookup is retried after a while (the tf may not be out yet),
+  // never on every reading.
+  if (frame == imu_frame_ && (now - imu_mount_checked_).toSec() < kImuMountRetry && now >= imu_mount_checked_)
+    return false;
+  imu_frame_ = frame;
+  imu_mount_checked_ = now;
+  try
+  {
+    // The mount is static: the latest transform is the one.
+    const geometry_msgs::TransformStamped t = tf_buffer_.lookupTransform(reference_frame_, frame, ros::Time(0));
+    imu_in_ref_ = tf2::Quaternion(t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
+                                  t.transform.rotation.w)
+                      .normalized();
+    imu_mount_ok_ = true;
+  }
+  catch (const tf2::TransformException& e)
+  {
+    imu_mount_ok_ = false;
+  }
+  return imu_mount_ok_;
 }
 
 const RowDetectorRos::Mount* RowDetectorRos::lookupMount(const std::string& frame)
@@ -582,7 +616,7 @@ void RowDetectorRos::diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat)
   stat.add("Scans projected with the IMU", scans_with_imu_);
   stat.add("Scans with a stale IMU", scans_imu_stale_);
   stat.add("IMU readings without orientation", imu_without_orientation_);
-  stat.add("IMU readings in another frame", imu_wrong_frame_);
+  stat.add("IMU readings without tf to the reference frame", imu_no_tf_);
   stat.add("Ground returns taken out (last scan)", last_ground_returns_);
   stat.addf("Ground plane roll, pitch (deg)", "%.2f, %.2f", ground_->groundRoll() * 180.0 / M_PI,
             ground_->groundPitch() * 180.0 / M_PI);

@@ -12,15 +12,18 @@
 // chassis pitches by this much, nose down first, with ~pitch_period (s) on
 // level ground, the laser ~laser_z (m) above base_link: the scans are cast in
 // 3D and meet the ground; ~imu (bool) publishes that attitude on imu/data at
-// each scan's stamp.
+// each scan's stamp, in ~imu_frame (default base_link) turned ~imu_roll,
+// ~imu_pitch, ~imu_yaw (rad) on the chassis (it must match the static tf).
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 #include <vector>
 
 #include <ros/ros.h>
 
 #include <sensor_msgs/Imu.h>
+#include <tf2/LinearMath/Quaternion.h>
 #include <sensor_msgs/LaserScan.h>
 
 #include "synthetic_orchard.h"
@@ -60,6 +63,16 @@ int main(int argc, char** argv)
   pnh.param("pitch_amplitude_deg", pitch_amplitude_deg, 0.0);
   pnh.param("pitch_period", pitch_period, pitch_period);
   pnh.param("imu", imu, false);
+  std::string imu_frame = "base_link";
+  double imu_roll = 0.0;
+  double imu_pitch = 0.0;
+  double imu_yaw = 0.0;
+  pnh.param("imu_frame", imu_frame, imu_frame);
+  pnh.param("imu_roll", imu_roll, 0.0);
+  pnh.param("imu_pitch", imu_pitch, 0.0);
+  pnh.param("imu_yaw", imu_yaw, 0.0);
+  tf2::Quaternion imu_mount;
+  imu_mount.setRPY(imu_roll, imu_pitch, imu_yaw);
   const orchard_perception::Mount3D mount =
       orchard_perception::Mount3D::fromRpy(sp.laser.x, sp.laser.y, laser_z, 0.0, 0.0, sp.laser.yaw);
 
@@ -75,7 +88,7 @@ int main(int argc, char** argv)
   if (imu)
   {
     imu_pub = nh.advertise<sensor_msgs::Imu>("imu/data", 10);
-    imu_msg.header.frame_id = "base_link";
+    imu_msg.header.frame_id = imu_frame;
   }
   // With ~imu, no scan before a subscriber (the detector) hears the attitude:
   // scans without it would be taken as level.
@@ -98,8 +111,14 @@ int main(int argc, char** argv)
       if (imu)
       {
         imu_msg.header.stamp = now;
-        imu_msg.orientation.y = std::sin(0.5 * pitch);
-        imu_msg.orientation.w = std::cos(0.5 * pitch);
+        // the IMU frame's attitude: the chassis' times the mount's rotation
+        tf2::Quaternion chassis;
+        chassis.setRPY(0.0, pitch, 0.0);
+        const tf2::Quaternion q = chassis * imu_mount;
+        imu_msg.orientation.x = q.x();
+        imu_msg.orientation.y = q.y();
+        imu_msg.orientation.z = q.z();
+        imu_msg.orientation.w = q.w();
         imu_pub.publish(imu_msg);
       }
     }

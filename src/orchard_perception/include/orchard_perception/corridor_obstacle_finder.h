@@ -80,6 +80,13 @@ struct CorridorResult
  * obstacle_min_points returns is an obstacle when its chord across the beams (first to last return) is at least
  * obstacle_min_width: its width, not its depth, which range noise inflates.
  *
+ * With the two row lines given, a cluster that runs on into a row's own
+ * returns (the next or previous return, one or two beams on and within
+ * obstacle_cluster_radius in range, lies on a row's side of its line's inset)
+ * is that row's geometry, a crown bulging from the row, and not an obstacle,
+ * unless one of its returns lies within the body's width (below). Something
+ * standing free in the lane has a range jump on both sides.
+ *
  * With vehicle_half_width > 0 a corridor return at (x, y) in the reference
  * frame also has to lie within the vehicle's reach: |y| < vehicle_half_width +
  * corridor_margin + R - sqrt(R^2 - a^2), a = x - vehicle_front ahead of the

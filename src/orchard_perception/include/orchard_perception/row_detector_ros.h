@@ -86,6 +86,7 @@ private:
   void scanCb(const sensor_msgs::LaserScan::ConstPtr& msg);
   void imuCb(const sensor_msgs::Imu::ConstPtr& msg);
   const Mount* lookupMount(const std::string& frame);
+  bool lookupImuMount(const std::string& frame);
   void publishMarkers(const RowEstimateResult& r, const std_msgs::Header& header);
   void setLineMarker(visualization_msgs::Marker* m, const Line& l, bool show, double length);
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat);
@@ -148,13 +149,20 @@ private:
     double yaw;
   };
   static constexpr int kImuRing = 64;
+  static constexpr double kImuMountRetry = 0.5;  ///< s, between lookups of an IMU mount tf had not
   bool attitudeAt(double stamp, double* roll, double* pitch, double* yaw) const;
   std::array<ImuSample, kImuRing> imu_ring_{};
   int imu_count_ = 0;
   int imu_next_ = 0;
   bool imu_seen_ = false;
   unsigned long imu_without_orientation_ = 0;
-  unsigned long imu_wrong_frame_ = 0;
+  unsigned long imu_no_tf_ = 0;
+  // The IMU's mount (static): its frame, its rotation into the reference
+  // frame, and when it was last looked up.
+  std::string imu_frame_;
+  tf2::Quaternion imu_in_ref_{ 0.0, 0.0, 0.0, 1.0 };
+  bool imu_mount_ok_ = false;
+  ros::Time imu_mount_checked_;
   unsigned long scans_with_imu_ = 0;
   unsigned long scans_imu_stale_ = 0;
   bool last_scan_with_imu_ = false;
