@@ -14,7 +14,7 @@ canopy:
   radius_m: [0.0, 1.0]            # a second circle around each trunk at scan height
   none_prob: 0.3                  # share of lanes of young trees without canopies
   hedgerow_prob: 0.25             # share of canopied lanes whose crowns touch
-  swath_clearance_m: 0.2          # canopies stay this far off the tractor's swath
+  swath_clearance_m: 0.2          # canopies stay this far off the tractor's centred swath (for 2 sigma of jitter)
 position_jitter_m: [0.0, 0.1]     # std dev of each trunk's offset
 missing_tree_prob: [0.0, 0.05]    # per tree: single missing trees
 gaps:

@@ -87,10 +87,13 @@ def test_start_pose_within_the_family(drawn):
 
 
 def test_canopies_leave_the_swath_free(family, drawn):
+    # swath_clearance_m off a centred swath, for crowns jittered 2 sigma in
     half = family["swath.half_width_m"]
+    clear = family["canopy.swath_clearance_m"]
     for world, info in drawn:
         c = info["canopy_radius_m"]
-        assert c == 0.0 or 0.5 * info["lane_width_m"] - c >= half + 0.2 - 1e-3
+        jitter = world["rows"][0]["position_jitter"]
+        assert c == 0.0 or 0.5 * info["lane_width_m"] - c - 2.0 * jitter >= half + clear - 1e-3
 
 
 def test_start_footprint_inside_the_lane(family, drawn, tmp_path):

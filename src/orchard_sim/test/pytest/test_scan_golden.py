@@ -11,8 +11,9 @@ One later change to such worlds is on purpose: weeds the footprint reaches are
 pressed down (not cast), which changed family_seed3 from its 402nd scan and
 family_seed20 from its 156th; the file was regenerated with it. So it was
 when the family's start pose kept the footprint off the crowns (family_seed3,
-crowns 0.25 m, starts elsewhere) and weeds were kept 0.1 m apart
-(family_seed20), each from its first scan. A scan's
+crowns 0.25 m, starts elsewhere), weeds were kept 0.1 m apart
+(family_seed20), and crowns kept their clearance for the trunks' jitter
+(family_seed3 again: smaller crowns), each from its first scan. A scan's
 fingerprint is its number of returns and two moments of its ranges (their sum
 and their sum weighted by beam index), compared to 1e-6 m: a beam that moves
 by a micrometre shows, while the last-bit differences of numpy's sin, cos and
