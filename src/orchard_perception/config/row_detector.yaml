@@ -6,7 +6,7 @@ method: grid_hough            # grid_hough (cv::HoughLines on the grid) | polar_
 # Region searched, in reference_frame, and the grid cell
 cell_size: 0.1                # m
 grid_x_min: 0.0               # m
-grid_x_max: 20.0              # m, far enough to see a few trees of a sparse young row
+grid_x_max: 12.0              # m
 grid_half_width: 5.0          # m, the grid spans y in [-half_width, +half_width]
 
 # Hough

@@ -389,12 +389,12 @@ bool RowDetectorRos::lookupImuMount(const std::string& frame)
   {
     // The mount is static: the latest transform is the one.
     const geometry_msgs::TransformStamped t = tf_buffer_.lookupTransform(reference_frame_, frame, ros::Time(0));
-    imu_in_ref_ = tf2::Quaternion(t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z,
-                                  t.transform.rotation.w)
-                      .normalized();
+    imu_in_ref_ =
+        tf2::Quaternion(t.transform.rotation.x, t.transform.rotation.y, t.transform.rotation.z, t.transform.rotation.w)
+            .normalized();
     imu_mount_ok_ = true;
   }
-  catch (const tf2::TransformException& e)
+  catch (const tf2::TransformException&)
   {
     imu_mount_ok_ = false;
   }

@@ -409,7 +409,8 @@ TEST(CorridorObstacleFinder, ACrownThatRunsOnIntoItsRowIsTheRowsOwn)
   syn::ObjectScene deep;
   syn::objectScene(lp, { syn::laneCircle(lp, along, 1.3, 1.1) }, 0.5, &rng, &deep);
   const CorridorResult d = search(deep);
-  EXPECT_TRUE(std::isfinite(d.obstacle_distance)) << d.obstacle_distance << " " << d.nearest_obstacle << " " << d.unknown_beams;
+  EXPECT_TRUE(std::isfinite(d.obstacle_distance))
+      << d.obstacle_distance << " " << d.nearest_obstacle << " " << d.unknown_beams;
 }
 
 TEST(CorridorObstacleFinder, NearestObstacleIsKeptWhenUnreadableBeamsAlsoHideTheCorridor)
