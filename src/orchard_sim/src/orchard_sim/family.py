@@ -277,16 +277,12 @@ def draw_world(fam: Family, seed: int,
         if rng.random() < fam["canopy.hedgerow_prob"]:
             lo = max(lo, 0.5 * spacing)
         canopy = _uniform(rng, (lo, max(lo, hi)))
-    canopy = min(canopy, max_canopy)
-    if canopy < trunk + 0.02:
-        canopy = 0.0
     jitter = _uniform(rng, fam["position_jitter_m"])
     # crowns move with their jittered trunks: the clearance holds for two
     # standard deviations of it
-    if canopy > 0.0:
-        canopy = min(canopy, max_canopy - 2.0 * jitter)
-        if canopy < trunk + 0.02:
-            canopy = 0.0
+    canopy = min(canopy, max_canopy - 2.0 * jitter)
+    if canopy < trunk + 0.02:
+        canopy = 0.0
     heading = math.radians(_uniform(rng, fam["heading_deg"]))
     ux, uy = math.cos(heading), math.sin(heading)
     nx, ny = -uy, ux
