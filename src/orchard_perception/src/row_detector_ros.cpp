@@ -376,9 +376,9 @@ bool RowDetectorRos::attitudeAt(double stamp, double* roll, double* pitch, doubl
 
 bool RowDetectorRos::lookupImuMount(const std::string& frame)
 {
-  const ros::Time now = ros::Time::now();
   if (frame == imu_frame_ && imu_mount_ok_)
     return true;
+  const ros::Time now = ros::Time::now();
   // A failed lookup is retried after a while (the tf may not be out yet),
   // never on every reading.
   if (frame == imu_frame_ && (now - imu_mount_checked_).toSec() < kImuMountRetry && now >= imu_mount_checked_)
