@@ -42,6 +42,14 @@ Line centreOf(const syn::LaneParams& lp)
   return l;
 }
 
+// The lane's row line `across` m left of its true centreline.
+Line rowLine(const syn::LaneParams& lp, double across)
+{
+  Line l = centreOf(lp);
+  l.offset += across;
+  return l;
+}
+
 // Searches scene o along the lane's true centreline.
 CorridorResult searchScene(const CorridorObstacleFinder& finder, const syn::LaneParams& lp, const syn::ObjectScene& o,
                            double row_width = 3.0)
@@ -336,10 +344,8 @@ TEST(CorridorObstacleFinder, ARowLineOfScatteredReturnsKeepsTheCorridorFurtherIn
   std::mt19937 rng(19);
   const syn::LaneParams lp = testLane();
   const double along = syn::laserAlong(lp, syn::ScanParams()) + 5.0;
-  Line left = centreOf(lp);
-  left.offset += 1.5;
-  Line right = centreOf(lp);
-  right.offset -= 1.5;
+  Line left = rowLine(lp, 1.5);
+  Line right = rowLine(lp, -1.5);
   syn::ObjectScene o;
   syn::objectScene(lp, { syn::laneCircle(lp, along, 1.5 - 0.4 - 0.08, 0.08) }, 0.25, &rng, &o);
   ASSERT_GE(o.on.size(), 2u);
@@ -384,10 +390,8 @@ TEST(CorridorObstacleFinder, ACrownThatRunsOnIntoItsRowIsTheRowsOwn)
   std::mt19937 rng(23);
   const syn::LaneParams lp = testLane();
   const double along = syn::laserAlong(lp, syn::ScanParams()) + 4.0;
-  Line left = centreOf(lp);
-  left.offset += 1.5;
-  Line right = centreOf(lp);
-  right.offset -= 1.5;
+  Line left = rowLine(lp, 1.5);
+  Line right = rowLine(lp, -1.5);
   const CorridorObstacleFinder f(withVehicle());
   ScanRasterizer ras;
   auto search = [&](const syn::ObjectScene& o)
